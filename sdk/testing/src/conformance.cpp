@@ -360,7 +360,9 @@ void CheckNoAllocation(Context& ctx) {
              "sanitizer runtime)");
     return;
   }
-  detail::Rig rig(*ctx.info, ctx.library, 1, true);
+  // Outputs go to one reused slot, as on a deployed connection in steady state: the allocation a
+  // message's vectors make when copied into a never-used slot is the channel's, not the plugin's.
+  detail::Rig rig(*ctx.info, ctx.library, 1, true, detail::Rig::Capture::kLatest);
   if (!rig.Start(ctx.example, ctx.info->manifest_path.string())) {
     ctx.Skip(kCheckNoAllocation, "the plugin did not start");
     return;

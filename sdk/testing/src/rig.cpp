@@ -66,7 +66,7 @@ bool AllocationCountingWorks() {
 }
 
 Rig::Rig(const framework::PluginInfo& info, std::shared_ptr<framework::PluginLibrary> library, int instances,
-         bool connect_inputs)
+         bool connect_inputs, Capture capture)
     : library_(std::move(library)),
       output_dir_((std::filesystem::temp_directory_path() / ("rsoi_conformance_" + info.name)).string()) {
   std::filesystem::create_directories(output_dir_);
@@ -84,8 +84,10 @@ Rig::Rig(const framework::PluginInfo& info, std::shared_ptr<framework::PluginLib
       const PortSpec& spec = port->spec();
       if (auto* out = dynamic_cast<OutputPortBase*>(port.get())) {
         const TypeOps* type = rsoi::detail::PortAccess::DeclaredType(*out);
-        Tap tap{spec.name, type,
-                std::make_unique<framework::IntraChannel>(*type, framework::Policy::kQueue, 100'000, false)};
+        auto channel = capture == Capture::kAll
+                           ? std::make_unique<framework::IntraChannel>(*type, framework::Policy::kQueue, 100'000, false)
+                           : std::make_unique<framework::IntraChannel>(*type, framework::Policy::kLatest, 1, false);
+        Tap tap{spec.name, type, std::move(channel)};
         rsoi::detail::PortAccess::AddWriter(*out, tap.channel.get());
         taps_[static_cast<std::size_t>(i)].push_back(std::move(tap));
         continue;

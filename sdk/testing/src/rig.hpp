@@ -19,9 +19,14 @@ class Rig : public rsoi::detail::RuntimeServices {
     std::unique_ptr<framework::IntraChannel> channel;
   };
 
+  /// How outputs are captured: every sample (a deep queue, for comparing runs) or only the latest
+  /// (one reused slot, as a deployed connection in steady state: for counting allocations, since
+  /// copying a message with vectors into a fresh slot allocates once per slot).
+  enum class Capture { kAll, kLatest };
+
   /// `connect_inputs` false leaves every input unconnected (the absent-input case).
   Rig(const framework::PluginInfo& info, std::shared_ptr<framework::PluginLibrary> library, int instances,
-      bool connect_inputs);
+      bool connect_inputs, Capture capture = Capture::kAll);
   ~Rig() override;
 
   int size() const { return static_cast<int>(instances_.size()); }
