@@ -22,8 +22,10 @@ target_link_libraries(rsoi_manifest PUBLIC rsoi_loader PRIVATE rsoi_build_flags)
 add_library(rsoi_transport_intra STATIC transport/intra/channel.cpp)
 target_link_libraries(rsoi_transport_intra PUBLIC rsoi_manifest rsoi::sdk PRIVATE rsoi_build_flags)
 
+add_subdirectory(transport/dds)
+
 add_library(rsoi_exec STATIC exec/instance.cpp exec/deployment.cpp exec/scheduler.cpp exec/summary.cpp)
-target_link_libraries(rsoi_exec PUBLIC rsoi_transport_intra rsoi_manifest spdlog::spdlog fmt::fmt Threads::Threads
+target_link_libraries(rsoi_exec PUBLIC rsoi_transport_intra rsoi_transport_dds rsoi_manifest spdlog::spdlog fmt::fmt Threads::Threads
                       PRIVATE rsoi_build_flags)
 
 add_library(rsoi_cli STATIC cli/commands.cpp)

@@ -1,0 +1,309 @@
+// Connections over Cyclone DDS: one participant per process, a publisher and a subscriber in
+// the deployment's partition, one topic per manifest topic, one writer per (output port, topic)
+// and one reader per input.
+#include "transport/dds/dds_transport.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+
+#include <dds/dds.h>
+#include <spdlog/spdlog.h>
+
+#include "transport/dds/wire_types.hpp"
+
+namespace rsoi::framework {
+
+namespace {
+
+using dds::WireType;
+
+std::string Reason(dds_return_t rc) { return dds_strretcode(rc < 0 ? -rc : rc); }
+
+dds_duration_t Duration(double seconds) { return static_cast<dds_duration_t>(std::llround(seconds * 1e9)); }
+
+/// An owned dds_qos_t.
+struct Qos {
+  dds_qos_t* q = dds_create_qos();
+  Qos() = default;
+  Qos(const Qos&) = delete;
+  Qos& operator=(const Qos&) = delete;
+  ~Qos() { dds_delete_qos(q); }
+};
+
+void Apply(const QosEnd& e, std::size_t history, Qos& qos) {
+  dds_qset_reliability(qos.q, e.reliability == Reliability::kReliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
+                       DDS_MSECS(100));
+  dds_qset_history(qos.q, DDS_HISTORY_KEEP_LAST, static_cast<std::int32_t>(history));
+  dds_qset_durability(qos.q, e.durability == Durability::kTransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL
+                                                                          : DDS_DURABILITY_VOLATILE);
+  if (e.deadline_s > 0) dds_qset_deadline(qos.q, Duration(e.deadline_s));
+  if (e.liveliness_lease_s > 0) dds_qset_liveliness(qos.q, DDS_LIVELINESS_AUTOMATIC, Duration(e.liveliness_lease_s));
+}
+
+/// Aligned storage for one generated struct.
+class WireSample {
+ public:
+  explicit WireSample(const WireType& t) : storage_((t.descriptor->m_size + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t)) {}
+  void* get() { return storage_.data(); }
+
+ private:
+  std::vector<std::max_align_t> storage_;
+};
+
+class DdsWriter final : public RemoteWriter {
+ public:
+  DdsWriter(dds_entity_t writer, const WireType& type, std::string topic)
+      : writer_(writer), type_(type), sample_(type), topic_(std::move(topic)) {}
+  ~DdsWriter() override { dds_delete(writer_); }
+
+  void Push(const void* value, TimeNs) override {
+    type_.to_wire(value, sample_.get(), scratch_);
+    const dds_return_t rc = dds_write(writer_, sample_.get());
+    if (rc < 0) {
+      if (write_errors_.fetch_add(1) == 0) spdlog::warn("dds topic '{}': write failed: {}", topic_, Reason(rc));
+    } else {
+      written_.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+
+  RemoteStats stats() const override {
+    RemoteStats s;
+    s.written = written_.load();
+    s.write_errors = write_errors_.load();
+    dds_publication_matched_status_t st{};
+    if (dds_get_publication_matched_status(writer_, &st) == DDS_RETCODE_OK) s.matched = st.current_count;
+    return s;
+  }
+
+ private:
+  dds_entity_t writer_;
+  const WireType& type_;
+  WireSample sample_;
+  dds::WriteScratch scratch_;
+  std::string topic_;
+  std::atomic<std::uint64_t> written_{0};
+  std::atomic<std::uint64_t> write_errors_{0};
+};
+
+class DdsReader final : public RemoteReader {
+ public:
+  DdsReader(dds_entity_t reader, const WireType& type, std::string topic, bool latest)
+      : reader_(reader), type_(type), topic_(std::move(topic)), latest_(latest), pending_(type.ops->create()) {}
+  ~DdsReader() override {
+    dds_delete(reader_);
+    type_.ops->destroy(pending_);
+  }
+
+  void SetClock(const TimeNs* now) override { now_ = now; }
+
+  bool HasUnread() override { return Fetch(); }
+
+  bool Pop(void* dst, rsoi::detail::SampleInfo* info) override {
+    if (!Fetch()) return false;
+    type_.ops->copy(dst, pending_);
+    has_pending_ = false;
+    info->write_time = arrival_;
+    info->seq = ++seq_;
+    read_.fetch_add(1, std::memory_order_relaxed);
+    return true;
+  }
+
+  const TypeOps& type() const override { return *type_.ops; }
+  void NoteStale() override { stale_events_.fetch_add(1, std::memory_order_relaxed); }
+
+  RemoteStats stats() const override {
+    RemoteStats s;
+    s.read = read_.load();
+    s.stale_events = stale_events_.load();
+    s.peers_lost = peers_lost_.load();
+    dds_requested_deadline_missed_status_t dl{};
+    if (dds_get_requested_deadline_missed_status(reader_, &dl) == DDS_RETCODE_OK) {
+      deadline_missed_ += dl.total_count_change;
+    }
+    s.deadline_missed = deadline_missed_;
+    dds_subscription_matched_status_t st{};
+    if (dds_get_subscription_matched_status(reader_, &st) == DDS_RETCODE_OK) s.matched = st.current_count;
+    return s;
+  }
+
+ private:
+  /// Moves the next valid sample (the newest, for `latest`) into pending_; skips the
+  /// instance-state notifications DDS delivers when a writer goes away.
+  bool Fetch() {
+    PollLiveliness();
+    while (!has_pending_ || latest_) {
+      void* buf[1] = {nullptr};
+      dds_sample_info_t si;
+      const dds_return_t n = dds_take(reader_, buf, &si, 1, 1);
+      if (n <= 0) break;
+      if (si.valid_data) {
+        type_.from_wire(buf[0], pending_);
+        has_pending_ = true;
+        arrival_ = now_ ? *now_ : 0;
+      }
+      dds_return_loan(reader_, buf, n);
+    }
+    return has_pending_;
+  }
+
+  void PollLiveliness() {
+    dds_liveliness_changed_status_t lc{};
+    if (dds_get_liveliness_changed_status(reader_, &lc) != DDS_RETCODE_OK) return;
+    if (lc.alive_count == 0 && alive_ > 0) {
+      peers_lost_.fetch_add(1);
+      spdlog::warn("dds topic '{}': the writer is gone (liveliness lost); the input goes stale", topic_);
+    } else if (lc.alive_count > 0 && alive_ == 0 && ever_alive_) {
+      spdlog::info("dds topic '{}': a writer is back", topic_);
+    }
+    ever_alive_ = ever_alive_ || lc.alive_count > 0;
+    alive_ = lc.alive_count;
+  }
+
+  dds_entity_t reader_;
+  const WireType& type_;
+  std::string topic_;
+  const bool latest_;
+  void* pending_;
+  bool has_pending_ = false;
+  TimeNs arrival_ = 0;
+  const TimeNs* now_ = nullptr;
+  std::uint64_t seq_ = 0;
+  std::uint32_t alive_ = 0;
+  bool ever_alive_ = false;
+  std::atomic<std::uint64_t> read_{0};
+  std::atomic<std::uint64_t> stale_events_{0};
+  std::atomic<std::uint64_t> peers_lost_{0};
+  mutable std::uint64_t deadline_missed_ = 0;
+};
+
+class DdsTransport;
+
+/// Mode requests and reports on two reliable topics of the deployment's partition. Requests are
+/// transient-local, so a process that (re)joins late hears the last ones and enters the
+/// deployment's current mode.
+class DdsModeBus final : public ModeBus {
+ public:
+  DdsModeBus(std::unique_ptr<RemoteWriter> request_w, std::unique_ptr<RemoteReader> request_r,
+             std::unique_ptr<RemoteWriter> report_w, std::unique_ptr<RemoteReader> report_r)
+      : request_w_(std::move(request_w)), request_r_(std::move(request_r)),
+        report_w_(std::move(report_w)), report_r_(std::move(report_r)) {
+    request_r_->SetClock(&zero_);
+    report_r_->SetClock(&zero_);
+  }
+  void Request(const msg::ModeCommand& command) override { request_w_->Push(&command, 0); }
+  void Report(const msg::ModeAck& ack) override { report_w_->Push(&ack, 0); }
+  bool TakeRequest(msg::ModeCommand& command) override {
+    rsoi::detail::SampleInfo info;
+    return request_r_->Pop(&command, &info);
+  }
+  bool TakeReport(msg::ModeAck& ack) override {
+    rsoi::detail::SampleInfo info;
+    return report_r_->Pop(&ack, &info);
+  }
+
+ private:
+  TimeNs zero_ = 0;
+  std::unique_ptr<RemoteWriter> request_w_;
+  std::unique_ptr<RemoteReader> request_r_;
+  std::unique_ptr<RemoteWriter> report_w_;
+  std::unique_ptr<RemoteReader> report_r_;
+};
+
+class DdsTransport final : public RemoteTransport {
+ public:
+  DdsTransport(int domain_id, const std::string& partition) {
+    participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id), nullptr, nullptr);
+    if (participant_ < 0) {
+      throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id) + ": " +
+                               Reason(participant_) + " (check CYCLONEDDS_URI)");
+    }
+    Qos qos;
+    dds_qset_partition1(qos.q, partition.c_str());
+    publisher_ = dds_create_publisher(participant_, qos.q, nullptr);
+    subscriber_ = dds_create_subscriber(participant_, qos.q, nullptr);
+    if (publisher_ < 0 || subscriber_ < 0) {
+      const dds_return_t rc = publisher_ < 0 ? publisher_ : subscriber_;
+      dds_delete(participant_);
+      throw std::runtime_error("cannot create the DDS publisher/subscriber of partition '" + partition + "': " + Reason(rc));
+    }
+  }
+  ~DdsTransport() override { dds_delete(participant_); }
+  DdsTransport(const DdsTransport&) = delete;
+  DdsTransport& operator=(const DdsTransport&) = delete;
+
+  bool Supports(const std::string& type_name, int type_version) const override {
+    return dds::FindWireType(type_name, type_version) != nullptr;
+  }
+
+  std::unique_ptr<RemoteWriter> CreateWriter(const std::string& topic, const std::string& type_name, int type_version,
+                                             const QosDecl& qos) override {
+    const WireType& type = Wire(topic, type_name, type_version);
+    Qos q;
+    Apply(qos.writer, qos.history, q);
+    const dds_entity_t w = dds_create_writer(publisher_, Topic(topic, type), q.q, nullptr);
+    if (w < 0) throw std::runtime_error("cannot create a DDS writer on topic '" + topic + "': " + Reason(w));
+    return std::make_unique<DdsWriter>(w, type, topic);
+  }
+
+  std::unique_ptr<RemoteReader> CreateReader(const std::string& topic, const std::string& type_name, int type_version,
+                                             const QosDecl& qos) override {
+    const WireType& type = Wire(topic, type_name, type_version);
+    Qos q;
+    Apply(qos.reader, qos.history, q);
+    const dds_entity_t r = dds_create_reader(subscriber_, Topic(topic, type), q.q, nullptr);
+    if (r < 0) throw std::runtime_error("cannot create a DDS reader on topic '" + topic + "': " + Reason(r));
+    return std::make_unique<DdsReader>(r, type, topic, qos.history == 1);
+  }
+
+  std::unique_ptr<ModeBus> CreateModeBus() override {
+    QosDecl requests;
+    requests.history = 32;
+    requests.writer.durability = requests.reader.durability = Durability::kTransientLocal;
+    QosDecl reports;
+    reports.history = 64;
+    const std::string cmd(msg::ModeCommand::kTypeName);
+    const std::string ack(msg::ModeAck::kTypeName);
+    return std::make_unique<DdsModeBus>(CreateWriter(kRequests, cmd, 1, requests), CreateReader(kRequests, cmd, 1, requests),
+                                        CreateWriter(kReports, ack, 1, reports), CreateReader(kReports, ack, 1, reports));
+  }
+
+ private:
+  static constexpr const char* kRequests = "rsoi/runtime/mode_request";
+  static constexpr const char* kReports = "rsoi/runtime/mode_report";
+
+  const WireType& Wire(const std::string& topic, const std::string& type_name, int version) const {
+    const WireType* t = dds::FindWireType(type_name, version);
+    if (t == nullptr) {
+      throw std::runtime_error("topic '" + topic + "': type " + type_name + "/" + std::to_string(version) +
+                               " has no DDS wire format (only the standard messages do)");
+    }
+    return *t;
+  }
+
+  dds_entity_t Topic(const std::string& name, const WireType& type) {
+    std::lock_guard<std::mutex> guard(mutex_);
+    auto it = topics_.find(name);
+    if (it != topics_.end()) return it->second;
+    const dds_entity_t t = dds_create_topic(participant_, type.descriptor, name.c_str(), nullptr, nullptr);
+    if (t < 0) throw std::runtime_error("cannot create DDS topic '" + name + "': " + Reason(t));
+    topics_.emplace(name, t);
+    return t;
+  }
+
+  dds_entity_t participant_ = 0;
+  dds_entity_t publisher_ = 0;
+  dds_entity_t subscriber_ = 0;
+  std::mutex mutex_;
+  std::map<std::string, dds_entity_t> topics_;
+};
+
+}  // namespace
+
+std::unique_ptr<RemoteTransport> CreateDdsTransport(int domain_id, const std::string& partition) {
+  return std::make_unique<DdsTransport>(domain_id, partition);
+}
+
+}  // namespace rsoi::framework

@@ -1,0 +1,18 @@
+#pragma once
+/// @file
+/// The Cyclone DDS transport (DESIGN §6). This header is the only one the rest of the framework
+/// includes from framework/transport/dds; it names no DDS type.
+
+#include <memory>
+#include <string>
+
+#include "transport/transport.hpp"
+
+namespace rsoi::framework {
+
+/// One DDS participant on `domain_id`, publishing and subscribing in `partition`. Throws
+/// std::runtime_error with Cyclone's reason when the participant cannot be created (for example
+/// a CYCLONEDDS_URI naming an interface this host does not have).
+std::unique_ptr<RemoteTransport> CreateDdsTransport(int domain_id, const std::string& partition);
+
+}  // namespace rsoi::framework

@@ -1,0 +1,210 @@
+// Through Cyclone DDS inside one process (serialised and deserialised as across processes):
+// every type arrives exact; large values cross; partitions and domains isolate; QoS maps.
+#include "transport/dds/dds_transport.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "samples.hpp"
+
+namespace rsoi::framework {
+namespace {
+
+using namespace dds::testing;  // NOLINT
+
+std::string UniquePartition(const std::string& what) { return "test." + what + "." + std::to_string(getpid()); }
+
+/// Polls until a sample arrives; gives up after `tries` x 10 ms (a hang guard, not a timing check).
+template <class T>
+bool Receive(RemoteReader& reader, T& value, int tries = 500) {
+  rsoi::detail::SampleInfo info;
+  for (int i = 0; i < tries; ++i) {
+    if (reader.Pop(&value, &info)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+/// Writes until the reader has matched (discovery is asynchronous), then once more.
+template <class T>
+bool SendReceive(RemoteWriter& writer, RemoteReader& reader, const T& sent, T& got) {
+  for (int i = 0; i < 500 && reader.stats().matched == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  writer.Push(&sent, 0);
+  return Receive(reader, got);
+}
+
+QosDecl Reliable(std::size_t history = 1) {
+  QosDecl q;
+  q.history = history;
+  return q;
+}
+
+template <class T>
+class DdsRoundTrip : public ::testing::Test {};
+TYPED_TEST_SUITE(DdsRoundTrip, AllTypes, TypeNames);
+
+TYPED_TEST(DdsRoundTrip, ArrivesExact) {
+  auto transport = CreateDdsTransport(0, UniquePartition("types"));
+  const std::string type(TypeParam::kTypeName);
+  ASSERT_TRUE(transport->Supports(type, 1));
+  auto w = transport->CreateWriter("rsoi/test/value", type, 1, Reliable());
+  auto r = transport->CreateReader("rsoi/test/value", type, 1, Reliable());
+  TimeNs now = 77;
+  r->SetClock(&now);
+  const TypeParam sent = Sample<TypeParam>();
+  TypeParam got;
+  ASSERT_TRUE(SendReceive(*w, *r, sent, got));
+  EXPECT_TRUE(Same(got, sent));
+  EXPECT_EQ(w->stats().written, 1u);
+  EXPECT_EQ(r->stats().read, 1u);
+}
+
+TEST(DdsTransport, StampsArrivalsWithTheReadersClock) {
+  auto transport = CreateDdsTransport(0, UniquePartition("clock"));
+  auto w = transport->CreateWriter("t", "rsoi.msg.Wrench", 1, Reliable());
+  auto r = transport->CreateReader("t", "rsoi.msg.Wrench", 1, Reliable());
+  TimeNs now = 5'000'000;
+  r->SetClock(&now);
+  for (int i = 0; i < 500 && r->stats().matched == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const msg::Wrench sent = Sample<msg::Wrench>();
+  w->Push(&sent, 0);
+  for (int i = 0; i < 500 && !r->HasUnread(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  now = 6'000'000;  // the sample was fetched at 5 ms
+  msg::Wrench got;
+  rsoi::detail::SampleInfo info;
+  ASSERT_TRUE(r->Pop(&got, &info));
+  EXPECT_EQ(info.write_time, 5'000'000);
+  EXPECT_EQ(info.seq, 1u);
+  EXPECT_FALSE(r->Pop(&got, &info));
+}
+
+TEST(DdsTransport, LargeCloudAndStereoPairCross) {
+  auto transport = CreateDdsTransport(0, UniquePartition("large"));
+  auto wc = transport->CreateWriter("cloud", "rsoi.msg.PointCloud", 1, Reliable());
+  auto rc = transport->CreateReader("cloud", "rsoi.msg.PointCloud", 1, Reliable());
+  auto ws = transport->CreateWriter("stereo", "rsoi.msg.StereoImage", 1, Reliable());
+  auto rs = transport->CreateReader("stereo", "rsoi.msg.StereoImage", 1, Reliable());
+  TimeNs now = 0;
+  rc->SetClock(&now);
+  rs->SetClock(&now);
+  const msg::PointCloud cloud = MakeCloud(100'000, true);
+  msg::PointCloud got_cloud;
+  ASSERT_TRUE(SendReceive(*wc, *rc, cloud, got_cloud));
+  EXPECT_TRUE(Same(got_cloud, cloud));
+  const msg::StereoImage pair{Head(3), MakeImage(1280, 768, 1), MakeImage(1280, 768, 2)};
+  msg::StereoImage got_pair;
+  ASSERT_TRUE(SendReceive(*ws, *rs, pair, got_pair));
+  EXPECT_TRUE(Same(got_pair, pair));
+}
+
+TEST(DdsTransport, QueueKeepsEverySampleInOrder) {
+  auto transport = CreateDdsTransport(0, UniquePartition("queue"));
+  auto w = transport->CreateWriter("q", "rsoi.msg.Vector3", 1, Reliable(8));
+  auto r = transport->CreateReader("q", "rsoi.msg.Vector3", 1, Reliable(8));
+  TimeNs now = 0;
+  r->SetClock(&now);
+  for (int i = 0; i < 500 && r->stats().matched == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (int i = 1; i <= 5; ++i) {
+    msg::Vector3 v;
+    v.header.seq = static_cast<std::uint64_t>(i);
+    w->Push(&v, 0);
+  }
+  for (int i = 1; i <= 5; ++i) {
+    msg::Vector3 got;
+    ASSERT_TRUE(Receive(*r, got));
+    EXPECT_EQ(got.header.seq, static_cast<std::uint64_t>(i));
+  }
+}
+
+TEST(DdsTransport, LatestKeepsOnlyTheNewest) {
+  auto transport = CreateDdsTransport(0, UniquePartition("latest"));
+  auto w = transport->CreateWriter("l", "rsoi.msg.Vector3", 1, Reliable());
+  auto r = transport->CreateReader("l", "rsoi.msg.Vector3", 1, Reliable());
+  TimeNs now = 0;
+  r->SetClock(&now);
+  for (int i = 0; i < 500 && r->stats().matched == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  msg::Vector3 v;
+  for (int i = 1; i <= 5; ++i) {
+    v.header.seq = static_cast<std::uint64_t>(i);
+    w->Push(&v, 0);
+  }
+  // Local delivery is synchronous: all five are in the reader's cache, which keeps the newest.
+  msg::Vector3 got;
+  ASSERT_TRUE(Receive(*r, got));
+  EXPECT_EQ(got.header.seq, 5u);
+  rsoi::detail::SampleInfo info;
+  EXPECT_FALSE(r->Pop(&got, &info));
+}
+
+TEST(DdsTransport, PartitionsAndDomainsIsolate) {
+  auto a = CreateDdsTransport(0, UniquePartition("a"));
+  auto b = CreateDdsTransport(0, UniquePartition("b"));
+  auto c = CreateDdsTransport(1, UniquePartition("a"));
+  auto w = a->CreateWriter("iso", "rsoi.msg.Wrench", 1, Reliable());
+  auto same = a->CreateReader("iso", "rsoi.msg.Wrench", 1, Reliable());
+  auto other_partition = b->CreateReader("iso", "rsoi.msg.Wrench", 1, Reliable());
+  auto other_domain = c->CreateReader("iso", "rsoi.msg.Wrench", 1, Reliable());
+  TimeNs now = 0;
+  same->SetClock(&now);
+  other_partition->SetClock(&now);
+  other_domain->SetClock(&now);
+  msg::Wrench sent = Sample<msg::Wrench>();
+  msg::Wrench got;
+  ASSERT_TRUE(SendReceive(*w, *same, sent, got));
+  rsoi::detail::SampleInfo info;
+  EXPECT_FALSE(other_partition->Pop(&got, &info));
+  EXPECT_FALSE(other_domain->Pop(&got, &info));
+  EXPECT_EQ(other_partition->stats().matched, 0u);
+  EXPECT_EQ(other_domain->stats().matched, 0u);
+}
+
+TEST(DdsTransport, IncompatibleReliabilityDoesNotMatch) {
+  // Validation refuses this; the transport shows why: DDS silently never delivers.
+  auto transport = CreateDdsTransport(0, UniquePartition("rxo"));
+  QosDecl offer;
+  offer.writer.reliability = Reliability::kBestEffort;
+  QosDecl request;
+  request.reader.reliability = Reliability::kReliable;
+  auto w = transport->CreateWriter("rxo", "rsoi.msg.Wrench", 1, offer);
+  auto r = transport->CreateReader("rxo", "rsoi.msg.Wrench", 1, request);
+  EXPECT_EQ(r->stats().matched, 0u);
+  EXPECT_EQ(w->stats().matched, 0u);
+}
+
+TEST(DdsTransport, TypesWithoutWireFormatAreRefusedNamingTheTopic) {
+  auto transport = CreateDdsTransport(0, UniquePartition("unknown"));
+  EXPECT_FALSE(transport->Supports("my.Private", 1));
+  try {
+    (void)transport->CreateWriter("mine", "my.Private", 1, Reliable());
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "topic 'mine': type my.Private/1 has no DDS wire format (only the standard messages do)");
+  }
+}
+
+TEST(DdsTransport, ModeBusDeliversRequestsAndReportsToEveryone) {
+  auto a = CreateDdsTransport(0, UniquePartition("modes"));
+  auto b = CreateDdsTransport(0, UniquePartition("modes"));
+  auto bus_a = a->CreateModeBus();
+  auto bus_b = b->CreateModeBus();
+  msg::ModeCommand cmd = Sample<msg::ModeCommand>();
+  cmd.header.frame_id = "console";
+  msg::ModeCommand heard;
+  bool got = false;
+  // Transient-local requests: b hears a's request even if it matched only after the write.
+  bus_a->Request(cmd);
+  for (int i = 0; i < 500 && !got; ++i) {
+    got = bus_b->TakeRequest(heard);
+    if (!got) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(got);
+  EXPECT_TRUE(Same(heard, cmd));
+  ASSERT_TRUE(bus_a->TakeRequest(heard));  // its own, through local delivery
+  EXPECT_EQ(heard.header.frame_id, "console");
+}
+
+}  // namespace
+}  // namespace rsoi::framework
