@@ -100,17 +100,15 @@ int Run(const RunArgs& args, const CommonOptions& common, std::ostream& out, std
     Print(d, err);
     return static_cast<int>(ExitCode::kSetup);
   }
-  if (args.process) {
-    err << args.manifest << ": --process: multi-process deployments need the dds transport, which is not "
-                            "available in this build\n";
-    return static_cast<int>(ExitCode::kSetup);
-  }
   std::unique_ptr<Deployment> dep;
   try {
     RunOptions ro;
     ro.output_dir = args.out_dir;
     ro.duration_s = args.duration_s;
     ro.progress = !args.quiet;
+    ro.process = args.process.value_or("");
+    ro.domain_id = args.domain_id;
+    ro.partition = args.partition;
     dep = Deployment::Create(std::move(*v), ro);
   } catch (const SetupError& e) {
     Print(e.diagnostics(), err);

@@ -21,6 +21,8 @@ struct RunArgs {
   std::optional<double> duration_s;
   std::optional<std::string> mode;
   std::optional<std::string> process;
+  std::optional<int> domain_id;
+  std::optional<std::string> partition;
   bool quiet = false;
 };
 

@@ -32,7 +32,11 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--duration", run.duration_s, "Run time in seconds (overrides the manifest)")
       ->check(CLI::PositiveNumber);
   run_cmd->add_option("--mode", run.mode, "Start in this mode");
-  run_cmd->add_option("--process", run.process, "Run only the instances of this process");
+  run_cmd->add_option("--process", run.process,
+                      "Run only the instances of this process (one rsoi per process of a split manifest)");
+  run_cmd->add_option("--domain-id", run.domain_id, "DDS domain (overrides the manifest's domain_id)")
+      ->check(CLI::Range(0, 232));
+  run_cmd->add_option("--partition", run.partition, "DDS partition (overrides the manifest's partition)");
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress and no summary table");
   add_common(run_cmd);
 

@@ -8,6 +8,7 @@
 
 #include "common/text.hpp"
 #include "graph/graph.hpp"
+#include "transport/dds/dds_transport.hpp"
 
 namespace rsoi::framework {
 
@@ -33,6 +34,9 @@ Deployment::Deployment(ValidatedDeployment validated, RunOptions options)
   output_dir_ = !options_.output_dir.empty() ? options_.output_dir
                 : !m.output_dir.empty()      ? m.output_dir
                                              : (fs::path("out") / m.name).string();
+  // Processes of one deployment on one host must not overwrite each other's artefacts.
+  if (!options_.process.empty() && m.Processes().size() > 1) output_dir_ = (fs::path(output_dir_) / options_.process).string();
+  processes_ = m.Processes();
   const std::optional<double> duration = options_.duration_s ? options_.duration_s : m.duration_s;
   end_ns_ = duration ? FromSeconds(*duration) : 0;
   data_dirs_ = DataSearchPath(m.path.parent_path());
@@ -44,23 +48,76 @@ Deployment::~Deployment() {
   instances_.clear();
   runtime_.reset();
   channels_.clear();
+  mode_bus_.reset();
+  remote_readers_.clear();
+  remote_writers_.clear();
+  transport_.reset();
   libraries_.clear();
 }
 
 Instance* Deployment::FindInstance(std::string_view id) const {
   for (const auto& i : instances_) {
-    if (i->id() == id) return i.get();
+    if (i && i->id() == id) return i.get();
   }
   return nullptr;
 }
 
-std::unique_ptr<Deployment> Deployment::Create(ValidatedDeployment validated, RunOptions options) {
-  for (const auto& c : validated.manifest.connections) {
-    if (c.transport == Transport::kDds) {
-      throw SetupError(Error(validated.manifest.file, c.Pointer() + "/transport",
-                             "the \"dds\" transport is not available in this build; use \"intra\" and one process"));
-    }
+namespace {
+
+/// Which processes the manifest names ("" for instances without one), and which one to run.
+void CheckProcess(const Manifest& m, const RunOptions& options) {
+  std::vector<std::string> names;
+  for (const auto& inst : m.instances) {
+    if (std::find(names.begin(), names.end(), inst.process) == names.end()) names.push_back(inst.process);
   }
+  std::vector<std::string> shown;
+  for (const auto& n : names) shown.push_back(n.empty() ? "(default)" : n);
+  if (options.process.empty()) {
+    if (names.size() > 1) {
+      std::string hint;
+      for (const auto& n : names) {
+        if (!n.empty()) hint += (hint.empty() ? "" : "; ") + ("rsoi run " + m.file + " --process " + n);
+      }
+      throw SetupError(Error(m.file, "", "the deployment is split over " + std::to_string(names.size()) +
+                                             " processes (" + QuotedList(shown) + "); start one rsoi per process: " + hint +
+                                             (std::find(names.begin(), names.end(), "") != names.end()
+                                                  ? " (instances without \"process\" belong to none of them: give them one)"
+                                                  : "")));
+    }
+    return;
+  }
+  if (std::find(names.begin(), names.end(), options.process) == names.end()) {
+    throw SetupError(Error(m.file, "", "--process " + Quote(options.process) + " names no process of this manifest" +
+                                           DidYouMean(options.process, m.Processes()) + " (processes: " +
+                                           QuotedList(shown) + ")"));
+  }
+  if (names.size() > 1 && m.clock == ClockKind::kSim) {
+    throw SetupError(Error(m.file, "/clock", "a deployment split over processes needs \"clock\": \"real\" (each process "
+                                             "would run its own virtual time as fast as it can); got \"sim\""));
+  }
+}
+
+bool NeedsTransport(const ValidatedDeployment& v, const std::string& process) {
+  const Manifest& m = v.manifest;
+  if (!process.empty() && m.modes.present && m.Processes().size() > 1) return true;
+  for (const auto& c : m.connections) {
+    if (c.transport != Transport::kDds) continue;
+    if (process.empty() || m.ProcessOf(c.from.instance) == process || m.ProcessOf(c.to.instance) == process) return true;
+  }
+  return false;
+}
+
+/// "rsoi.msg.Wrench/1" -> {"rsoi.msg.Wrench", 1}.
+std::pair<std::string, int> SplitType(const std::string& full) {
+  const auto slash = full.rfind('/');
+  if (slash == std::string::npos) return {full, 0};
+  return {full.substr(0, slash), std::stoi(full.substr(slash + 1))};
+}
+
+}  // namespace
+
+std::unique_ptr<Deployment> Deployment::Create(ValidatedDeployment validated, RunOptions options) {
+  CheckProcess(validated.manifest, options);
   std::unique_ptr<Deployment> d(new Deployment(std::move(validated), std::move(options)));
   d->Load();
   d->Wire();
@@ -73,6 +130,10 @@ void Deployment::Load() {
   std::map<std::string, std::shared_ptr<PluginLibrary>> libraries;
   Diagnostics problems;
   for (const auto& inst : m.instances) {
+    if (!options_.process.empty() && inst.process != options_.process) {
+      instances_.push_back(nullptr);  // runs in another process
+      continue;
+    }
     const PluginInfo& info = *v_.plugin_of[inst.index];
     try {
       auto& lib = libraries[info.name];
@@ -91,14 +152,38 @@ void Deployment::Load() {
   runtime_ = std::make_unique<RuntimeComponent>();
 }
 
+bool Deployment::LocalEnd(const Endpoint& e, const Endpoint& other) const {
+  // The runtime's ports are in every process: local with their peer.
+  const Endpoint& who = e.instance == kRuntimeInstanceId ? other : e;
+  if (who.instance == kRuntimeInstanceId) return true;
+  const InstanceDecl* d = v_.manifest.FindInstance(who.instance);
+  return d != nullptr && Local(d->index);
+}
+
 void Deployment::Wire() {
   const Manifest& m = v_.manifest;
+  if (NeedsTransport(v_, options_.process)) {
+    try {
+      transport_ = CreateDdsTransport(options_.domain_id.value_or(m.domain_id), options_.partition.value_or(m.partition));
+    } catch (const std::exception& e) {
+      throw SetupError(Error(m.file, "", e.what()));
+    }
+  }
+  remote_writer_of_.assign(m.connections.size(), nullptr);
+  remote_reader_of_.assign(m.connections.size(), nullptr);
   auto port_of = [&](const Endpoint& e) -> PortBase* {
     Component* c = e.instance == kRuntimeInstanceId ? static_cast<Component*>(runtime_.get())
                                                     : &FindInstance(e.instance)->component();
     return c->FindPort(e.port);
   };
   for (const auto& c : m.connections) {
+    const bool from_local = LocalEnd(c.from, c.to);
+    const bool to_local = LocalEnd(c.to, c.from);
+    if (c.transport == Transport::kDds || !from_local || !to_local) {
+      channels_.push_back(nullptr);
+      if (from_local || to_local) WireRemote(c, from_local, to_local);
+      continue;
+    }
     auto* out = dynamic_cast<OutputPortBase*>(port_of(c.from));
     auto* in = dynamic_cast<InputPortBase*>(port_of(c.to));
     if (out == nullptr || in == nullptr) {
@@ -116,6 +201,49 @@ void Deployment::Wire() {
     PortAccess::AddWriter(*out, ch.get());
     PortAccess::BindReader(*in, ch.get(), c.max_age_s > 0 ? FromSeconds(c.max_age_s) : 0);
     channels_.push_back(std::move(ch));
+  }
+}
+
+void Deployment::WireRemote(const ConnectionDecl& c, bool from_local, bool to_local) {
+  const Manifest& m = v_.manifest;
+  // The type comes from the writer's plugin.json (validated against the compiled ports at load),
+  // so an any-type reader learns it although the writer is in another process.
+  const InstanceDecl* writer = m.FindInstance(c.from.instance);
+  const PortInfo* wport = writer ? v_.plugin_of[writer->index]->FindPort(c.from.port) : nullptr;
+  if (wport == nullptr || transport_ == nullptr) {
+    throw SetupError(Error(m.file, c.Pointer(), "internal: " + Quote(c.Label()) + " has no writer port or transport"));
+  }
+  const auto [type_name, type_version] = SplitType(wport->type);
+  if (!transport_->Supports(type_name, type_version)) {
+    throw SetupError(Error(m.file, c.Pointer() + "/transport",
+                           Quote(c.from.ToString()) + " writes " + wport->type +
+                               ", which has no DDS wire format (only the standard rsoi.msg types do); keep it \"intra\""));
+  }
+  try {
+    if (from_local) {
+      const std::string key = c.from.ToString() + "@" + c.topic;
+      auto it = writer_by_port_topic_.find(key);
+      if (it == writer_by_port_topic_.end()) {
+        remote_writers_.push_back(transport_->CreateWriter(c.topic, type_name, type_version, c.qos_spec));
+        it = writer_by_port_topic_.emplace(key, remote_writers_.back().get()).first;
+        auto* out = dynamic_cast<OutputPortBase*>(FindInstance(c.from.instance)->component().FindPort(c.from.port));
+        PortAccess::AddWriter(*out, it->second);
+      }
+      remote_writer_of_[c.index] = it->second;
+    }
+    if (to_local) {
+      remote_readers_.push_back(transport_->CreateReader(c.topic, type_name, type_version, c.qos_spec));
+      RemoteReader* reader = remote_readers_.back().get();
+      remote_reader_of_[c.index] = reader;
+      // Staleness: the connection's max_age, else the deadline the reader requests, else its lease.
+      const double max_age = c.max_age_s > 0                        ? c.max_age_s
+                             : c.qos_spec.reader.deadline_s > 0       ? c.qos_spec.reader.deadline_s
+                                                                      : c.qos_spec.reader.liveliness_lease_s;
+      auto* in = dynamic_cast<InputPortBase*>(FindInstance(c.to.instance)->component().FindPort(c.to.port));
+      PortAccess::BindReader(*in, reader, max_age > 0 ? FromSeconds(max_age) : 0);
+    }
+  } catch (const std::runtime_error& e) {
+    throw SetupError(Error(m.file, c.Pointer() + "/topic", e.what()));
   }
 }
 
@@ -143,7 +271,7 @@ std::size_t Deployment::GroupOf(std::size_t i) {
     for (const auto& c : m.connections) {
       if (c.to.instance == m.instances[current].id && c.to.port == t.port) writer = m.FindInstance(c.from.instance);
     }
-    if (writer == nullptr) break;
+    if (writer == nullptr || !Local(writer->index)) break;
     current = writer->index;
   }
   return groups_.empty() ? GroupFor(1000.0) : 0;
@@ -155,28 +283,36 @@ void Deployment::BuildGroups() {
   // Periodic groups first, fastest first, so ties in time run high rates first.
   std::vector<double> rates;
   for (std::size_t i = 0; i < n; ++i) {
-    if (v_.trigger_of[i].kind == TriggerSpec::Kind::kPeriodic) rates.push_back(v_.trigger_of[i].rate_hz);
+    if (Local(i) && v_.trigger_of[i].kind == TriggerSpec::Kind::kPeriodic) rates.push_back(v_.trigger_of[i].rate_hz);
   }
   std::sort(rates.begin(), rates.end(), std::greater<>());
   rates.erase(std::unique(rates.begin(), rates.end()), rates.end());
   for (double r : rates) (void)GroupFor(r);
   group_of_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) group_of_[i] = GroupOf(i);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (Local(i)) group_of_[i] = GroupOf(i);
+  }
 
   std::vector<GraphEdge> edges;
   for (const auto& c : m.connections) {
     const InstanceDecl* a = m.FindInstance(c.from.instance);
     const InstanceDecl* b = m.FindInstance(c.to.instance);
-    if (a && b && !c.delay && group_of_[a->index] == group_of_[b->index]) edges.push_back({a->index, b->index, c.index});
+    if (a && b && channels_[c.index] && !c.delay && group_of_[a->index] == group_of_[b->index]) {
+      edges.push_back({a->index, b->index, c.index});
+    }
   }
   const auto order = TopologicalOrder(n, edges);
   for (std::size_t i : order) {
+    if (!Local(i)) continue;
     RateGroup& g = groups_[group_of_[i]];
-    Member member{instances_[i].get(), i, nullptr};
+    Member member{instances_[i].get(), i, nullptr, nullptr};
     const TriggerSpec& t = v_.trigger_of[i];
-    if (t.kind == TriggerSpec::Kind::kOnInput) {
-      for (const auto& c : m.connections) {
-        if (c.to.instance == m.instances[i].id && c.to.port == t.port) member.trigger = channels_[c.index].get();
+    for (const auto& c : m.connections) {
+      if (c.to.instance != m.instances[i].id) continue;
+      if (RemoteReader* r = remote_reader_of_[c.index]) r->SetClock(&g.now);
+      if (t.kind == TriggerSpec::Kind::kOnInput && c.to.port == t.port) {
+        member.trigger = channels_[c.index].get();
+        member.remote_trigger = remote_reader_of_[c.index];
       }
     }
     ComponentAccess::Setup(instances_[i]->component(), m.instances[i].id, this, &g.now,
@@ -186,10 +322,14 @@ void Deployment::BuildGroups() {
   }
   for (const auto& c : m.connections) {
     const InstanceDecl* a = m.FindInstance(c.from.instance);
-    if (c.delay && a != nullptr) groups_[group_of_[a->index]].delayed.push_back(channels_[c.index].get());
+    if (c.delay && a != nullptr && channels_[c.index]) groups_[group_of_[a->index]].delayed.push_back(channels_[c.index].get());
+  }
+  if (transport_ && v_.manifest.modes.present && !options_.process.empty() && processes_.size() > 1) {
+    mode_bus_ = transport_->CreateModeBus();
   }
   ComponentAccess::Setup(*runtime_, std::string(kRuntimeInstanceId), this, &now_, 0, 0);
   for (const auto& inst : instances_) {
+    if (!inst) continue;
     inst->set_fault_handler([this](Instance& failed) {
       if (!failed.critical()) return;
       std::lock_guard<std::mutex> guard(report_mutex_);

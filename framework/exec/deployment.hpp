@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -19,6 +20,7 @@
 #include "manifest/manifest.hpp"
 #include "rsoi/msg/mode.hpp"
 #include "transport/intra/channel.hpp"
+#include "transport/transport.hpp"
 
 namespace rsoi::framework {
 
@@ -27,6 +29,10 @@ struct RunOptions {
   std::optional<double> duration_s;   ///< overrides the manifest
   bool progress = true;               ///< print progress on stderr for long runs
   bool write_summary = true;          ///< write <output_dir>/summary.json
+  /// Run only the instances of this process ("" : all; refused when the manifest names several).
+  std::string process;
+  std::optional<int> domain_id;          ///< overrides the manifest's domain_id
+  std::optional<std::string> partition;  ///< overrides the manifest's partition
 };
 
 /// Exit codes of `rsoi run`.
@@ -49,7 +55,10 @@ class Deployment final : public rsoi::detail::RuntimeServices {
   const std::string& output_dir() const { return output_dir_; }
   const std::vector<std::unique_ptr<Instance>>& instances() const { return instances_; }
   Instance* FindInstance(std::string_view id) const;
+  /// The intra-process channel of a connection (both ends local and "intra").
   const IntraChannel& channel(std::size_t connection) const { return *channels_[connection]; }
+  /// The process this deployment runs ("" for the whole manifest).
+  const std::string& process() const { return options_.process; }
 
   // RuntimeServices
   void Log(const std::string& instance_id, LogLevel level, std::string_view message) override;
@@ -60,7 +69,11 @@ class Deployment final : public rsoi::detail::RuntimeServices {
   struct Member {
     Instance* instance;
     std::size_t index;                ///< in the manifest's instances
-    IntraChannel* trigger = nullptr;  ///< on_input: runs only when this has unread samples
+    IntraChannel* trigger = nullptr;         ///< on_input: runs only when this has unread samples
+    RemoteReader* remote_trigger = nullptr;  ///< on_input of an input fed from another process
+    bool Triggered() const {
+      return (trigger == nullptr || trigger->HasUnread()) && (remote_trigger == nullptr || remote_trigger->HasUnread());
+    }
   };
   struct RateGroup {
     double rate_hz = 0;
@@ -86,6 +99,12 @@ class Deployment final : public rsoi::detail::RuntimeServices {
     msg::ModeAck ack;
   };
   class RuntimeComponent;
+  /// A mode request issued from this process, acknowledged once every process has reported.
+  struct PendingMode {
+    msg::ModeCommand command;
+    std::int64_t give_up_wall_ns = 0;
+    std::map<std::string, msg::ModeAck> reports;  ///< by process
+  };
 
   explicit Deployment(ValidatedDeployment validated, RunOptions options);
   void Load();
@@ -103,6 +122,11 @@ class Deployment final : public rsoi::detail::RuntimeServices {
   void RunTick(RateGroup& g, TimeNs now);
   void ApplyModeEvents(TimeNs now);
   void ChangeMode(const std::string& mode, std::uint64_t request_id, TimeNs now);
+  msg::ModeAck ApplyMode(const std::string& mode, std::uint64_t request_id, TimeNs now);
+  void ExchangeModes(TimeNs now);
+  void WireRemote(const ConnectionDecl& c, bool from_local, bool to_local);
+  bool Local(std::size_t instance) const { return instances_[instance] != nullptr; }
+  bool LocalEnd(const Endpoint& e, const Endpoint& other) const;
   void Shutdown(TimeNs now);
   void Progress(TimeNs now, bool force);
   void WriteSummary() const;
@@ -115,7 +139,18 @@ class Deployment final : public rsoi::detail::RuntimeServices {
   std::vector<std::shared_ptr<PluginLibrary>> libraries_;  // outlive channels and components
   std::vector<std::unique_ptr<Instance>> instances_;
   std::unique_ptr<RuntimeComponent> runtime_;
-  std::vector<std::unique_ptr<IntraChannel>> channels_;  // per connection
+  std::unique_ptr<RemoteTransport> transport_;           // before every remote end, destroyed after them
+  std::vector<std::unique_ptr<RemoteWriter>> remote_writers_;
+  std::map<std::string, RemoteWriter*> writer_by_port_topic_;  // "inst.port@topic"
+  std::vector<std::unique_ptr<RemoteReader>> remote_readers_;
+  std::vector<RemoteWriter*> remote_writer_of_;           // per connection (nullptr: none here)
+  std::vector<RemoteReader*> remote_reader_of_;           // per connection (nullptr: none here)
+  std::unique_ptr<ModeBus> mode_bus_;
+  std::vector<std::string> processes_;                    // every process of the manifest
+  std::vector<PendingMode> pending_modes_;
+  std::uint64_t mode_requests_ = 0;
+  std::uint64_t mode_acks_ = 0;
+  std::vector<std::unique_ptr<IntraChannel>> channels_;  // per connection (nullptr: not intra here)
   std::vector<std::size_t> group_of_;                    // per instance
   std::vector<RateGroup> groups_;
   TimeNs now_ = 0;  ///< the runtime's own clock reading (mode acks)

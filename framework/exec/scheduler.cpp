@@ -13,6 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "exec/deployment.hpp"
+#include "common/text.hpp"
 #include "exec/runtime_component.hpp"
 
 namespace rsoi::framework {
@@ -47,6 +48,7 @@ bool Deployment::Start() {
   const Manifest& m = v_.manifest;
   bool ok = true;
   for (std::size_t i = 0; i < instances_.size(); ++i) {
+    if (!Local(i)) continue;
     const auto& decl = m.instances[i];
     const Config config = Config::Parse(decl.config.dump(), m.file, decl.Pointer() + "/config");
     if (!instances_[i]->Configure(config)) ok = false;  // the instance logged why
@@ -72,7 +74,7 @@ bool Deployment::Start() {
 void Deployment::RunTick(RateGroup& g, TimeNs now) {
   g.now = now;
   for (const Member& member : g.members) {
-    if (member.trigger != nullptr && !member.trigger->HasUnread()) continue;
+    if (!member.Triggered()) continue;
     member.instance->Step();
   }
   for (IntraChannel* ch : g.delayed) ch->Commit();
@@ -81,6 +83,7 @@ void Deployment::RunTick(RateGroup& g, TimeNs now) {
 
 void Deployment::ApplyModeEvents(TimeNs now) {
   now_ = now;
+  // A schedule is followed by every process on its own clock; nothing to coordinate.
   const auto& schedule = v_.manifest.modes.schedule;
   while (next_schedule_ < schedule.size() && FromSeconds(schedule[next_schedule_].at_s) <= now) {
     ChangeMode(schedule[next_schedule_].mode, 0, now);
@@ -88,11 +91,77 @@ void Deployment::ApplyModeEvents(TimeNs now) {
   }
   if (runtime_->mode_command.connected() && runtime_->mode_command.Read() == ReadStatus::kNew) {
     const auto& cmd = runtime_->mode_command.value();
-    ChangeMode(cmd.mode, cmd.request_id, now);
+    if (mode_bus_ == nullptr) {
+      ChangeMode(cmd.mode, cmd.request_id, now);
+    } else {
+      // Every process (this one too) applies it when it hears it; acknowledged once all reported.
+      PendingMode p;
+      p.command = cmd;
+      p.command.header.frame_id = options_.process;
+      p.command.header.seq = (std::hash<std::string>{}(options_.process) << 20) ^ ++mode_requests_;
+      p.give_up_wall_ns = WallNs() + 2 * kNsPerSecond;
+      mode_bus_->Request(p.command);
+      pending_modes_.push_back(std::move(p));
+    }
+  }
+  if (mode_bus_ != nullptr) ExchangeModes(now);
+}
+
+void Deployment::ExchangeModes(TimeNs now) {
+  msg::ModeCommand request;
+  while (mode_bus_->TakeRequest(request)) {
+    msg::ModeAck ack = ApplyMode(request.mode, request.request_id, now);
+    ack.header.frame_id = options_.process;
+    ack.header.seq = request.header.seq;
+    mode_bus_->Report(ack);
+  }
+  msg::ModeAck report;
+  while (mode_bus_->TakeReport(report)) {
+    for (auto& p : pending_modes_) {
+      if (p.command.header.seq == report.header.seq) p.reports[report.header.frame_id] = report;
+    }
+  }
+  const std::int64_t wall = WallNs();
+  for (auto it = pending_modes_.begin(); it != pending_modes_.end();) {
+    std::vector<std::string> missing;
+    for (const auto& proc : processes_) {
+      if (it->reports.count(proc) == 0) missing.push_back(proc);
+    }
+    if (!missing.empty() && wall < it->give_up_wall_ns) {
+      ++it;
+      continue;
+    }
+    // The deployment's acknowledgement: every process's part, or who did not answer.
+    msg::ModeAck ack;
+    ack.header.stamp_ns = now;
+    ack.header.seq = ++mode_acks_;
+    ack.request_id = it->command.request_id;
+    ack.mode = it->command.mode;
+    ack.success = missing.empty();
+    const auto own = it->reports.find(options_.process);
+    ack.previous_mode = own != it->reports.end() ? own->second.previous_mode : mode_;
+    for (const auto& [proc, r] : it->reports) {
+      ack.success = ack.success && r.success;
+      ack.activated.insert(ack.activated.end(), r.activated.begin(), r.activated.end());
+      ack.deactivated.insert(ack.deactivated.end(), r.deactivated.begin(), r.deactivated.end());
+      if (!r.message.empty()) ack.message += (ack.message.empty() ? "" : "; ") + proc + ": " + r.message;
+    }
+    if (!missing.empty()) {
+      ack.message += (ack.message.empty() ? "" : "; ") + std::string("no report from process(es) ") + QuotedList(missing) +
+                     " within 2 s";
+      spdlog::warn("mode change to '{}': no report from {}", ack.mode, QuotedList(missing));
+    }
+    runtime_->mode_ack.Write(ack);
+    it = pending_modes_.erase(it);
   }
 }
 
 void Deployment::ChangeMode(const std::string& mode, std::uint64_t request_id, TimeNs now) {
+  msg::ModeAck ack = ApplyMode(mode, request_id, now);
+  runtime_->mode_ack.Write(ack);
+}
+
+msg::ModeAck Deployment::ApplyMode(const std::string& mode, std::uint64_t request_id, TimeNs now) {
   now_ = now;
   msg::ModeAck ack;
   ack.header.stamp_ns = now;
@@ -108,7 +177,7 @@ void Deployment::ChangeMode(const std::string& mode, std::uint64_t request_id, T
     const std::size_t n = instances_.size();
     ack.success = true;
     for (std::size_t i = n; i-- > 0;) {
-      if (InMode(i, mode_) && !InMode(i, mode) && instances_[i]->Deactivate(now)) {
+      if (Local(i) && InMode(i, mode_) && !InMode(i, mode) && instances_[i]->Deactivate(now)) {
         ack.deactivated.push_back(instances_[i]->id());
       }
     }
@@ -128,8 +197,8 @@ void Deployment::ChangeMode(const std::string& mode, std::uint64_t request_id, T
     spdlog::info("mode {} -> {} at t={:.3f} s: {} activated, {} deactivated{}", ack.previous_mode, mode,
                  ToSeconds(now), ack.activated.size(), ack.deactivated.size(), ack.success ? "" : "; " + ack.message);
   }
-  runtime_->mode_ack.Write(ack);
-  mode_changes_.push_back({now, std::move(ack)});
+  mode_changes_.push_back({now, ack});
+  return ack;
 }
 
 void Deployment::Progress(TimeNs now, bool force) {

@@ -53,7 +53,13 @@ json Deployment::Summary() const {
   }
   j["rate_groups"] = groups;
   json instances = json::array();
+  if (!options_.process.empty()) j["process"] = options_.process;
+  if (transport_) {
+    j["dds"] = {{"domain_id", options_.domain_id.value_or(m.domain_id)},
+                {"partition", options_.partition.value_or(m.partition)}};
+  }
   for (std::size_t i = 0; i < instances_.size(); ++i) {
+    if (!Local(i)) continue;
     const Instance& inst = *instances_[i];
     const InstanceStats& s = inst.stats();
     const TriggerSpec& t = v_.trigger_of[i];
@@ -74,6 +80,32 @@ json Deployment::Summary() const {
   json connections = json::array();
   for (std::size_t c = 0; c < channels_.size(); ++c) {
     const auto& decl = m.connections[c];
+    if (!channels_[c]) {
+      if (!remote_writer_of_[c] && !remote_reader_of_[c]) continue;  // between other processes
+      const RemoteStats w = remote_writer_of_[c] ? remote_writer_of_[c]->stats() : RemoteStats{};
+      const RemoteStats r = remote_reader_of_[c] ? remote_reader_of_[c]->stats() : RemoteStats{};
+      json cj = {{"from", decl.from.ToString()},
+                 {"to", decl.to.ToString()},
+                 {"transport", "dds"},
+                 {"topic", decl.topic},
+                 {"end", remote_writer_of_[c] && remote_reader_of_[c] ? "both" : remote_writer_of_[c] ? "writer" : "reader"},
+                 {"policy", decl.policy == Policy::kQueue ? "queue" : "latest"},
+                 {"depth", decl.depth},
+                 {"delay", 0},
+                 {"samples", w.written},
+                 {"read", r.read},
+                 {"drops", w.write_errors},
+                 {"overwritten", 0},
+                 {"stale_events", r.stale_events}};
+      if (remote_reader_of_[c]) {
+        cj["deadline_missed"] = r.deadline_missed;
+        cj["peers_lost"] = r.peers_lost;
+        cj["matched_writers"] = r.matched;
+      }
+      if (remote_writer_of_[c]) cj["matched_readers"] = w.matched;
+      connections.push_back(cj);
+      continue;
+    }
     const ChannelStats s = channels_[c]->stats();
     connections.push_back({{"from", decl.from.ToString()},
                            {"to", decl.to.ToString()},
@@ -93,6 +125,7 @@ json Deployment::Summary() const {
 std::string Deployment::SummaryText() const {
   const json j = Summary();
   std::ostringstream o;
+  if (j.contains("process")) o << "process " << j["process"].get<std::string>() << ": ";
   o << fmt::format("{} ({}): {} after {:.3f} s {} time, {:.3f} s wall\n", j["name"].get<std::string>(),
                    j["manifest"].get<std::string>(), j["stop_reason"].get<std::string>(), j["runtime_s"].get<double>(),
                    j["clock"].get<std::string>(), j["wall_s"].get<double>());
@@ -111,8 +144,9 @@ std::string Deployment::SummaryText() const {
     o << fmt::format("{:<44} {:>10} {:>10} {:>8} {:>11} {:>6}\n", "connection", "samples", "read", "drops",
                      "overwritten", "stale");
     for (const auto& c : j["connections"]) {
+      const std::string via = c.contains("topic") ? " [dds " + c["end"].get<std::string>() + "]" : "";
       o << fmt::format("{:<44} {:>10} {:>10} {:>8} {:>11} {:>6}\n",
-                       c["from"].get<std::string>() + " -> " + c["to"].get<std::string>(),
+                       c["from"].get<std::string>() + " -> " + c["to"].get<std::string>() + via,
                        c["samples"].get<std::uint64_t>(), c["read"].get<std::uint64_t>(), c["drops"].get<std::uint64_t>(),
                        c["overwritten"].get<std::uint64_t>(), c["stale_events"].get<std::uint64_t>());
     }

@@ -25,6 +25,21 @@ std::vector<std::string> Manifest::InstanceIds() const {
   return ids;
 }
 
+std::vector<std::string> Manifest::Processes() const {
+  std::vector<std::string> names;
+  for (const auto& i : instances) {
+    if (!i.process.empty() && std::find(names.begin(), names.end(), i.process) == names.end()) {
+      names.push_back(i.process);
+    }
+  }
+  return names;
+}
+
+std::string Manifest::ProcessOf(std::string_view id) const {
+  const InstanceDecl* d = FindInstance(id);
+  return d ? d->process : std::string();
+}
+
 const PluginInfo& RuntimePluginInfo() {
   static const PluginInfo info = [] {
     PluginInfo p;
@@ -50,6 +65,29 @@ Endpoint ParseEndpoint(const std::string& s) {
   const auto dot = s.find('.');
   return Endpoint{s.substr(0, dot), s.substr(dot + 1)};
 }
+
+void ReadQosEnd(const json& j, QosEnd& end) {
+  if (j.contains("reliability")) {
+    end.reliability = j.at("reliability") == "best_effort" ? Reliability::kBestEffort : Reliability::kReliable;
+  }
+  if (j.contains("durability")) {
+    end.durability = j.at("durability") == "transient_local" ? Durability::kTransientLocal : Durability::kVolatile;
+  }
+  if (j.contains("deadline")) end.deadline_s = j.at("deadline").get<double>();
+  if (j.contains("liveliness_lease")) end.liveliness_lease_s = j.at("liveliness_lease").get<double>();
+}
+
+QosDecl ReadQos(const json& j, std::size_t default_history) {
+  QosDecl q;
+  q.history = default_history;
+  if (!j.is_object()) return q;
+  ReadQosEnd(j, q.writer);
+  q.reader = q.writer;
+  if (j.contains("writer")) ReadQosEnd(j.at("writer"), q.writer);
+  if (j.contains("reader")) ReadQosEnd(j.at("reader"), q.reader);
+  if (j.contains("history")) q.history = j.at("history").get<std::size_t>();
+  return q;
+}
 }  // namespace
 
 Manifest ReadModel(const json& doc, const fs::path& path, const std::string& file) {
@@ -61,6 +99,8 @@ Manifest ReadModel(const json& doc, const fs::path& path, const std::string& fil
   m.clock = doc.value("clock", "sim") == "real" ? ClockKind::kReal : ClockKind::kSim;
   if (doc.contains("duration")) m.duration_s = doc.at("duration").get<double>();
   m.seed = doc.value("seed", std::uint64_t{0});
+  m.domain_id = doc.value("domain_id", 0);
+  m.partition = doc.value("partition", "rsoi." + m.name);
   const fs::path base = path.parent_path();
   for (const auto& p : doc.value("plugin_path", json::array())) {
     m.plugin_path.push_back((base / p.get<std::string>()).lexically_normal());
@@ -92,6 +132,7 @@ Manifest ReadModel(const json& doc, const fs::path& path, const std::string& fil
     c.transport = j.value("transport", "intra") == "dds" ? Transport::kDds : Transport::kIntra;
     c.topic = j.value("topic", "");
     c.qos = j.value("qos", json());
+    c.qos_spec = ReadQos(c.qos, c.policy == Policy::kQueue ? c.depth : 1);
     c.delay = j.value("delay", 0) == 1;
     c.max_age_s = j.value("max_age", 0.0);
     m.connections.push_back(std::move(c));

@@ -43,6 +43,25 @@ struct InstanceDecl {
 enum class Policy { kLatest, kQueue };
 enum class Transport { kIntra, kDds };
 enum class ClockKind { kSim, kReal };
+enum class Reliability { kReliable, kBestEffort };
+enum class Durability { kVolatile, kTransientLocal };
+
+/// The QoS of one end of a dds connection (what a writer offers or a reader requests).
+struct QosEnd {
+  Reliability reliability = Reliability::kReliable;
+  Durability durability = Durability::kVolatile;
+  double deadline_s = 0.0;          ///< 0: none (infinite)
+  double liveliness_lease_s = 0.0;  ///< 0: none (infinite)
+  bool operator==(const QosEnd&) const = default;
+};
+
+/// A dds connection's QoS, resolved: the connection's keys apply to both ends, "writer" and
+/// "reader" override them per end.
+struct QosDecl {
+  QosEnd writer;
+  QosEnd reader;
+  std::size_t history = 1;  ///< keep-last depth
+};
 
 struct ConnectionDecl {
   std::size_t index = 0;  ///< position in /connections
@@ -52,7 +71,8 @@ struct ConnectionDecl {
   std::size_t depth = 1;
   Transport transport = Transport::kIntra;
   std::string topic;
-  nlohmann::json qos;
+  nlohmann::json qos;  ///< as written (null when absent)
+  QosDecl qos_spec;    ///< resolved, with defaults
   bool delay = false;
   double max_age_s = 0.0;  ///< 0: no limit
   std::string Pointer() const { return "/connections/" + std::to_string(index); }
@@ -80,6 +100,8 @@ struct Manifest {
   ClockKind clock = ClockKind::kSim;
   std::optional<double> duration_s;
   std::uint64_t seed = 0;
+  int domain_id = 0;      ///< DDS domain of the dds connections
+  std::string partition;  ///< DDS partition; "rsoi.<name>" unless given
   std::vector<std::filesystem::path> plugin_path;  ///< resolved against the manifest's directory
   std::vector<InstanceDecl> instances;
   std::vector<ConnectionDecl> connections;
@@ -88,6 +110,11 @@ struct Manifest {
 
   const InstanceDecl* FindInstance(std::string_view id) const;
   std::vector<std::string> InstanceIds() const;
+  /// The distinct non-empty `process` names, in order of first appearance.
+  std::vector<std::string> Processes() const;
+  /// The process that runs an instance ("" for the default process; the runtime's ports are in
+  /// every process, so "runtime" has none and is local to its peer).
+  std::string ProcessOf(std::string_view id) const;
 };
 
 /// A manifest that passed all three stages, with everything the runtime needs resolved.

@@ -1,5 +1,6 @@
 // Stage 2b (instance configs against their plugin's config_schema) and stage 3 (graph
 // semantics) of manifest validation.
+#include <map>
 #include <set>
 
 #include "common/text.hpp"
@@ -21,6 +22,7 @@ struct Checker {
   std::vector<const PluginInfo*> plugin_of;
   std::vector<bool> valid_connection;
   std::set<std::string> ambiguous;
+  std::map<std::string, std::size_t> topic_owner;  ///< dds topic -> first connection naming it
   std::set<std::string> targeted;  ///< every "to" endpoint named by some connection  ///< ids declared twice or as "runtime": their connections are not checked
 
   void Fail(const std::string& pointer, const std::string& message) { out.push_back(Error(m.file, pointer, message)); }
@@ -162,9 +164,61 @@ struct Checker {
     return true;
   }
 
-  std::string ProcessOf(std::string_view id) const {
-    const InstanceDecl* d = m.FindInstance(id);
-    return d ? d->process : std::string();
+  std::string ProcessOf(std::string_view id) const { return m.ProcessOf(id); }
+
+  static std::string Secs(double s) { return s > 0 ? json(s).dump() + " s" : std::string("none"); }
+
+  /// Request/offer compatibility of one dds connection's two ends, as DDS matches them: a
+  /// mismatch would leave the reader silently without data, so it is refused here.
+  void QosCompatible(const ConnectionDecl& c) {
+    const QosEnd& w = c.qos_spec.writer;
+    const QosEnd& r = c.qos_spec.reader;
+    const std::string where = c.Pointer() + "/qos";
+    const std::string on = "incompatible QoS on topic " + Quote(c.topic) + ": ";
+    if (r.reliability == Reliability::kReliable && w.reliability == Reliability::kBestEffort) {
+      Fail(where, on + "the reader requests \"reliable\" but the writer offers \"best_effort\"; make the writer "
+                       "\"reliable\" or let the reader accept \"best_effort\"");
+    }
+    if (r.durability == Durability::kTransientLocal && w.durability == Durability::kVolatile) {
+      Fail(where, on + "the reader requests \"transient_local\" durability but the writer offers \"volatile\"; "
+                       "make the writer \"transient_local\" or the reader \"volatile\"");
+    }
+    if (r.deadline_s > 0 && (w.deadline_s <= 0 || w.deadline_s > r.deadline_s)) {
+      Fail(where, on + "the reader requests a deadline of " + Secs(r.deadline_s) + " but the writer offers " +
+                       Secs(w.deadline_s) + "; the writer's deadline must be at most the reader's");
+    }
+    if (r.liveliness_lease_s > 0 && (w.liveliness_lease_s <= 0 || w.liveliness_lease_s > r.liveliness_lease_s)) {
+      Fail(where, on + "the reader requests a liveliness lease of " + Secs(r.liveliness_lease_s) +
+                       " but the writer offers " + Secs(w.liveliness_lease_s) +
+                       "; the writer's lease must be at most the reader's");
+    }
+  }
+
+  /// One topic carries one type from one writer port with one writer QoS.
+  void TopicShared(const ConnectionDecl& c, const PortInfo* from) {
+    auto [it, fresh] = topic_owner.emplace(c.topic, c.index);
+    if (fresh) return;
+    const ConnectionDecl& first = m.connections[it->second];
+    const std::string at = " (/connections/" + std::to_string(first.index) + ")";
+    const PortInfo* first_from = FromPort(first);
+    if (from != nullptr && first_from != nullptr && from->type != first_from->type) {
+      Fail(c.Pointer() + "/topic", "topic " + Quote(c.topic) + " already carries " + first_from->type + " from " +
+                                       Quote(first.from.ToString()) + at + " but " + Quote(c.from.ToString()) +
+                                       " writes " + from->type + "; a topic has one type, choose another topic name");
+    } else if (first.from.ToString() != c.from.ToString()) {
+      Fail(c.Pointer() + "/topic", "topic " + Quote(c.topic) + " is already written by " +
+                                       Quote(first.from.ToString()) + at + "; a topic has one writer port, choose "
+                                       "another topic name for " + Quote(c.from.ToString()));
+    } else if (!(first.qos_spec.writer == c.qos_spec.writer)) {
+      Fail(c.Pointer() + "/qos", "the writer QoS of " + Quote(c.from.ToString()) + " on topic " + Quote(c.topic) +
+                                     " differs from the one given at /connections/" + std::to_string(first.index) +
+                                     "; one writer port on one topic has one QoS");
+    }
+  }
+
+  const PortInfo* FromPort(const ConnectionDecl& c) const {
+    const PluginInfo* p = PluginOf(c.from.instance);
+    return p ? p->FindPort(c.from.port) : nullptr;
   }
 
   void Connections() {
@@ -203,6 +257,14 @@ struct Checker {
       if (c.transport == Transport::kDds && c.topic.empty()) {
         Fail(c.Pointer(), "a \"dds\" connection needs a \"topic\", e.g. \"topic\": " +
                               Quote("rsoi/" + c.from.instance + "/" + c.from.port));
+      }
+      if (c.transport == Transport::kDds && !c.topic.empty()) {
+        QosCompatible(c);
+        TopicShared(c, from);
+      }
+      if (c.transport == Transport::kDds && (c.from.instance == kRuntimeInstanceId || c.to.instance == kRuntimeInstanceId)) {
+        Fail(c.Pointer() + "/transport", "the runtime's ports are in every process and connect within one; use "
+                                         "\"transport\": \"intra\" for " + Quote(c.Label()));
       }
       if (c.transport == Transport::kIntra && (!c.topic.empty() || !c.qos.is_null())) {
         Fail(c.Pointer() + (c.topic.empty() ? "/qos" : "/topic"),

@@ -1,0 +1,13 @@
+# Deployments split over several rsoi processes on loopback (Cyclone DDS), run from the source
+# tree. CYCLONEDDS_URI pins Cyclone to the loopback interface with unicast discovery, so the tests
+# need no network and never reach one.
+add_executable(rsoi_multiprocess_test multiprocess_test.cpp ../teleoperation/csv_table.cpp)
+target_include_directories(rsoi_multiprocess_test PRIVATE ../teleoperation ${PROJECT_SOURCE_DIR}/framework/transport/dds/test)
+target_link_libraries(rsoi_multiprocess_test PRIVATE rsoi_transport_dds nlohmann_json::nlohmann_json rsoi_build_flags
+                      GTest::gtest_main)
+target_compile_definitions(rsoi_multiprocess_test PRIVATE RSOI_BINARY="$<TARGET_FILE:rsoi>"
+                           RSOI_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/test_plugins")
+add_dependencies(rsoi_multiprocess_test rsoi rsoi_test_plugins csv_sink)
+gtest_discover_tests(rsoi_multiprocess_test DISCOVERY_MODE PRE_TEST WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                     PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/tests/support/cyclonedds_loopback.xml"
+                                TIMEOUT 60)

@@ -1,0 +1,305 @@
+// Deployments split over several rsoi processes on loopback, talking Cyclone DDS. Each test uses
+// its own DDS domain and partition so parallel ctest runs never see each other. Behaviour is
+// checked from each process's summary.json and CSV files; the sleeps only order the events
+// (start, kill, restart) and every window is many deadlines long.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "csv_table.hpp"
+#include "samples.hpp"
+#include "transport/dds/dds_transport.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using rsoi::testing::CsvTable;
+
+const std::string kDir = "tests/integration/multiprocess/";
+
+fs::path Temp(const std::string& name) {
+  const fs::path p = fs::path(::testing::TempDir()) / ("rsoi_mp_" + name);
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+std::string Partition(const std::string& test) { return "test." + test + "." + std::to_string(getpid()); }
+
+/// One `rsoi run` child; stdout and stderr go to `log`.
+class RsoiProcess {
+ public:
+  RsoiProcess(const std::vector<std::string>& args, const fs::path& log) {
+    std::vector<std::string> all = {RSOI_BINARY, "run"};
+    all.insert(all.end(), args.begin(), args.end());
+    all.insert(all.end(), {"--plugin-path", RSOI_TEST_PLUGIN_DIR});
+    pid_ = fork();
+    if (pid_ == 0) {
+      if (!freopen(log.c_str(), "w", stdout) || dup2(fileno(stdout), fileno(stderr)) < 0) _exit(126);
+      std::vector<char*> argv;
+      for (auto& a : all) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+  }
+  RsoiProcess(const RsoiProcess&) = delete;
+  RsoiProcess& operator=(const RsoiProcess&) = delete;
+  ~RsoiProcess() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      (void)Wait();
+    }
+  }
+  void Signal(int sig) const { kill(pid_, sig); }
+  /// Exit code, or 128 + signal number.
+  int Wait() {
+    int status = 0;
+    if (pid_ <= 0 || waitpid(pid_, &status, 0) != pid_) return -1;
+    pid_ = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+std::vector<std::string> Args(const std::string& manifest, const std::string& process, const fs::path& out, int domain,
+                              const std::string& partition, double duration) {
+  return {kDir + manifest, "--process", process, "--out", out.string(), "--domain-id", std::to_string(domain),
+          "--partition", partition, "--duration", std::to_string(duration), "-q"};
+}
+
+json Summary(const fs::path& out) {
+  std::ifstream in(out / "summary.json");
+  return json::parse(in);
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void Sleep(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
+
+const json& Connection(const json& summary, const std::string& to) {
+  for (const auto& c : summary["connections"]) {
+    if (c["to"] == to) return c;
+  }
+  static const json none;
+  ADD_FAILURE() << "no connection to " << to;
+  return none;
+}
+
+constexpr double kStale = 3.0;  // ReadStatus::kStale, as the follower reports it
+
+TEST(MultiProcess, TypedDataCrossIntactAndBothSidesSummarise) {
+  const fs::path out = Temp("intact");
+  const std::string part = Partition("intact");
+  RsoiProcess robot(Args("two_process.json", "robot", out / "robot", 41, part, 2.5), out / "robot.log");
+  RsoiProcess vision(Args("two_process.json", "vision", out / "vision", 41, part, 2.5), out / "vision.log");
+  ASSERT_EQ(vision.Wait(), 0) << Slurp(out / "vision.log");
+  ASSERT_EQ(robot.Wait(), 0) << Slurp(out / "robot.log");
+
+  const json r = Summary(out / "robot");
+  const json v = Summary(out / "vision");
+  EXPECT_EQ(r["process"], "robot");
+  EXPECT_EQ(v["process"], "vision");
+  EXPECT_EQ(r["dds"]["domain_id"], 41);
+  EXPECT_EQ(r["dds"]["partition"], part);
+  ASSERT_EQ(r["instances"].size(), 3u);  // arm and two logs: nothing of the vision side
+  ASSERT_EQ(v["instances"].size(), 1u);
+  const json& wc = Connection(v, "arm.target");
+  const json& rc = Connection(r, "arm.target");
+  EXPECT_EQ(wc["end"], "writer");
+  EXPECT_EQ(rc["end"], "reader");
+  EXPECT_GT(wc["samples"].get<int>(), 500);
+  EXPECT_GT(rc["read"].get<int>(), 100);
+  EXPECT_EQ(wc["drops"], 0);
+
+  // The relay (unconnected) writes x = its sequence number, y = 0, z = 0 (its input's kNoData):
+  // every position the arm took must be exactly such a value, and they only grow.
+  const CsvTable pos(out / "robot" / "arm_position.csv");
+  ASSERT_GT(pos.rows(), 100u);
+  double last = 0;
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < pos.rows(); ++i) {
+    const double x = pos.At(i, "x");
+    EXPECT_EQ(x, std::floor(x)) << "row " << i;
+    EXPECT_EQ(pos.At(i, "y"), 0.0);
+    EXPECT_EQ(pos.At(i, "z"), 0.0);
+    EXPECT_GE(x, last) << "row " << i;
+    moved += x > last ? 1 : 0;
+    last = x;
+  }
+  EXPECT_GT(moved, 100u);
+}
+
+TEST(MultiProcess, KillingThePeerMakesInputsStaleTheArmHoldsAndARestartResumes) {
+  const fs::path out = Temp("kill");
+  const std::string part = Partition("kill");
+  RsoiProcess robot(Args("two_process.json", "robot", out / "robot", 42, part, 6.0), out / "robot.log");
+  {
+    RsoiProcess vision(Args("two_process.json", "vision", out / "vision1", 42, part, 30.0), out / "vision1.log");
+    Sleep(2.0);
+    vision.Signal(SIGKILL);  // no goodbye: only deadline and liveliness tell the robot
+    EXPECT_EQ(vision.Wait(), 128 + SIGKILL);
+  }
+  Sleep(1.0);
+  RsoiProcess again(Args("two_process.json", "vision", out / "vision2", 42, part, 1.5), out / "vision2.log");
+  EXPECT_EQ(again.Wait(), 0) << Slurp(out / "vision2.log");
+  EXPECT_EQ(robot.Wait(), 0) << Slurp(out / "robot.log");
+
+  const json r = Summary(out / "robot");
+  EXPECT_EQ(r["stop_reason"], "completed");
+  for (const auto& inst : r["instances"]) EXPECT_EQ(inst["errors"], 0) << inst["id"];
+  const json& c = Connection(r, "arm.target");
+  EXPECT_GE(c["stale_events"].get<int>(), 2);  // after the kill, and after the second vision ended
+  EXPECT_GE(c["peers_lost"].get<int>(), 1);
+  EXPECT_GE(c["deadline_missed"].get<int>(), 1);
+
+  // The arm's status over time: flowing, then stale and holding, then flowing again.
+  const CsvTable status(out / "robot" / "arm_status.csv");
+  const CsvTable pos(out / "robot" / "arm_position.csv");
+  ASSERT_EQ(status.rows(), pos.rows());
+  enum Phase { kBefore, kFlow1, kHeld, kFlow2 } phase = kBefore;
+  double held_at = 0;
+  for (std::size_t i = 0; i < status.rows(); ++i) {
+    const bool hold = status.At(i, "z") == 1.0;
+    const double st = status.At(i, "x");
+    if (phase == kBefore && !hold) phase = kFlow1;
+    if (phase == kFlow1 && hold) {
+      EXPECT_EQ(st, kStale) << "row " << i << ": the arm holds because its input is stale";
+      phase = kHeld;
+      held_at = pos.At(i, "x");
+    }
+    if (phase == kHeld && hold) EXPECT_EQ(pos.At(i, "x"), held_at) << "row " << i << ": a holding arm does not move";
+    if (phase == kHeld && !hold) phase = kFlow2;
+  }
+  EXPECT_EQ(phase, kFlow2) << "expected flow, hold, flow again";
+}
+
+TEST(MultiProcess, DifferentPartitionsOrDomainsNeverSeeEachOther) {
+  const fs::path out = Temp("isolation");
+  const std::string part = Partition("isolation");
+  // Same domain, other partition; and same partition, other domain.
+  RsoiProcess robot_a(Args("two_process.json", "robot", out / "robot_a", 43, part + ".a", 2.0), out / "robot_a.log");
+  RsoiProcess vision_a(Args("two_process.json", "vision", out / "vision_a", 43, part + ".b", 2.0), out / "vision_a.log");
+  RsoiProcess robot_b(Args("two_process.json", "robot", out / "robot_b", 44, part, 2.0), out / "robot_b.log");
+  RsoiProcess vision_b(Args("two_process.json", "vision", out / "vision_b", 45, part, 2.0), out / "vision_b.log");
+  for (auto* p : {&robot_a, &vision_a, &robot_b, &vision_b}) EXPECT_EQ(p->Wait(), 0);
+  for (const char* robot : {"robot_a", "robot_b"}) {
+    const json& c = Connection(Summary(out / robot), "arm.target");
+    EXPECT_EQ(c["read"], 0) << robot;
+    EXPECT_EQ(c["matched_writers"], 0) << robot;
+  }
+  for (const char* vision : {"vision_a", "vision_b"}) {
+    const json& c = Connection(Summary(out / vision), "arm.target");
+    EXPECT_GT(c["samples"].get<int>(), 0) << vision;
+    EXPECT_EQ(c["matched_readers"], 0) << vision;
+  }
+}
+
+TEST(MultiProcess, AModeCommandFromTheConsoleSwitchesEveryProcessAndIsAcknowledgedOnce) {
+  const fs::path out = Temp("modes");
+  const std::string part = Partition("modes");
+  RsoiProcess robot(Args("three_process_modes.json", "robot", out / "robot", 46, part, 3.0), out / "robot.log");
+  RsoiProcess vision(Args("three_process_modes.json", "vision", out / "vision", 46, part, 3.0), out / "vision.log");
+  RsoiProcess console(Args("three_process_modes.json", "console", out / "console", 46, part, 3.0), out / "console.log");
+  for (auto* p : {&robot, &vision, &console}) EXPECT_EQ(p->Wait(), 0);
+
+  for (const char* proc : {"robot", "vision", "console"}) {
+    const json s = Summary(out / proc);
+    EXPECT_EQ(s["mode"], "palpation") << proc;
+    ASSERT_EQ(s["mode_changes"].size(), 1u) << proc;
+    EXPECT_EQ(s["mode_changes"][0]["request_id"], 7) << proc;
+    EXPECT_TRUE(s["mode_changes"][0]["success"].get<bool>()) << proc;
+  }
+  EXPECT_EQ(Summary(out / "robot")["mode_changes"][0]["activated"], json::array({"palpation_arm"}));
+  EXPECT_EQ(Summary(out / "vision")["mode_changes"][0]["activated"], json::array({"palpation_command"}));
+  // One deployment-wide ModeAck: request 7, success, two instances activated (one per process).
+  const CsvTable acks(out / "console" / "acks.csv");
+  ASSERT_EQ(acks.rows(), 1u);
+  EXPECT_EQ(acks.At(0, "x"), 7.0);
+  EXPECT_EQ(acks.At(0, "y"), 1.0);
+  EXPECT_EQ(acks.At(0, "z"), 2.0);
+}
+
+TEST(MultiProcess, RunWithoutProcessRefusesASplitManifestWithAHint) {
+  const fs::path out = Temp("refuse");
+  RsoiProcess all({kDir + "two_process.json", "--out", out.string(), "-q"}, out / "all.log");
+  EXPECT_EQ(all.Wait(), 1);
+  EXPECT_NE(Slurp(out / "all.log").find("start one rsoi per process: rsoi run " + kDir +
+                                        "two_process.json --process vision; rsoi run " + kDir +
+                                        "two_process.json --process robot"),
+            std::string::npos)
+      << Slurp(out / "all.log");
+}
+
+TEST(MultiProcess, SigtermStopsAProcessCleanlyWithItsSummary) {
+  const fs::path out = Temp("sigterm");
+  RsoiProcess robot(Args("two_process.json", "robot", out / "robot", 47, Partition("sigterm"), 30.0), out / "robot.log");
+  Sleep(1.0);
+  robot.Signal(SIGTERM);
+  EXPECT_EQ(robot.Wait(), 0);
+  EXPECT_EQ(Summary(out / "robot")["stop_reason"], "interrupted");
+}
+
+// Large values between two processes through the transport itself: a forked writer process and
+// this one reading.
+TEST(MultiProcess, HundredThousandPointCloudAndA1280x768StereoPairCrossIntact) {
+  using namespace rsoi::framework;
+  using namespace rsoi::framework::dds::testing;  // NOLINT
+  const std::string part = Partition("large");
+  QosDecl qos;  // reliable, transient-local: the reader may join after the write
+  qos.writer.durability = qos.reader.durability = Durability::kTransientLocal;
+  const pid_t writer = fork();
+  if (writer == 0) {
+    auto t = CreateDdsTransport(48, part);
+    auto wc = t->CreateWriter("large/cloud", "rsoi.msg.PointCloud", 1, qos);
+    auto ws = t->CreateWriter("large/stereo", "rsoi.msg.StereoImage", 1, qos);
+    const rsoi::msg::PointCloud cloud = MakeCloud(100'000, true);
+    const rsoi::msg::StereoImage pair{Head(3), MakeImage(1280, 768, 1), MakeImage(1280, 768, 2)};
+    wc->Push(&cloud, 0);
+    ws->Push(&pair, 0);
+    pause();  // keeps the samples available until killed
+    _exit(0);
+  }
+  auto t = CreateDdsTransport(48, part);
+  auto rc = t->CreateReader("large/cloud", "rsoi.msg.PointCloud", 1, qos);
+  auto rs = t->CreateReader("large/stereo", "rsoi.msg.StereoImage", 1, qos);
+  rsoi::TimeNs now = 0;
+  rc->SetClock(&now);
+  rs->SetClock(&now);
+  rsoi::msg::PointCloud cloud;
+  rsoi::msg::StereoImage pair;
+  rsoi::detail::SampleInfo info;
+  bool got_cloud = false;
+  bool got_pair = false;
+  for (int i = 0; i < 1000 && !(got_cloud && got_pair); ++i) {  // hang guard: 10 s
+    got_cloud = got_cloud || rc->Pop(&cloud, &info);
+    got_pair = got_pair || rs->Pop(&pair, &info);
+    Sleep(0.01);
+  }
+  kill(writer, SIGKILL);
+  waitpid(writer, nullptr, 0);
+  ASSERT_TRUE(got_cloud);
+  ASSERT_TRUE(got_pair);
+  EXPECT_TRUE(Same(cloud, MakeCloud(100'000, true)));
+  EXPECT_TRUE(Same(pair, rsoi::msg::StereoImage{Head(3), MakeImage(1280, 768, 1), MakeImage(1280, 768, 2)}));
+}
+
+}  // namespace
