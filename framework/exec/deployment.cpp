@@ -34,8 +34,9 @@ Deployment::Deployment(ValidatedDeployment validated, RunOptions options)
   output_dir_ = !options_.output_dir.empty() ? options_.output_dir
                 : !m.output_dir.empty()      ? m.output_dir
                                              : (fs::path("out") / m.name).string();
-  // Processes of one deployment on one host must not overwrite each other's artefacts.
-  if (!options_.process.empty() && m.Processes().size() > 1) output_dir_ = (fs::path(output_dir_) / options_.process).string();
+  // Processes of one deployment on one host must not overwrite each other's artefacts (an explicit
+  // --out is taken as given).
+  if (options_.output_dir.empty() && !options_.process.empty() && m.Processes().size() > 1) output_dir_ = (fs::path(output_dir_) / options_.process).string();
   processes_ = m.Processes();
   const std::optional<double> duration = options_.duration_s ? options_.duration_s : m.duration_s;
   end_ns_ = duration ? FromSeconds(*duration) : 0;

@@ -165,7 +165,9 @@ TEST(MultiProcess, KillingThePeerMakesInputsStaleTheArmHoldsAndARestartResumes) 
 
   const json r = Summary(out / "robot");
   EXPECT_EQ(r["stop_reason"], "completed");
-  for (const auto& inst : r["instances"]) EXPECT_EQ(inst["errors"], 0) << inst["id"];
+  for (const auto& inst : r["instances"]) {
+    EXPECT_EQ(inst["errors"], 0) << inst["id"];
+  }
   const json& c = Connection(r, "arm.target");
   EXPECT_GE(c["stale_events"].get<int>(), 2);  // after the kill, and after the second vision ended
   EXPECT_GE(c["peers_lost"].get<int>(), 1);
@@ -186,7 +188,9 @@ TEST(MultiProcess, KillingThePeerMakesInputsStaleTheArmHoldsAndARestartResumes) 
       phase = kHeld;
       held_at = pos.At(i, "x");
     }
-    if (phase == kHeld && hold) EXPECT_EQ(pos.At(i, "x"), held_at) << "row " << i << ": a holding arm does not move";
+    if (phase == kHeld && hold) {
+      EXPECT_EQ(pos.At(i, "x"), held_at) << "row " << i << ": a holding arm does not move";
+    }
     if (phase == kHeld && !hold) phase = kFlow2;
   }
   EXPECT_EQ(phase, kFlow2) << "expected flow, hold, flow again";
@@ -200,14 +204,18 @@ TEST(MultiProcess, DifferentPartitionsOrDomainsNeverSeeEachOther) {
   RsoiProcess vision_a(Args("two_process.json", "vision", out / "vision_a", 43, part + ".b", 2.0), out / "vision_a.log");
   RsoiProcess robot_b(Args("two_process.json", "robot", out / "robot_b", 44, part, 2.0), out / "robot_b.log");
   RsoiProcess vision_b(Args("two_process.json", "vision", out / "vision_b", 45, part, 2.0), out / "vision_b.log");
-  for (auto* p : {&robot_a, &vision_a, &robot_b, &vision_b}) EXPECT_EQ(p->Wait(), 0);
+  for (auto* p : {&robot_a, &vision_a, &robot_b, &vision_b}) {
+    EXPECT_EQ(p->Wait(), 0);
+  }
   for (const char* robot : {"robot_a", "robot_b"}) {
-    const json& c = Connection(Summary(out / robot), "arm.target");
+    const json summary = Summary(out / robot);
+    const json& c = Connection(summary, "arm.target");
     EXPECT_EQ(c["read"], 0) << robot;
     EXPECT_EQ(c["matched_writers"], 0) << robot;
   }
   for (const char* vision : {"vision_a", "vision_b"}) {
-    const json& c = Connection(Summary(out / vision), "arm.target");
+    const json summary = Summary(out / vision);
+    const json& c = Connection(summary, "arm.target");
     EXPECT_GT(c["samples"].get<int>(), 0) << vision;
     EXPECT_EQ(c["matched_readers"], 0) << vision;
   }
@@ -219,7 +227,9 @@ TEST(MultiProcess, AModeCommandFromTheConsoleSwitchesEveryProcessAndIsAcknowledg
   RsoiProcess robot(Args("three_process_modes.json", "robot", out / "robot", 46, part, 3.0), out / "robot.log");
   RsoiProcess vision(Args("three_process_modes.json", "vision", out / "vision", 46, part, 3.0), out / "vision.log");
   RsoiProcess console(Args("three_process_modes.json", "console", out / "console", 46, part, 3.0), out / "console.log");
-  for (auto* p : {&robot, &vision, &console}) EXPECT_EQ(p->Wait(), 0);
+  for (auto* p : {&robot, &vision, &console}) {
+    EXPECT_EQ(p->Wait(), 0);
+  }
 
   for (const char* proc : {"robot", "vision", "console"}) {
     const json s = Summary(out / proc);
