@@ -18,3 +18,9 @@ add_dependencies(rsoi_realtime_bench rsoi_test_plugins)
 # Keep the binaries next to this file's build directory (build-*/tests/bench/), not in bin/.
 set_target_properties(rsoi_bench rsoi_realtime_bench PROPERTIES
                       RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# DDS transport: Wrench round trip (DDS and intra), point-cloud one-way latency. Compared with
+# Cyclone's ddsperf in the same run by dds_vs_ddsperf.sh.
+add_executable(rsoi_dds_bench dds_bench.cpp)
+target_link_libraries(rsoi_dds_bench PRIVATE rsoi_exec rsoi_transport_dds benchmark::benchmark rsoi_build_flags)
+set_target_properties(rsoi_dds_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

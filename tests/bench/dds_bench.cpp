@@ -1,0 +1,233 @@
+// DDS transport timing (Google Benchmark), run by hand or by dds_vs_ddsperf.sh, never by ctest:
+//   DdsWrenchRoundTrip      a Wrench to a pong process and back, through the RemoteWriter /
+//                           RemoteReader the ports use (p50/p99 counters in microseconds)
+//   IntraWrenchRoundTrip    the same round trip through two intra-process channels
+//   DdsCloudOneWay/N        a point cloud of N points (xyz, normals, rgb, row, col) to another
+//                           process: write -> taken and converted on the other side (steady clock,
+//                           shared by processes on one host)
+// The peer processes are this program re-executed with --pong / --cloud-echo.
+#include <benchmark/benchmark.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <string>
+#include <thread>
+
+#include "exec/histogram.hpp"
+#include "rsoi/msg/all.hpp"
+#include "transport/dds/dds_transport.hpp"
+#include "transport/intra/channel.hpp"
+
+namespace {
+
+using namespace rsoi;             // NOLINT
+using namespace rsoi::framework;  // NOLINT
+
+constexpr int kDomain = 97;
+
+std::int64_t SteadyNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+std::string Partition() { return "bench." + std::to_string(getpid()); }
+
+QosDecl Reliable() { return QosDecl{}; }
+
+/// A child process running this binary in a peer role; killed on destruction.
+class Peer {
+ public:
+  Peer(const char* role, const std::string& partition) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      execl("/proc/self/exe", "rsoi_dds_bench", role, partition.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+  }
+  ~Peer() {
+    kill(pid_, SIGTERM);
+    waitpid(pid_, nullptr, 0);
+  }
+  Peer(const Peer&) = delete;
+  Peer& operator=(const Peer&) = delete;
+
+ private:
+  pid_t pid_;
+};
+
+template <class T>
+bool Spin(RemoteReader& r, T& value, std::int64_t give_up_ns) {
+  rsoi::detail::SampleInfo info;
+  while (!r.Pop(&value, &info)) {
+    if (SteadyNs() > give_up_ns) return false;
+  }
+  return true;
+}
+
+void WaitMatched(RemoteReader& r, RemoteWriter& w) {
+  const std::int64_t until = SteadyNs() + 10'000'000'000;
+  while ((r.stats().matched == 0 || w.stats().matched == 0) && SteadyNs() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+void Report(benchmark::State& state, const LatencyHistogram& h) {
+  state.counters["p50_us"] = static_cast<double>(h.Quantile(0.50)) * 1e-3;
+  state.counters["p99_us"] = static_cast<double>(h.Quantile(0.99)) * 1e-3;
+  state.counters["max_us"] = static_cast<double>(h.max()) * 1e-3;
+}
+
+void DdsWrenchRoundTrip(benchmark::State& state) {
+  const std::string part = Partition();
+  Peer pong("--pong", part);
+  auto t = CreateDdsTransport(kDomain, part);
+  auto w = t->CreateWriter("bench/ping", "rsoi.msg.Wrench", 1, Reliable());
+  auto r = t->CreateReader("bench/pong", "rsoi.msg.Wrench", 1, Reliable());
+  TimeNs now = 0;
+  r->SetClock(&now);
+  WaitMatched(*r, *w);
+  msg::Wrench ping;
+  msg::Wrench back;
+  for (int i = 0; i < 200; ++i) {  // warm up (and let the pong's reader match too)
+    ping.header.seq = static_cast<std::uint64_t>(i);
+    w->Push(&ping, 0);
+    (void)Spin(*r, back, SteadyNs() + 100'000'000);
+  }
+  LatencyHistogram h;
+  std::uint64_t seq = 1'000'000;
+  for (auto _ : state) {
+    ping.header.seq = ++seq;
+    const std::int64_t t0 = SteadyNs();
+    w->Push(&ping, 0);
+    do {
+      if (!Spin(*r, back, t0 + 1'000'000'000)) {
+        state.SkipWithError("no pong within 1 s");
+        return;
+      }
+    } while (back.header.seq != seq);
+    const std::int64_t rtt = SteadyNs() - t0;
+    h.Record(rtt);
+    state.SetIterationTime(static_cast<double>(rtt) * 1e-9);
+  }
+  Report(state, h);
+}
+BENCHMARK(DdsWrenchRoundTrip)->UseManualTime()->Iterations(20000)->Unit(benchmark::kMicrosecond);
+
+void IntraWrenchRoundTrip(benchmark::State& state) {
+  IntraChannel there(TypeOpsOf<msg::Wrench>(), Policy::kLatest, 1, false);
+  IntraChannel back(TypeOpsOf<msg::Wrench>(), Policy::kLatest, 1, false);
+  msg::Wrench ping;
+  msg::Wrench pong;
+  msg::Wrench got;
+  rsoi::detail::SampleInfo info;
+  LatencyHistogram h;
+  for (auto _ : state) {
+    const std::int64_t t0 = SteadyNs();
+    ++ping.header.seq;
+    there.Push(&ping, 0);
+    (void)there.Pop(&pong, &info);
+    back.Push(&pong, 0);
+    (void)back.Pop(&got, &info);
+    benchmark::DoNotOptimize(got);
+    h.Record(SteadyNs() - t0);
+  }
+  Report(state, h);
+}
+BENCHMARK(IntraWrenchRoundTrip)->Iterations(1'000'000);
+
+msg::PointCloud Cloud(std::size_t n) {
+  auto d = std::make_shared<msg::PointCloudData>();
+  d->xyz.assign(n, Eigen::Vector3f(0.01f, 0.02f, 0.1f));
+  d->normals.assign(n, Eigen::Vector3f(0.f, 0.f, 1.f));
+  d->rgb.assign(n, {1, 2, 3});
+  d->row.assign(n, 7);
+  d->col.assign(n, 9);
+  msg::PointCloud c;
+  c.data = std::move(d);
+  return c;
+}
+
+void DdsCloudOneWay(benchmark::State& state) {
+  const std::string part = Partition();
+  Peer echo("--cloud-echo", part);
+  auto t = CreateDdsTransport(kDomain, part);
+  auto w = t->CreateWriter("bench/cloud", "rsoi.msg.PointCloud", 1, Reliable());
+  auto r = t->CreateReader("bench/cloud_latency", "rsoi.msg.Vector3", 1, Reliable());
+  TimeNs now = 0;
+  r->SetClock(&now);
+  WaitMatched(*r, *w);
+  msg::PointCloud cloud = Cloud(static_cast<std::size_t>(state.range(0)));
+  msg::Vector3 latency;
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  LatencyHistogram h;
+  std::uint64_t seq = 0;
+  for (auto _ : state) {
+    cloud.header.seq = ++seq;
+    cloud.header.stamp_ns = SteadyNs();
+    w->Push(&cloud, 0);
+    // The echo answers with the one-way latency it measured on arrival (x, ns).
+    do {
+      if (!Spin(*r, latency, SteadyNs() + 2'000'000'000)) {
+        state.SkipWithError("no answer within 2 s");
+        return;
+      }
+    } while (latency.header.seq != seq);
+    const auto one_way = static_cast<std::int64_t>(latency.value.x());
+    h.Record(one_way);
+    state.SetIterationTime(static_cast<double>(one_way) * 1e-9);
+  }
+  Report(state, h);
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * state.range(0) * 35);  // bytes a point
+}
+BENCHMARK(DdsCloudOneWay)->Arg(8000)->Arg(100000)->UseManualTime()->Iterations(200)->Unit(benchmark::kMicrosecond);
+
+volatile sig_atomic_t g_stop = 0;
+extern "C" void OnTerm(int) { g_stop = 1; }
+
+int Pong(const std::string& part) {
+  auto t = CreateDdsTransport(kDomain, part);
+  auto r = t->CreateReader("bench/ping", "rsoi.msg.Wrench", 1, Reliable());
+  auto w = t->CreateWriter("bench/pong", "rsoi.msg.Wrench", 1, Reliable());
+  TimeNs now = 0;
+  r->SetClock(&now);
+  msg::Wrench v;
+  rsoi::detail::SampleInfo info;
+  while (!g_stop) {
+    if (r->Pop(&v, &info)) w->Push(&v, 0);
+  }
+  return 0;
+}
+
+int CloudEcho(const std::string& part) {
+  auto t = CreateDdsTransport(kDomain, part);
+  auto r = t->CreateReader("bench/cloud", "rsoi.msg.PointCloud", 1, Reliable());
+  auto w = t->CreateWriter("bench/cloud_latency", "rsoi.msg.Vector3", 1, Reliable());
+  TimeNs now = 0;
+  r->SetClock(&now);
+  msg::PointCloud cloud;
+  msg::Vector3 answer;
+  rsoi::detail::SampleInfo info;
+  while (!g_stop) {
+    if (!r->Pop(&cloud, &info)) continue;
+    answer.value.x() = static_cast<double>(SteadyNs() - cloud.header.stamp_ns);
+    answer.header.seq = cloud.header.seq;
+    w->Push(&answer, 0);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc == 3 && (std::strcmp(argv[1], "--pong") == 0 || std::strcmp(argv[1], "--cloud-echo") == 0)) {
+    signal(SIGTERM, OnTerm);
+    return std::strcmp(argv[1], "--pong") == 0 ? Pong(argv[2]) : CloudEcho(argv[2]);
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

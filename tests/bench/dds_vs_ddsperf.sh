@@ -1,0 +1,50 @@
+#!/bin/sh
+# Runs Cyclone's ddsperf ping/pong and rsoi_dds_bench on this machine in one go, at the payload
+# size of a Wrench on the wire, and prints both round trips and their ratio.
+#   tests/bench/dds_vs_ddsperf.sh [BUILD_DIR]      (default: build)
+# Both use the same CYCLONEDDS_URI (default: the loopback-only test configuration).
+set -eu
+here=$(cd "$(dirname "$0")" && pwd)
+build=${1:-build}
+bench="$build/tests/bench/rsoi_dds_bench"
+[ -x "$bench" ] || { echo "build rsoi_dds_bench first (cmake --build $build --target rsoi_dds_bench)" >&2; exit 2; }
+command -v ddsperf >/dev/null || { echo "ddsperf not found (Debian package cyclonedds-tools)" >&2; exit 2; }
+: "${CYCLONEDDS_URI:=file://$here/../support/cyclonedds_loopback.xml}"
+export CYCLONEDDS_URI
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+# A Wrench in XCDR2: header (int64 stamp, empty string = 4 + 1 + 3 pad, uint64 seq) + 6 doubles
+# = 72 bytes of payload; ddsperf's KS topic of "size 72" carries the same number.
+size=72
+domain=98
+ddsperf -D 12 -i $domain pong waitset >"$tmp/pong.txt" 2>&1 &
+pong=$!
+sleep 0.5
+ddsperf -D 10 -i $domain ping size $size waitset >"$tmp/ping.txt" 2>&1 || true
+kill $pong 2>/dev/null || true
+wait $pong 2>/dev/null || true
+
+"$bench" --benchmark_format=json --benchmark_out="$tmp/ours.json" --benchmark_out_format=json >/dev/null
+
+python3 - "$tmp/ping.txt" "$tmp/ours.json" $size <<'PY'
+import json, re, sys
+lines = [l for l in open(sys.argv[1]) if " size " in l and "50%" in l]
+if not lines:
+    sys.exit("ddsperf printed no ping statistics:\n" + open(sys.argv[1]).read())
+last = lines[-1]  # a one-second window after warm-up
+p50 = float(re.search(r"50% ([0-9.]+)us", last).group(1))
+p99 = float(re.search(r"99% ([0-9.]+)us", last).group(1))
+ours = {b["name"]: b for b in json.load(open(sys.argv[2]))["benchmarks"]}
+dds = ours["DdsWrenchRoundTrip/iterations:20000/manual_time"]
+intra = ours["IntraWrenchRoundTrip/iterations:1000000"]
+print(f"payload {sys.argv[3]} bytes, round trip (us)       p50       p99")
+print(f"  ddsperf ping/pong (waitset)     {p50:9.2f} {p99:9.2f}")
+print(f"  rsoi DDS ports (Wrench)         {dds['p50_us']:9.2f} {dds['p99_us']:9.2f}")
+print(f"  rsoi intra-process channels     {intra['p50_us']:9.3f} {intra['p99_us']:9.3f}")
+print(f"  ratio rsoi DDS / ddsperf        {dds['p50_us'] / p50:9.2f} {dds['p99_us'] / p99:9.2f}   (target p50 <= 1.2)")
+for n in (8000, 100000):
+    b = ours.get(f"DdsCloudOneWay/{n}/iterations:200/manual_time")
+    if b:
+        print(f"  point cloud {n:>6} points, one way  p50 {b['p50_us']:9.1f}  p99 {b['p99_us']:9.1f}")
+PY
