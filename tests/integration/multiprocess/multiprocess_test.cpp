@@ -248,6 +248,51 @@ TEST(MultiProcess, AModeCommandFromTheConsoleSwitchesEveryProcessAndIsAcknowledg
   EXPECT_EQ(acks.At(0, "z"), 2.0);
 }
 
+TEST(MultiProcess, TheTwoComputersManifestRunsAsTwoProcesses) {
+  // The shipped demo: the robot computer and the vision computer, with the RSOI messages flowing
+  // both ways. The camera takes seconds to configure on a loaded machine, hence the long run.
+  const fs::path out = Temp("two_computers");
+  const std::string part = Partition("two_computers");
+  auto args = [&](const std::string& process) {
+    return std::vector<std::string>{"manifests/rsoi_two_computers.json", "--process", process, "--out",
+                                    (out / process).string(), "--domain-id", "49", "--partition", part,
+                                    "--duration", "8", "-q"};
+  };
+  RsoiProcess robot(args("robot"), out / "robot.log");
+  RsoiProcess vision(args("vision"), out / "vision.log");
+  ASSERT_EQ(vision.Wait(), 0) << Slurp(out / "vision.log");
+  ASSERT_EQ(robot.Wait(), 0) << Slurp(out / "robot.log");
+  const json r = Summary(out / "robot");
+  const json v = Summary(out / "vision");
+  EXPECT_GE(Connection(r, "rec_camera_info.in")["read"].get<int>(), 1);  // hello (transient-local)
+  EXPECT_GE(Connection(r, "rec_depth.in")["read"].get<int>(), 1);        // depth for the fixture
+  EXPECT_GE(Connection(v, "camera.tool_pose")["read"].get<int>(), 1);    // the robot's tool pose
+  for (const auto* s : {&r, &v}) {
+    for (const auto& inst : (*s)["instances"]) {
+      EXPECT_EQ(inst["errors"], 0) << inst["id"];
+    }
+  }
+}
+
+TEST(MultiProcess, OneProcessOverDdsWritesTheSameCsvAsIntra) {
+  // The same graph with "transport": "dds" inside one process, on the sim clock.
+  const fs::path out = Temp("same_csv");
+  RsoiProcess intra({"manifests/hello.json", "--out", (out / "intra").string(), "-q"}, out / "intra.log");
+  ASSERT_EQ(intra.Wait(), 0) << Slurp(out / "intra.log");
+  RsoiProcess dds({kDir + "hello_dds.json", "--out", (out / "dds").string(), "--domain-id", "50", "--partition",
+                   Partition("same_csv"), "-q"},
+                  out / "dds.log");
+  ASSERT_EQ(dds.Wait(), 0) << Slurp(out / "dds.log");
+  for (const char* f : {"signal.csv", "force.csv"}) {
+    const std::string a = Slurp(out / "intra" / f);
+    EXPECT_FALSE(a.empty()) << f;
+    EXPECT_EQ(a, Slurp(out / "dds" / f)) << f;
+  }
+  const json s = Summary(out / "dds");
+  EXPECT_EQ(Connection(s, "recorder.in")["end"], "both");
+  EXPECT_EQ(Connection(s, "recorder.in")["read"], 2000);
+}
+
 TEST(MultiProcess, RunWithoutProcessRefusesASplitManifestWithAHint) {
   const fs::path out = Temp("refuse");
   RsoiProcess all({kDir + "two_process.json", "--out", out.string(), "-q"}, out / "all.log");
