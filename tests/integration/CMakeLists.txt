@@ -8,3 +8,6 @@ gtest_discover_tests(rsoi_cli_test DISCOVERY_MODE PRE_TEST WORKING_DIRECTORY ${P
 
 # The simulated testbed's whole-manifest tests.
 add_subdirectory(teleoperation)
+
+# Palpation trials and the offline tissue-model validation (rsoi-tissue-validate).
+add_subdirectory(palpation_trials)

@@ -35,7 +35,7 @@ struct FitArgs {
   std::string label;
   std::string soft_pattern = "soft";
   std::string hard_pattern = "hard|lump";
-  double xc_mm = 4.0;
+  double xc_mm = 3.0;
   std::vector<std::string> models;
   int max_iterations = 200;
   double tolerance = 1e-3;

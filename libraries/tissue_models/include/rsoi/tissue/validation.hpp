@@ -22,7 +22,7 @@ namespace rsoi::tissue {
 struct ValidationOptions {
   std::vector<ModelId> models{kAllModels.begin(), kAllModels.end()};
   HuntCrossleyOptions hunt_crossley;
-  double x_c = 0.004;  ///< m: depth of the stiffness index K = k x_c^n (2.3.2)
+  double x_c = 0.003;  ///< m: depth of the stiffness index K = k x_c^n (2.3.2)
 };
 
 /// Mean and (population) standard deviation of |f - f_hat| over one trial, N.
