@@ -18,3 +18,9 @@ add_dependencies(rsoi_realtime_bench rsoi_test_plugins)
 # Keep the binaries next to this file's build directory (build-*/tests/bench/), not in bin/.
 set_target_properties(rsoi_bench rsoi_realtime_bench PROPERTIES
                       RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# rsoi_tissue_bench: the offline tissue-model validation on 100 trials, and per-fit costs
+# (Hunt-Crossley Levenberg-Marquardt, the linear QR fits).
+add_executable(rsoi_tissue_bench tissue_validate_bench.cpp)
+target_link_libraries(rsoi_tissue_bench PRIVATE rsoi_tissue_models benchmark::benchmark rsoi_build_flags)
+set_target_properties(rsoi_tissue_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

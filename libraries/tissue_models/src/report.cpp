@@ -28,7 +28,7 @@ void ErrorTable(const ValidationReport& report, const std::vector<std::array<Tab
         << Cell(table[m][0], true) << " | " << Cell(table[m][1], false) << " | " << Cell(table[m][1], true) << " | "
         << table[m][0].sets << "/" << table[m][1].sets;
     if (table[m][0].failed + table[m][1].failed > 0) {
-      out << " (" << table[m][0].failed + table[m][1].failed << " fits failed)";
+      out << " (failed fits: " << table[m][0].failed + table[m][1].failed << ")";
     }
     out << " |\n";
   }

@@ -57,6 +57,26 @@ TEST(Validation, HuntCrossleyDataAreBestFittedByHuntCrossley) {
   EXPECT_TRUE(HuntCrossleySeparation(r, true, Units::kSI).separated());
 }
 
+TEST(Validation, AFailedFitIsListedAndLeftOutOfTheTables) {
+  std::vector<Trial> trials = Trials();
+  Trial flat = trials[0];  // soft; the tool never leaves the surface
+  flat.name = "flat";
+  for (Sample& s : flat.samples) s = Sample{0.0, 0.0, 0.0, s.f};
+  trials.push_back(flat);
+  const ValidationReport r = Validate(trials);
+  EXPECT_EQ(r.self[6][0].failed, 1);
+  EXPECT_EQ(r.self[6][0].sets, 4);
+  EXPECT_EQ(r.cross[6][0].sets, 4 * 5) << "4 fitted soft trials applied to all 5 soft trials";
+  ASSERT_FALSE(r.failures.empty());
+  EXPECT_EQ(r.failures.back(),
+            "flat: hunt_crossley: degenerate data: 0 samples with x > 0 (need at least 4 to identify k, lambda and n)");
+  std::ostringstream md;
+  WriteMarkdown(r, md, Units::kSI);
+  EXPECT_NE(md.str().find("| 7 | Hunt-Crossley | "), std::string::npos);
+  EXPECT_NE(md.str().find("(failed fits: 1)"), std::string::npos);
+  EXPECT_NE(md.str().find("- flat: hunt_crossley: degenerate data"), std::string::npos);
+}
+
 TEST(Validation, UnlabelledTrialIsRefused) {
   std::vector<Trial> trials = Trials();
   trials[3].region = Region::kUnknown;

@@ -137,6 +137,7 @@ int main(int argc, char** argv) {
 
   CutArgs cut;
   auto* cut_cmd = app.add_subcommand("cut", "Cut a testbed recording (csv_sink files) into one trial CSV per contact");
+  cut_cmd->option_defaults()->always_capture_default();
   cut_cmd->add_option("recording", cut.recording, "Directory of the recording (rsoi run --out)")
       ->required()
       ->check(CLI::ExistingDirectory);
@@ -157,6 +158,7 @@ int main(int argc, char** argv) {
 
   FitArgs fit;
   auto* fit_cmd = app.add_subcommand("fit", "Fit every model to every trial; print the validation tables");
+  fit_cmd->option_defaults()->always_capture_default();
   fit_cmd->add_option("trials", fit.inputs, "Trial CSV files or directories of them")->required();
   fit_cmd->add_option("--out", fit.out, "Also write tables.md and CSV tables into this directory");
   fit_cmd->add_option("--units", fit.units, "Units of the printed parameters: cm (N, cm, s: the dissertation's) or si")
