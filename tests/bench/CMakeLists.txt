@@ -24,3 +24,8 @@ set_target_properties(rsoi_bench rsoi_realtime_bench PROPERTIES
 add_executable(rsoi_dds_bench dds_bench.cpp)
 target_link_libraries(rsoi_dds_bench PRIVATE rsoi_exec rsoi_transport_dds benchmark::benchmark rsoi_build_flags)
 set_target_properties(rsoi_dds_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# rsoi_tissue_bench: the offline tissue-model validation on 100 trials, and per-fit costs
+# (Hunt-Crossley Levenberg-Marquardt, the linear QR fits).
+add_executable(rsoi_tissue_bench tissue_validate_bench.cpp)
+target_link_libraries(rsoi_tissue_bench PRIVATE rsoi_tissue_models benchmark::benchmark rsoi_build_flags)
+set_target_properties(rsoi_tissue_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
