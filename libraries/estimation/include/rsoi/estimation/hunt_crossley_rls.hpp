@@ -1,0 +1,81 @@
+#pragma once
+/// @file
+/// Hunt-Crossley f = a0 + k x^n + lambda x^n xdot estimated online by two coupled RLS estimators
+/// (Diolaiti et al. 2005, with the offset a0 of Yamamoto 2011, 2.5.1):
+///
+///     Gamma1: theta1 = [a0, k, lambda], phi1 = [1, x^n, x^n xdot], y1 = f          (n from Gamma2)
+///     Gamma2: theta2 = n,               phi2 = log x,              y2 = log((f - a0) / (k + lambda xdot))
+///
+/// Each uses the other's latest estimate. The estimators run in a working length unit (default
+/// the dissertation's cm, where P0 = 100 I is well scaled); parameters are converted to SI at the
+/// boundary: k_SI = k_w u^-n, lambda_SI = lambda_w u^-(n+1) (u = working unit in m).
+///
+/// Contact offset: the contact detector fires only once the force has risen above its threshold,
+/// so the tool is already x0 into the tissue at "contact". With `compensate_contact_offset` the
+/// indentation used is x + x0, where x0 is the mean, over the first `offset_samples` samples of
+/// the palpation, of the depth each sample implies, ((f - a0) / (k + lambda xdot))^(1/n) - x, with
+/// the estimates of that moment; then it is held. (The onset sample alone is biased: the contact
+/// rule fires preferentially on a positive noise excursion.)
+///
+/// Guards: x + x0 <= 0 skips both updates (nothing indented); Gamma2 is skipped while
+/// x + x0 <= `min_log_depth` or (f - a0) / (k + lambda xdot) <= 0; n is clamped to `n_range`.
+/// Each skip is counted.
+
+#include <cstdint>
+
+#include "rsoi/estimation/contact_session.hpp"
+#include "rsoi/estimation/estimator_component.hpp"
+#include "rsoi/estimation/rls.hpp"
+
+namespace rsoi::estimation {
+
+struct HuntCrossleySettings {
+  double a0 = 0.0;          ///< N
+  double k = 5000.0;        ///< N/m^n (SI)
+  double lambda = 50000.0;  ///< N s/m^(n+1) (SI)
+  double n = 1.5;
+  double beta1 = 0.98;
+  double beta2 = 0.98;
+  Eigen::Vector3d p0_1 = Eigen::Vector3d::Constant(100.0);  ///< diagonal of P0 of Gamma1 [a0, k, lambda] (working units)
+  double p0_2 = 100.0;  ///< P0 of Gamma2
+  double unit_m = 0.01;
+  double min_log_depth_m = 0.0005;
+  double n_min = 0.5;
+  double n_max = 3.0;
+  bool compensate_contact_offset = true;
+  int offset_samples = 20;
+};
+
+class HuntCrossleyRls {
+ public:
+  static constexpr int kParameters = 5;  ///< a0, k, lambda, n, x0
+  struct Skips {
+    std::uint64_t not_indented = 0;  ///< both estimators skipped
+    std::uint64_t log_guard = 0;     ///< Gamma2 skipped
+    std::uint64_t n_clamped = 0;
+  };
+
+  /// Throws std::invalid_argument naming the bad setting.
+  void Configure(const HuntCrossleySettings& s);
+  void Reset();
+  ModelUpdate Update(const Indentation& s);
+  /// a0 (N), k (N/m^n), lambda (N s/m^(n+1)), n, x0 (m).
+  void Parameters(double* si) const;
+  double Stiffness() const;
+  double StiffnessIndex(double x_c) const;
+  const Skips& skips() const { return skips_; }
+  void ClearSkips() { skips_ = {}; }
+
+ private:
+  void UpdateOffset(const Indentation& s);  // x0 in working units
+
+  HuntCrossleySettings s_;
+  Rls<3> gamma1_;
+  Rls<1> gamma2_;
+  double x0_ = 0.0;  // working units
+  double offset_sum_ = 0.0;
+  int offset_count_ = 0;
+  Skips skips_;
+};
+
+}  // namespace rsoi::estimation

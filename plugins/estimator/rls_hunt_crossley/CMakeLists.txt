@@ -1,0 +1,5 @@
+rsoi_add_plugin(rls_hunt_crossley MANIFEST plugin.json SOURCES src/rls_hunt_crossley.cpp LINK rsoi_estimation)
+rsoi_add_plugin_test(rls_hunt_crossley test/rls_hunt_crossley_test.cpp)
+if(TARGET rls_hunt_crossley_test)
+  add_dependencies(rls_hunt_crossley_test test_palpation_player)
+endif()
