@@ -29,3 +29,4 @@ add_subdirectory(controller/position_position)
 
 # Online tissue estimators (shared code in libraries/estimation).
 add_subdirectory(estimator/rls_hunt_crossley)
+add_subdirectory(estimator/rls_kelvin_voigt)

@@ -9,7 +9,8 @@ target_include_directories(rsoi_estimation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(rsoi_estimation PUBLIC rsoi::sdk PRIVATE rsoi_build_flags)
 
 if(RSOI_BUILD_TESTS)
-  add_executable(rsoi_estimation_test test/rls_test.cpp test/contact_session_test.cpp test/hunt_crossley_rls_test.cpp)
+  add_executable(rsoi_estimation_test test/rls_test.cpp test/contact_session_test.cpp test/hunt_crossley_rls_test.cpp
+                 test/kelvin_voigt_rls_test.cpp)
   target_link_libraries(rsoi_estimation_test PRIVATE rsoi_estimation rsoi_build_flags GTest::gtest_main)
   gtest_discover_tests(rsoi_estimation_test)
 endif()
