@@ -61,15 +61,28 @@ TEST(HuntCrossleyRls, ConvergesOnTheLumpFromInitialValuesNearIt) {
   EXPECT_NEAR(r.n, 1.5, 0.02);
 }
 
-// The known weakness of the coupled estimators (Diolaiti 2005; Yamamoto 2011 2.5.1: "the initial
-// values have to be close to the true ones"): from the soft-tissue initial values the lump's
-// higher k is first explained by a lower n (Gamma2 fits log k_true/k_0 into n), and over the
-// narrow depth range a forgetting factor of 0.98 remembers the pair (k, n) never recovers.
-TEST(HuntCrossleyRls, FromFarInitialValuesTheLumpIsExplainedByALowerN) {
+TEST(HuntCrossleyRls, ConvergesOnTheLumpFromTheSoftTissueInitialValuesOnceDeepEnough) {
   Tissue lump;
   lump.k = 9500.0;
   lump.lambda = 95000.0;
   const Outcome r = Estimate(lump, {}, 0.05);
+  EXPECT_GE(r.settled, 0);
+  EXPECT_LE(r.settled, 600) << "k settled within 5% only after " << r.settled << " ms";
+  EXPECT_NEAR(r.n, 1.5, 0.02);
+}
+
+// The known weakness of the coupled estimators (Diolaiti 2005; Yamamoto 2011 2.5.1: "the initial
+// values have to be close to the true ones"): from the soft-tissue initial values the lump's
+// higher k is first explained by a lower n (Gamma2 fits log k_true/k_0 into n), and over the
+// narrow depth range a forgetting factor of 0.98 remembers the pair (k, n) never recovers. Hence
+// the default min_log_depth_m of 2 mm.
+TEST(HuntCrossleyRls, WithGamma2FromTheStartTheLumpIsExplainedByALowerN) {
+  Tissue lump;
+  lump.k = 9500.0;
+  lump.lambda = 95000.0;
+  HuntCrossleySettings s;
+  s.min_log_depth_m = 0.0005;
+  const Outcome r = Estimate(lump, s, 0.05);
   EXPECT_LT(r.settled, 0);
   EXPECT_LT(r.n, 1.45);
   EXPECT_LT(r.residual, 0.05);  // and yet the force is fitted well
@@ -79,8 +92,10 @@ TEST(HuntCrossleyRls, WithoutOffsetCompensationTheDetectionDepthBiasesK) {
   HuntCrossleySettings s;
   s.compensate_contact_offset = false;
   const Outcome r = Estimate({}, s, 0.05);
-  EXPECT_LT(r.settled, 0) << "k " << r.k;  // the dissertation's model alone: a0 cannot stand in for x0
-  EXPECT_LT(r.k, 0.9 * 5000.0);
+  // The dissertation's model alone: a0 cannot stand in for x0, k stays biased low for long
+  // (measured: within 5% only after 429 ms, against 100 ms with the compensation).
+  EXPECT_TRUE(r.settled < 0 || r.settled > 200) << r.settled;
+  EXPECT_LT(r.k, 0.98 * 5000.0);
 }
 
 TEST(HuntCrossleyRls, TheOffsetIsTheDepthAtDetection) {
@@ -102,13 +117,13 @@ TEST(HuntCrossleyRls, GuardsTheLogarithmsAndSkipsWithoutIndentation) {
   const ModelUpdate u = hc.Update(at_surface);
   EXPECT_EQ(hc.skips().not_indented, 1u);
   EXPECT_EQ(u.relative_increment, 0.0);
-  Indentation shallow;  // indented but above the log depth: Gamma1 only
-  shallow.x = 0.0002;
+  Indentation shallow;  // indented but less than the log depth: Gamma1 only
+  shallow.x = 0.001;
   shallow.f = 0.02;
   (void)hc.Update(shallow);
   EXPECT_EQ(hc.skips().log_guard, 1u);
   Indentation pulling;  // force below the offset: log argument <= 0
-  pulling.x = 0.003;
+  pulling.x = 0.004;
   pulling.f = -1.0;
   (void)hc.Update(pulling);
   EXPECT_EQ(hc.skips().log_guard, 2u);

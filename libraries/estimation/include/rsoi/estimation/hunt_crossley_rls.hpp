@@ -39,7 +39,10 @@ struct HuntCrossleySettings {
   Eigen::Vector3d p0_1 = Eigen::Vector3d::Constant(100.0);  ///< diagonal of P0 of Gamma1 [a0, k, lambda] (working units)
   double p0_2 = 100.0;  ///< P0 of Gamma2
   double unit_m = 0.01;
-  double min_log_depth_m = 0.0005;
+  /// Gamma2 waits until the indentation exceeds this: over a shallow, narrow range of log x a
+  /// wrong initial k is absorbed into n (the pair then never recovers, see the tests); until then
+  /// n stays at its initial value and Gamma1 alone fits a0, k, lambda.
+  double min_log_depth_m = 0.002;
   double n_min = 0.5;
   double n_max = 3.0;
   bool compensate_contact_offset = true;
