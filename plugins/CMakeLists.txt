@@ -30,3 +30,5 @@ add_subdirectory(controller/position_position)
 # Online tissue estimators (shared code in libraries/estimation).
 add_subdirectory(estimator/rls_hunt_crossley)
 add_subdirectory(estimator/rls_kelvin_voigt)
+add_subdirectory(estimator/adaptive_identification)
+add_subdirectory(estimator/multi_estimator)

@@ -2,4 +2,5 @@ rsoi_add_plugin(rls_hunt_crossley MANIFEST plugin.json SOURCES src/rls_hunt_cros
 rsoi_add_plugin_test(rls_hunt_crossley test/rls_hunt_crossley_test.cpp)
 if(TARGET rls_hunt_crossley_test)
   add_dependencies(rls_hunt_crossley_test test_palpation_player)
+  target_include_directories(rls_hunt_crossley_test PRIVATE ${PROJECT_SOURCE_DIR}/libraries/estimation/test)
 endif()

@@ -1,1 +1,6 @@
 rsoi_add_plugin(rls_kelvin_voigt MANIFEST plugin.json SOURCES src/rls_kelvin_voigt.cpp LINK rsoi_estimation)
+rsoi_add_plugin_test(rls_kelvin_voigt test/rls_kelvin_voigt_test.cpp)
+if(TARGET rls_kelvin_voigt_test)
+  add_dependencies(rls_kelvin_voigt_test test_palpation_player)
+  target_include_directories(rls_kelvin_voigt_test PRIVATE ${PROJECT_SOURCE_DIR}/libraries/estimation/test)
+endif()

@@ -1,0 +1,6 @@
+rsoi_add_plugin(adaptive_identification MANIFEST plugin.json SOURCES src/adaptive_identification.cpp LINK rsoi_estimation)
+rsoi_add_plugin_test(adaptive_identification test/adaptive_identification_test.cpp)
+if(TARGET adaptive_identification_test)
+  add_dependencies(adaptive_identification_test test_palpation_player)
+  target_include_directories(adaptive_identification_test PRIVATE ${PROJECT_SOURCE_DIR}/libraries/estimation/test)
+endif()

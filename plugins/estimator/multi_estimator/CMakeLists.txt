@@ -1,0 +1,6 @@
+rsoi_add_plugin(multi_estimator MANIFEST plugin.json SOURCES src/multi_estimator.cpp LINK rsoi_estimation)
+rsoi_add_plugin_test(multi_estimator test/multi_estimator_test.cpp)
+if(TARGET multi_estimator_test)
+  add_dependencies(multi_estimator_test test_palpation_player)
+  target_include_directories(multi_estimator_test PRIVATE ${PROJECT_SOURCE_DIR}/libraries/estimation/test)
+endif()

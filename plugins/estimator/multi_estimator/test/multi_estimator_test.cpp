@@ -1,0 +1,22 @@
+#include "estimator_plugin_tests.hpp"
+
+namespace rsoi::estimation::testing {
+namespace {
+
+class MultiEstimatorTest : public EstimatorPluginTest {
+ protected:
+  MultiEstimatorTest() : EstimatorPluginTest("multi_estimator") {}
+};
+
+RSOI_ESTIMATOR_PLUGIN_TESTS(MultiEstimatorTest)
+
+TEST_F(MultiEstimatorTest, NamesItsModelAndParameters) {
+  const auto e = Run(nlohmann::json::object(), nlohmann::json::object(), 0.01);
+  ASSERT_FALSE(e.empty());
+  EXPECT_EQ(e[0].model, "kelvin_voigt");
+  EXPECT_EQ(e[0].parameter_names[0], "b");
+  EXPECT_EQ(e[0].parameter_names[1], "k");
+}
+
+}  // namespace
+}  // namespace rsoi::estimation::testing
