@@ -26,3 +26,9 @@ add_subdirectory(sensor/stereo_camera_sim)
 add_subdirectory(robot/sim_arm)
 add_subdirectory(operator/scripted)
 add_subdirectory(controller/position_position)
+
+# Online tissue estimators (shared code in libraries/estimation).
+add_subdirectory(estimator/rls_hunt_crossley)
+add_subdirectory(estimator/rls_kelvin_voigt)
+add_subdirectory(estimator/adaptive_identification)
+add_subdirectory(estimator/multi_estimator)

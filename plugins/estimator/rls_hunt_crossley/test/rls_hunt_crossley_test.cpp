@@ -1,0 +1,43 @@
+#include <cmath>
+
+#include "estimator_plugin_tests.hpp"
+
+namespace rsoi::estimation::testing {
+namespace {
+
+using nlohmann::json;
+
+class RlsHuntCrossleyTest : public EstimatorPluginTest {
+ protected:
+  RlsHuntCrossleyTest() : EstimatorPluginTest("rls_hunt_crossley") {}
+};
+
+RSOI_ESTIMATOR_PLUGIN_TESTS(RlsHuntCrossleyTest)
+
+TEST_F(RlsHuntCrossleyTest, ConvergesWithinAFifthOfASecondOnSoftTissueAndTheLump) {
+  // Soft tissue, then the lump (k = 9500 N/m^1.5), initial values the soft tissue's.
+  const auto e = Run({{"k", 5000.0}, {"alternate_k", 9500.0}}, json::object(), 2.6);
+  ASSERT_EQ(e.size(), 2600u);
+  const auto onsets = Onsets(e);
+  ASSERT_EQ(onsets.size(), 2u);
+  EXPECT_EQ(e[0].model, "hunt_crossley");
+  EXPECT_EQ(e[0].parameter_names, (std::vector<std::string>{"a0", "k", "lambda", "n", "x0"}));
+  EXPECT_EQ(e[0].stiffness, 5000.0);  // the initial value before any contact
+  const double truth[2] = {5000.0, 9500.0};
+  const std::size_t by[2] = {200, 600};  // ms; the lump's n waits for 2 mm of indentation
+  for (std::size_t p = 0; p < 2; ++p) {
+    const std::size_t at = onsets[p] + by[p];
+    EXPECT_TRUE(e[at].in_contact);
+    EXPECT_NEAR(e[at].stiffness, truth[p], 0.05 * truth[p]) << "palpation " << p;
+    EXPECT_NEAR(e[at].parameters[3], 1.5, 0.02);
+    EXPECT_NEAR(e[at].stiffness_index, e[at].stiffness * std::pow(0.003, e[at].parameters[3]), 1e-9);
+    EXPECT_LT(e[at].residual, 0.05);
+    EXPECT_FALSE(e[onsets[p]].converged);
+    bool converged = false;
+    for (std::size_t i = onsets[p]; i <= at; ++i) converged = converged || e[i].converged;
+    EXPECT_TRUE(converged) << "palpation " << p;
+  }
+}
+
+}  // namespace
+}  // namespace rsoi::estimation::testing
