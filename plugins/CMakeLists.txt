@@ -26,3 +26,6 @@ add_subdirectory(sensor/stereo_camera_sim)
 add_subdirectory(robot/sim_arm)
 add_subdirectory(operator/scripted)
 add_subdirectory(controller/position_position)
+
+# Stereo reconstruction (issue 8).
+add_subdirectory(vision/stereo_reconstruction)

@@ -1,0 +1,80 @@
+#pragma once
+/// @file
+/// Disparity from a rectified grey image pair (SCIENCE §6, dissertation 4.2.6.2-4.2.6.3): optional
+/// Gaussian low-pass, OpenCV's SAD block matcher (cv::StereoBM, whose x-Sobel pre-filter is the
+/// edge enhancement) or semi-global matcher (cv::StereoSGBM), and the 8-direction hole
+/// interpolation. Every buffer is kept between frames: in steady state (same image size) no
+/// per-frame allocation happens here beyond what OpenCV's matchers do inside compute().
+
+#include <cstdint>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+
+namespace rsoi::stereo {
+
+enum class MatcherKind : std::uint8_t { kBlockMatching, kSemiGlobal };
+
+struct MatcherOptions {
+  MatcherKind kind = MatcherKind::kBlockMatching;
+  int block_size = 13;            ///< SAD window (odd)
+  int min_disparity = 1;          ///< px
+  int max_disparity = 200;        ///< px, inclusive; see NumDisparities()
+  double lowpass_sigma = 0.0;     ///< Gaussian pre-blur (px), 0 = off
+  bool prefilter_xsobel = true;   ///< BM: x-Sobel edge enhancement, else normalised response
+  int prefilter_size = 9;         ///< BM, normalised response only
+  int prefilter_cap = 31;
+  int texture_threshold = 10;     ///< BM
+  int uniqueness_ratio = 15;      ///< percent
+  int speckle_window = 100;       ///< px, 0 = off
+  int speckle_range = 2;          ///< px of disparity within a speckle
+  int disp12_max_diff = 1;        ///< left-right check (px), < 0 = off
+  int sgbm_mode = cv::StereoSGBM::MODE_SGBM;
+  int sgbm_p1 = 0;                ///< 0: 8 * block_size^2
+  int sgbm_p2 = 0;                ///< 0: 32 * block_size^2
+};
+
+/// OpenCV searches numDisparities values from min_disparity, a multiple of 16: the configured
+/// range [min, max] is rounded up to the next multiple of 16 (200 values [1, 200] -> 208), and
+/// disparities above `max` are discarded, so the result honours [min, max] exactly.
+int NumDisparities(int min_disparity, int max_disparity);
+
+/// Throws std::invalid_argument naming the bad option.
+void CheckOptions(const MatcherOptions& o);
+
+class DisparityMatcher {
+ public:
+  explicit DisparityMatcher(const MatcherOptions& options);
+  /// left, right: CV_8UC1 of one size. disparity: CV_32FC1 in px, 0 where there is none.
+  void Compute(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity);
+  const MatcherOptions& options() const { return options_; }
+
+ private:
+  MatcherOptions options_;
+  cv::Ptr<cv::StereoMatcher> matcher_;
+  cv::Mat blur_left_, blur_right_, fixed_point_;
+};
+
+/// Hole interpolation of SCIENCE §6: every pixel of `mask` (CV_8UC1, non-zero = region of
+/// interest) without a disparity takes the mean of the nearest valid disparities found along the
+/// 8 directions (up, down, left, right, diagonals) within `max_distance` pixels; a direction with
+/// none is left out, a pixel with none stays 0. Sources are the disparities present before the
+/// call (filled values never feed other holes). The points the dissertation averages lie on
+/// neighbouring rays; averaging their disparities instead keeps the new point on its own pixel's
+/// ray and the disparity image consistent with the cloud.
+class HoleInterpolator {
+ public:
+  explicit HoleInterpolator(int max_distance = 20) : max_distance_(max_distance) {}
+  /// Returns the number of pixels filled.
+  int Fill(cv::Mat& disparity, const cv::Mat& mask);
+  int max_distance() const { return max_distance_; }
+
+ private:
+  void SweepVertical(const cv::Mat& d, const cv::Mat& mask, bool downward, cv::Mat& sum, cv::Mat& count);
+  int max_distance_;
+  cv::Mat sum_[2], count_[2];
+  std::vector<float> line_val_[2][3];
+  std::vector<std::uint8_t> line_dist_[2][3];
+};
+
+}  // namespace rsoi::stereo

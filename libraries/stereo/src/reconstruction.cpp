@@ -1,0 +1,186 @@
+#include "rsoi/stereo/reconstruction.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace rsoi::stereo {
+namespace {
+
+std::string SizeText(cv::Size s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
+
+int CountValid(const cv::Mat& disparity, const cv::Mat& mask, const cv::Rect& box) {
+  int n = 0;
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    const float* d = disparity.ptr<float>(y);
+    const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+    for (int x = box.x; x < box.x + box.width; ++x) n += (d[x] > 0.0f && m[x] != 0) ? 1 : 0;
+  }
+  return n;
+}
+
+}  // namespace
+
+RectifiedCamera RectifiedCamera::FromCameraInfo(const msg::CameraInfo& info) {
+  RectifiedCamera c;
+  c.fx = info.p[0];
+  c.cx = info.p[2];
+  c.fy = info.p[5];
+  c.cy = info.p[6];
+  c.baseline_m = info.baseline_m;
+  if (!(c.fx > 0.0) || !(c.fy > 0.0) || !std::isfinite(c.cx) || !std::isfinite(c.cy)) {
+    throw std::invalid_argument("camera_info: expected a projection p with fx, fy > 0, got fx " + std::to_string(c.fx) +
+                                ", fy " + std::to_string(c.fy));
+  }
+  if (!(c.baseline_m > 0.0) || !std::isfinite(c.baseline_m)) {
+    throw std::invalid_argument("camera_info: expected baseline_m > 0, got " + std::to_string(c.baseline_m));
+  }
+  cv::Matx33d r;
+  for (int i = 0; i < 9; ++i) r.val[i] = info.r[static_cast<std::size_t>(i)];
+  c.rect_to_camera = r.t();
+  return c;
+}
+
+RectifiedCamera RectifiedCamera::FromCalibration(const StereoCalibration& cal) {
+  RectifiedCamera c;
+  c.fx = cal.left.p(0, 0);
+  c.cx = cal.left.p(0, 2);
+  c.fy = cal.left.p(1, 1);
+  c.cy = cal.left.p(1, 2);
+  // With CALIB_ZERO_DISPARITY both rectified cameras share cx; P_right(0,3) = -fx * B.
+  c.baseline_m = cal.right.p(0, 0) > 0.0 ? -cal.right.p(0, 3) / cal.right.p(0, 0) : cal.baseline_m;
+  if (!(c.baseline_m > 0.0)) c.baseline_m = cal.baseline_m;
+  c.rect_to_camera = cal.left.r.t();
+  return c;
+}
+
+Reconstruction::Reconstruction(const ReconstructionOptions& options, std::optional<StereoCalibration> calibration)
+    : options_(options),
+      calibration_(std::move(calibration)),
+      matcher_(options.matcher),
+      interpolator_(options.interpolation_distance) {
+  if (options.interpolation_distance < 1 || options.interpolation_distance > 254) {
+    throw std::invalid_argument("interpolation_distance: expected [1, 254] px, got " +
+                                std::to_string(options.interpolation_distance));
+  }
+  if (!options.roi.empty() && options.roi.size() < 3) {
+    throw std::invalid_argument("roi: expected at least 3 points (a polygon), got " + std::to_string(options.roi.size()));
+  }
+  if (calibration_) Prepare(calibration_->image_size);
+}
+
+void Reconstruction::Prepare(cv::Size size) {
+  if (size == size_) return;
+  size_ = size;
+  mask_.create(size, CV_8UC1);
+  if (options_.roi.empty()) {
+    mask_.setTo(255);
+  } else {
+    mask_.setTo(0);
+    cv::fillPoly(mask_, std::vector<std::vector<cv::Point>>{options_.roi}, cv::Scalar(255));
+  }
+  roi_box_ = cv::boundingRect(mask_);
+  roi_pixels_ = cv::countNonZero(mask_);
+  if (calibration_) {
+    const auto& c = *calibration_;
+    cv::initUndistortRectifyMap(c.left.k, c.left.d, c.left.r, c.left.p, size, CV_16SC2, map_left_[0], map_left_[1]);
+    cv::initUndistortRectifyMap(c.right.k, c.right.d, c.right.r, c.right.p, size, CV_16SC2, map_right_[0],
+                                map_right_[1]);
+  }
+}
+
+FrameStats Reconstruction::Process(const cv::Mat& left, const cv::Mat& right, const RectifiedCamera& camera,
+                                   cv::Mat& disparity, msg::PointCloudData& cloud) {
+  if (left.size() != right.size() || left.type() != right.type() ||
+      (left.type() != CV_8UC3 && left.type() != CV_8UC1)) {
+    throw std::invalid_argument("expected left and right images of one size, both rgb8 or both mono8, got " +
+                                SizeText(left.size()) + " and " + SizeText(right.size()));
+  }
+  if (calibration_ && left.size() != calibration_->image_size) {
+    throw std::invalid_argument("expected " + SizeText(calibration_->image_size) + " images (the calibration's), got " +
+                                SizeText(left.size()));
+  }
+  Prepare(left.size());
+  const cv::Mat* l = &left;
+  const cv::Mat* r = &right;
+  if (calibration_) {
+    cv::remap(left, rect_left_, map_left_[0], map_left_[1], cv::INTER_LINEAR);
+    cv::remap(right, rect_right_, map_right_[0], map_right_[1], cv::INTER_LINEAR);
+    l = &rect_left_;
+    r = &rect_right_;
+  }
+  left_rgb_ = l;
+  const cv::Mat* gl = l;
+  const cv::Mat* gr = r;
+  if (l->type() == CV_8UC3) {
+    cv::cvtColor(*l, gray_left_, cv::COLOR_RGB2GRAY);
+    cv::cvtColor(*r, gray_right_, cv::COLOR_RGB2GRAY);
+    gl = &gray_left_;
+    gr = &gray_right_;
+  }
+  matcher_.Compute(*gl, *gr, disparity);
+  FrameStats stats;
+  stats.roi_pixels = roi_pixels_;
+  stats.matched = CountValid(disparity, mask_, roi_box_);
+  if (options_.interpolate) stats.interpolated = interpolator_.Fill(disparity, mask_);
+  Reproject(disparity, camera, cloud);
+  return stats;
+}
+
+void Reconstruction::Reproject(const cv::Mat& disparity, const RectifiedCamera& cam, msg::PointCloudData& cloud) {
+  const cv::Rect box = roi_box_;
+  // Two passes so every row writes its own slice: count per row, then fill in parallel.
+  std::vector<int>& offsets = row_offsets_;
+  offsets.assign(static_cast<std::size_t>(box.height) + 1, 0);
+  cv::parallel_for_(cv::Range(0, box.height), [&](const cv::Range& rows) {
+    for (int i = rows.start; i < rows.end; ++i) {
+      const float* d = disparity.ptr<float>(box.y + i) + box.x;
+      const std::uint8_t* m = mask_.ptr<std::uint8_t>(box.y + i) + box.x;
+      int n = 0;
+      for (int x = 0; x < box.width; ++x) n += (d[x] > 0.0f && m[x] != 0) ? 1 : 0;
+      offsets[static_cast<std::size_t>(i) + 1] = n;
+    }
+  });
+  for (std::size_t i = 1; i < offsets.size(); ++i) offsets[i] += offsets[i - 1];
+  const auto total = static_cast<std::size_t>(offsets.back());
+  cloud.xyz.resize(total);
+  cloud.rgb.resize(total);
+  cloud.row.resize(total);
+  cloud.col.resize(total);
+  cloud.normals.clear();
+  const double fb = cam.fx * cam.baseline_m;
+  const cv::Matx33d& rot = cam.rect_to_camera;
+  const bool rotate = rot != cv::Matx33d::eye();
+  const cv::Mat& image = *left_rgb_;
+  const bool colour = image.type() == CV_8UC3;
+  cv::parallel_for_(cv::Range(0, box.height), [&](const cv::Range& rows) {
+    for (int i = rows.start; i < rows.end; ++i) {
+      const int y = box.y + i;
+      const float* d = disparity.ptr<float>(y);
+      const std::uint8_t* m = mask_.ptr<std::uint8_t>(y);
+      const std::uint8_t* px = image.ptr<std::uint8_t>(y);
+      auto k = static_cast<std::size_t>(offsets[static_cast<std::size_t>(i)]);
+      const double yn = (y - cam.cy) / cam.fy;
+      for (int x = box.x; x < box.x + box.width; ++x) {
+        if (!(d[x] > 0.0f) || m[x] == 0) continue;
+        const double z = fb / d[x];
+        cv::Vec3d p(z * (x - cam.cx) / cam.fx, z * yn, z);
+        if (rotate) p = rot * p;
+        cloud.xyz[k] = Eigen::Vector3f(static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2]));
+        if (colour) {
+          cloud.rgb[k] = {px[3 * x], px[3 * x + 1], px[3 * x + 2]};
+        } else {
+          cloud.rgb[k] = {px[x], px[x], px[x]};
+        }
+        cloud.row[k] = y;
+        cloud.col[k] = x;
+        ++k;
+      }
+    }
+  });
+}
+
+}  // namespace rsoi::stereo

@@ -1,0 +1,167 @@
+// Unit tests of the matcher wrapper, the hole interpolation and the reprojection.
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "rsoi/stereo/disparity.hpp"
+#include "rsoi/stereo/reconstruction.hpp"
+
+namespace rsoi::stereo {
+namespace {
+
+// A random texture and its copy shifted by `shift` px: the right image of a fronto-parallel
+// plane at disparity `shift`.
+std::pair<cv::Mat, cv::Mat> ShiftedPair(cv::Size size, int shift, std::uint64_t seed = 7) {
+  cv::RNG rng(seed);
+  cv::Mat small(size.height / 2 + 1, (size.width + shift) / 2 + 1, CV_8UC1);
+  rng.fill(small, cv::RNG::UNIFORM, 0, 256);
+  cv::Mat big;
+  cv::resize(small, big, {}, 2.0, 2.0, cv::INTER_LINEAR);
+  cv::Mat left = big(cv::Rect(0, 0, size.width, size.height)).clone();  // left(x) = right(x - shift)
+  cv::Mat right = big(cv::Rect(shift, 0, size.width, size.height)).clone();
+  return {left, right};
+}
+
+TEST(NumDisparities, RoundsTheRangeUpToAMultipleOf16) {
+  EXPECT_EQ(NumDisparities(1, 200), 208);
+  EXPECT_EQ(NumDisparities(1, 16), 16);
+  EXPECT_EQ(NumDisparities(1, 17), 32);
+  EXPECT_EQ(NumDisparities(10, 25), 16);
+}
+
+TEST(CheckOptions, NamesTheBadOption) {
+  MatcherOptions o;
+  o.block_size = 12;
+  EXPECT_THROW(
+      {
+        try {
+          CheckOptions(o);
+        } catch (const std::invalid_argument& e) {
+          EXPECT_STREQ(e.what(), "block_size: expected an odd number in [5, 255], got 12");
+          throw;
+        }
+      },
+      std::invalid_argument);
+  o = {};
+  o.min_disparity = 0;
+  EXPECT_THROW(CheckOptions(o), std::invalid_argument);
+  o = {};
+  o.max_disparity = 0;
+  EXPECT_THROW(CheckOptions(o), std::invalid_argument);
+}
+
+class MatcherTest : public ::testing::TestWithParam<MatcherKind> {};
+
+TEST_P(MatcherTest, RecoversTheShiftOfATexturedPlaneAndDiscardsOutOfRange) {
+  MatcherOptions o;
+  o.kind = GetParam();
+  o.min_disparity = 1;
+  o.max_disparity = 40;
+  DisparityMatcher m(o);
+  const auto [left, right] = ShiftedPair({320, 120}, 23);
+  cv::Mat d;
+  m.Compute(left, right, d);
+  ASSERT_EQ(d.type(), CV_32FC1);
+  int valid = 0;
+  double worst = 0.0;
+  for (int y = 10; y < d.rows - 10; ++y) {
+    for (int x = 60; x < d.cols - 10; ++x) {
+      const float v = d.at<float>(y, x);
+      if (v > 0.0f) {
+        ++valid;
+        worst = std::max(worst, std::abs(v - 23.0));
+      }
+    }
+  }
+  EXPECT_GT(valid, 0.95 * (d.rows - 20) * (d.cols - 70));
+  EXPECT_LT(worst, 0.5);
+  // The same pair with a range that ends below the true shift: nothing may be reported above it.
+  o.max_disparity = 20;  // 20 values round up to 32: OpenCV searches [1, 32], 21..32 are dropped
+  DisparityMatcher narrow(o);
+  narrow.Compute(left, right, d);
+  double top = 0.0;
+  cv::minMaxLoc(d, nullptr, &top);
+  EXPECT_LE(top, 20.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothMatchers, MatcherTest,
+                         ::testing::Values(MatcherKind::kBlockMatching, MatcherKind::kSemiGlobal));
+
+TEST(HoleInterpolator, AveragesTheNearestValidPixelInEachOfEightDirections) {
+  cv::Mat d(41, 41, CV_32FC1, cv::Scalar(0));
+  const cv::Mat mask(d.size(), CV_8UC1, cv::Scalar(255));
+  // Around the centre (20, 20): left at 5 px, right at 3 px, up at 20 px, down-right diagonal at 2.
+  d.at<float>(20, 15) = 10.0f;
+  d.at<float>(20, 23) = 20.0f;
+  d.at<float>(0, 20) = 30.0f;
+  d.at<float>(22, 22) = 60.0f;
+  HoleInterpolator interp(20);
+  cv::Mat a = d.clone();
+  EXPECT_GT(interp.Fill(a, mask), 0);
+  EXPECT_FLOAT_EQ(a.at<float>(20, 20), (10.0f + 20.0f + 30.0f + 60.0f) / 4.0f);
+  EXPECT_FLOAT_EQ(a.at<float>(20, 15), 10.0f) << "valid pixels are kept";
+  EXPECT_FLOAT_EQ(a.at<float>(21, 20), 0.0f) << "the top source is 21 px above, and no other lies on its 8 lines";
+}
+
+TEST(HoleInterpolator, LeavesPixelsOutsideTheMaskAndFarFromDataAlone) {
+  cv::Mat d(60, 60, CV_32FC1, cv::Scalar(0));
+  d.at<float>(5, 5) = 7.0f;
+  cv::Mat mask(d.size(), CV_8UC1, cv::Scalar(0));
+  mask(cv::Rect(0, 0, 30, 60)).setTo(255);
+  HoleInterpolator interp(20);
+  interp.Fill(d, mask);
+  EXPECT_FLOAT_EQ(d.at<float>(5, 25), 7.0f) << "20 px to the right, inside the mask";
+  EXPECT_FLOAT_EQ(d.at<float>(5, 26), 0.0f) << "21 px: too far";
+  EXPECT_FLOAT_EQ(d.at<float>(25, 25), 7.0f) << "on the diagonal, 20 steps";
+  EXPECT_FLOAT_EQ(d.at<float>(6, 7), 0.0f) << "on no line through the source";
+  EXPECT_FLOAT_EQ(d.at<float>(5, 35), 0.0f) << "outside the mask";
+  EXPECT_FLOAT_EQ(d.at<float>(59, 59), 0.0f);
+}
+
+TEST(HoleInterpolator, FilledValuesDoNotFeedOtherHoles) {
+  cv::Mat d(1, 50, CV_32FC1, cv::Scalar(0));
+  d.at<float>(0, 0) = 4.0f;
+  const cv::Mat mask(d.size(), CV_8UC1, cv::Scalar(255));
+  HoleInterpolator(5).Fill(d, mask);
+  EXPECT_FLOAT_EQ(d.at<float>(0, 5), 4.0f);
+  EXPECT_FLOAT_EQ(d.at<float>(0, 6), 0.0f);
+}
+
+TEST(Reconstruction, ReprojectsAPlaneToItsDepthWithColourRowAndColumn) {
+  const int shift = 24;
+  auto [gl, gr] = ShiftedPair({320, 160}, shift);
+  cv::Mat left, right;
+  cv::cvtColor(gl, left, cv::COLOR_GRAY2RGB);
+  cv::cvtColor(gr, right, cv::COLOR_GRAY2RGB);
+  ReconstructionOptions o;
+  o.matcher.max_disparity = 48;
+  o.roi = {{100, 40}, {300, 40}, {300, 140}, {100, 140}};
+  Reconstruction rec(o);
+  msg::CameraInfo info;
+  info.p = {400, 0, 160, 0, 0, 400, 80, 0, 0, 0, 1, 0};
+  info.baseline_m = 0.1;
+  const auto cam = RectifiedCamera::FromCameraInfo(info);
+  cv::Mat disparity;
+  msg::PointCloudData cloud;
+  const FrameStats s = rec.Process(left, right, cam, disparity, cloud);
+  EXPECT_GT(s.roi_pixels, 200 * 100);
+  ASSERT_GT(cloud.size(), 0.95 * s.roi_pixels);
+  ASSERT_EQ(cloud.rgb.size(), cloud.size());
+  ASSERT_EQ(cloud.row.size(), cloud.size());
+  ASSERT_EQ(cloud.col.size(), cloud.size());
+  const double z = 400 * 0.1 / shift;
+  for (std::size_t k = 0; k < cloud.size(); k += 97) {
+    const auto& p = cloud.xyz[k];
+    EXPECT_NEAR(p.z(), z, 0.02 * z);
+    EXPECT_NEAR(p.x(), p.z() * (cloud.col[k] - 160.0) / 400.0, 1e-4);
+    EXPECT_NEAR(p.y(), p.z() * (cloud.row[k] - 80.0) / 400.0, 1e-4);
+    EXPECT_GE(cloud.col[k], 100);
+    EXPECT_LE(cloud.col[k], 300);
+    EXPECT_EQ(cloud.rgb[k][0], gl.at<std::uint8_t>(cloud.row[k], cloud.col[k]));
+  }
+  EXPECT_THROW(rec.Process(left, right(cv::Rect(0, 0, 100, 100)), cam, disparity, cloud), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rsoi::stereo
