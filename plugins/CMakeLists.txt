@@ -29,3 +29,4 @@ add_subdirectory(controller/position_position)
 
 # Stereo reconstruction (issue 8).
 add_subdirectory(vision/stereo_reconstruction)
+add_subdirectory(sensor/stereo_files)

@@ -20,12 +20,12 @@ struct MatcherOptions {
   int block_size = 13;            ///< SAD window (odd)
   int min_disparity = 1;          ///< px
   int max_disparity = 200;        ///< px, inclusive; see NumDisparities()
-  double lowpass_sigma = 0.0;     ///< Gaussian pre-blur (px), 0 = off
+  double lowpass_sigma = 1.0;     ///< Gaussian low-pass (px) before matching, 0 = off
   bool prefilter_xsobel = true;   ///< BM: x-Sobel edge enhancement, else normalised response
   int prefilter_size = 9;         ///< BM, normalised response only
   int prefilter_cap = 31;
   int texture_threshold = 10;     ///< BM
-  int uniqueness_ratio = 15;      ///< percent
+  int uniqueness_ratio = 10;      ///< percent
   int speckle_window = 100;       ///< px, 0 = off
   int speckle_range = 2;          ///< px of disparity within a speckle
   int disp12_max_diff = 1;        ///< left-right check (px), < 0 = off
