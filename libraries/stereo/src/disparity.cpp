@@ -76,6 +76,14 @@ void DisparityMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Ma
     l = &blur_left_;
     r = &blur_right_;
   }
+  int pad = 0;
+  if (options_.full_width) {
+    pad = options_.min_disparity + NumDisparities(options_.min_disparity, options_.max_disparity);
+    cv::copyMakeBorder(*l, padded_left_, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::copyMakeBorder(*r, padded_right_, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
+    l = &padded_left_;
+    r = &padded_right_;
+  }
   matcher_->compute(*l, *r, fixed_point_);
   disparity.create(left.size(), CV_32FC1);
   const int lo = options_.min_disparity * cv::StereoMatcher::DISP_SCALE;
@@ -83,11 +91,12 @@ void DisparityMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Ma
   constexpr float kScale = 1.0f / static_cast<float>(cv::StereoMatcher::DISP_SCALE);
   cv::parallel_for_(cv::Range(0, left.rows), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
-      const std::int16_t* in = fixed_point_.ptr<std::int16_t>(y);
+      const std::int16_t* in = fixed_point_.ptr<std::int16_t>(y) + pad;
       float* out = disparity.ptr<float>(y);
       for (int x = 0; x < left.cols; ++x) {
         const int v = in[x];
-        out[x] = (v < lo || v > hi) ? 0.0f : static_cast<float>(v) * kScale;
+        // x * 16: the match must lie inside the right image (not in the padding).
+        out[x] = (v < lo || v > hi || v > x * cv::StereoMatcher::DISP_SCALE) ? 0.0f : static_cast<float>(v) * kScale;
       }
     }
   });

@@ -118,13 +118,18 @@ TEST_F(Aloe, PipelineBeatsRawBlockMatchingAndReachesRawSemiGlobal) {
   ReconstructionOptions raw_o = o;
   raw_o.interpolate = false;
   Reconstruction(raw_o).Process(left_, right_, RectifiedCamera::FromCameraInfo(info), no_interp, cloud);
+  ReconstructionOptions border = o;
+  border.matcher.full_width = false;
+  cv::Mat pipeline_border;
+  Reconstruction(border).Process(left_, right_, RectifiedCamera::FromCameraInfo(info), pipeline_border, cloud);
   ReconstructionOptions sg = o;
   sg.matcher.kind = MatcherKind::kSemiGlobal;
   cv::Mat pipeline_sgbm;
   Reconstruction(sg).Process(left_, right_, RectifiedCamera::FromCameraInfo(info), pipeline_sgbm, cloud);
 
   const Score s_bm = Evaluate(raw_bm, gt_), s_sgbm = Evaluate(raw_sgbm, gt_), s_pipe = Evaluate(pipeline, gt_),
-              s_noint = Evaluate(no_interp, gt_), s_psg = Evaluate(pipeline_sgbm, gt_);
+              s_noint = Evaluate(no_interp, gt_), s_psg = Evaluate(pipeline_sgbm, gt_),
+              s_border = Evaluate(pipeline_border, gt_);
   std::ofstream csv(kOut / "aloe.csv");
   csv << "method,bad_rate,invalid_share,bad_rate_of_matched,aloe_scale\n";
   const auto row = [&](const char* name, const Score& s) {
@@ -137,6 +142,7 @@ TEST_F(Aloe, PipelineBeatsRawBlockMatchingAndReachesRawSemiGlobal) {
   row("pipeline_bm_no_interpolation", s_noint);
   row("pipeline_bm", s_pipe);
   row("pipeline_sgbm", s_psg);
+  row("pipeline_bm_without_full_width", s_border);
   std::printf("ground-truth scale %.3f; pipeline filled %d of %d pixels\n", scale, stats.interpolated, stats.roi_pixels);
   SavePng(raw_bm, "aloe_opencv_bm.png");
   SavePng(raw_sgbm, "aloe_opencv_sgbm.png");
@@ -148,7 +154,9 @@ TEST_F(Aloe, PipelineBeatsRawBlockMatchingAndReachesRawSemiGlobal) {
   SavePng(gtf, "aloe_ground_truth.png");
 
   EXPECT_LT(s_pipe.bad, s_bm.bad) << "the default pipeline beats OpenCV's raw block matcher";
-  EXPECT_LE(s_psg.bad, s_sgbm.bad) << "the pipeline with its semi-global option reaches OpenCV's raw SGBM";
+  EXPECT_LE(s_pipe.bad, s_sgbm.bad) << "the default pipeline reaches OpenCV's raw semi-global matcher";
+  EXPECT_LE(s_psg.bad, s_sgbm.bad) << "and so does its semi-global option";
+  EXPECT_LT(s_border.bad, s_bm.bad) << "without the full-width matching it still beats raw BM";
   EXPECT_LT(s_pipe.invalid, s_noint.invalid) << "the interpolation fills holes";
   RecordProperty("pipeline_bm_bad_rate", std::to_string(s_pipe.bad));
   RecordProperty("raw_sgbm_bad_rate", std::to_string(s_sgbm.bad));

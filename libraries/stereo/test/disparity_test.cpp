@@ -85,6 +85,32 @@ TEST_P(MatcherTest, RecoversTheShiftOfATexturedPlaneAndDiscardsOutOfRange) {
   EXPECT_LE(top, 20.0);
 }
 
+TEST_P(MatcherTest, FullWidthMatchesTheLeftColumnsOverTheDisparitiesThatFit) {
+  MatcherOptions o;
+  o.kind = GetParam();
+  o.max_disparity = 40;  // OpenCV alone leaves x < 1 + 48 unmatched
+  const auto [left, right] = ShiftedPair({320, 120}, 23);
+  cv::Mat full, opencv_border;
+  DisparityMatcher(o).Compute(left, right, full);
+  o.full_width = false;
+  DisparityMatcher(o).Compute(left, right, opencv_border);
+  int matched_full = 0, matched_border = 0;
+  for (int y = 10; y < 110; ++y) {
+    for (int x = 0; x < 49; ++x) {
+      const float v = full.at<float>(y, x);
+      EXPECT_LE(v, static_cast<float>(x)) << "a match inside the right image only";
+      // Left of x = 23 the true match lies outside the right image (no right answer exists).
+      if (v > 0.0f && x >= 23 + 7) {
+        ++matched_full;
+        EXPECT_NEAR(v, 23.0f, 0.5f) << x << "," << y;
+      }
+      matched_border += opencv_border.at<float>(y, x) > 0.0f ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(matched_border, 0);
+  EXPECT_GT(matched_full, 95 * (49 - 30)) << "columns x >= 23 + half a window are matched";
+}
+
 INSTANTIATE_TEST_SUITE_P(BothMatchers, MatcherTest,
                          ::testing::Values(MatcherKind::kBlockMatching, MatcherKind::kSemiGlobal));
 

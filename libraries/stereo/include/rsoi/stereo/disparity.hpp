@@ -29,6 +29,10 @@ struct MatcherOptions {
   int speckle_window = 100;       ///< px, 0 = off
   int speckle_range = 2;          ///< px of disparity within a speckle
   int disp12_max_diff = 1;        ///< left-right check (px), < 0 = off
+  /// OpenCV leaves the left-most min + num disparities columns unmatched (the full range does
+  /// not fit there). Padding both images on the left with black lets every column be matched
+  /// over the disparities that fit (d <= x); a match reaching into the padding is discarded.
+  bool full_width = true;
   int sgbm_mode = cv::StereoSGBM::MODE_SGBM;
   int sgbm_p1 = 0;                ///< 0: 8 * block_size^2
   int sgbm_p2 = 0;                ///< 0: 32 * block_size^2
@@ -52,7 +56,7 @@ class DisparityMatcher {
  private:
   MatcherOptions options_;
   cv::Ptr<cv::StereoMatcher> matcher_;
-  cv::Mat blur_left_, blur_right_, fixed_point_;
+  cv::Mat blur_left_, blur_right_, padded_left_, padded_right_, fixed_point_;
 };
 
 /// Hole interpolation of SCIENCE §6: every pixel of `mask` (CV_8UC1, non-zero = region of
