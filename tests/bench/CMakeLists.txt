@@ -18,3 +18,9 @@ add_dependencies(rsoi_realtime_bench rsoi_test_plugins)
 # Keep the binaries next to this file's build directory (build-*/tests/bench/), not in bin/.
 set_target_properties(rsoi_bench rsoi_realtime_bench PROPERTIES
                       RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# rsoi_stereo_bench  Google Benchmark: stereo reconstruction frames/s at 1280 x 768 beside raw StereoBM
+add_executable(rsoi_stereo_bench stereo_reconstruction_bench.cpp)
+target_link_libraries(rsoi_stereo_bench PRIVATE rsoi_stereo benchmark::benchmark rsoi_build_flags)
+target_compile_definitions(rsoi_stereo_bench PRIVATE RSOI_OPENCV_DATA_DIR="${RSOI_OPENCV_DATA_DIR}")
+set_target_properties(rsoi_stereo_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -52,8 +52,9 @@ DisparityMatcher::DisparityMatcher(const MatcherOptions& o) : options_(o) {
     bm->setPreFilterCap(o.prefilter_cap);
     bm->setTextureThreshold(o.texture_threshold);
     bm->setUniquenessRatio(o.uniqueness_ratio);
-    bm->setSpeckleWindowSize(o.speckle_window);
-    bm->setSpeckleRange(o.speckle_range * cv::StereoMatcher::DISP_SCALE);  // BM compares fixed-point values
+    // Speckles are removed below, in parallel bands (OpenCV's BM runs cv::filterSpeckles on one
+    // thread after its parallel part).
+    bm->setSpeckleWindowSize(0);
     bm->setDisp12MaxDiff(o.disp12_max_diff);
     matcher_ = bm;
   } else {
@@ -85,6 +86,19 @@ void DisparityMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Ma
     r = &padded_right_;
   }
   matcher_->compute(*l, *r, fixed_point_);
+  if (options_.kind == MatcherKind::kBlockMatching && options_.speckle_window > 0) {
+    const int bands = std::max(1, std::min(cv::getNumThreads(), left.rows / 64));
+    speckle_buffers_.resize(static_cast<std::size_t>(bands));
+    cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
+      for (int b = range.start; b < range.end; ++b) {
+        const int y0 = left.rows * b / bands, y1 = left.rows * (b + 1) / bands;
+        cv::Mat band = fixed_point_(cv::Rect(pad, y0, left.cols, y1 - y0));
+        cv::filterSpeckles(band, (options_.min_disparity - 1) * cv::StereoMatcher::DISP_SCALE, options_.speckle_window,
+                           options_.speckle_range * cv::StereoMatcher::DISP_SCALE,
+                           speckle_buffers_[static_cast<std::size_t>(b)]);
+      }
+    });
+  }
   disparity.create(left.size(), CV_32FC1);
   const int lo = options_.min_disparity * cv::StereoMatcher::DISP_SCALE;
   const int hi = options_.max_disparity * cv::StereoMatcher::DISP_SCALE;
@@ -106,46 +120,55 @@ void HoleInterpolator::SweepVertical(const cv::Mat& d, const cv::Mat& mask, bool
                                      cv::Mat& count) {
   const int w = d.cols;
   const int s = downward ? 0 : 1;
-  const auto limit = static_cast<std::uint8_t>(max_distance_);
+  const int limit = max_distance_;
   // Per direction (source column offset -1, 0, +1) the nearest valid disparity on the line
-  // through each column of the current row and its distance in steps; two rows, swapped.
+  // through each column of the current row and its distance in steps (saturating at kNone);
+  // two rows, swapped. The loops are branch-free so that the compiler vectorises them.
   for (int j = 0; j < 3; ++j) {
     line_val_[s][j].assign(2 * static_cast<std::size_t>(w), 0.0f);
     line_dist_[s][j].assign(2 * static_cast<std::size_t>(w), kNone);
   }
+  hole_[s].resize(static_cast<std::size_t>(w));
+  std::uint8_t* hole = hole_[s].data();
   int cur = 0;
   for (int step = 0; step < d.rows; ++step) {
     const int y = downward ? step : d.rows - 1 - step;
     float* sum_row = sum.ptr<float>(y);
     std::uint8_t* count_row = count.ptr<std::uint8_t>(y);
-    std::fill(sum_row, sum_row + w, 0.0f);
-    std::fill(count_row, count_row + w, std::uint8_t{0});
-    const int prev = 1 - cur;
-    const float* src = step == 0 ? nullptr : d.ptr<float>(downward ? y - 1 : y + 1);
     const float* row = d.ptr<float>(y);
     const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+    for (int x = 0; x < w; ++x) {
+      hole[x] = static_cast<std::uint8_t>((row[x] == 0.0f) & (m[x] != 0));
+      sum_row[x] = 0.0f;
+      count_row[x] = 0;
+    }
+    const int prev = 1 - cur;
+    const float* src = step == 0 ? nullptr : d.ptr<float>(downward ? y - 1 : y + 1);
     for (int j = 0; j < 3; ++j) {
       const int dx = j - 1;
       float* val = line_val_[s][j].data() + static_cast<std::size_t>(cur) * w;
-      std::uint8_t* dist = line_dist_[s][j].data() + static_cast<std::size_t>(cur) * w;
+      std::uint8_t* dist = line_dist_[s][j].data() + static_cast<std::size_t>(prev) * w;
+      std::uint8_t* out_dist = line_dist_[s][j].data() + static_cast<std::size_t>(cur) * w;
       const float* pval = line_val_[s][j].data() + static_cast<std::size_t>(prev) * w;
-      const std::uint8_t* pdist = line_dist_[s][j].data() + static_cast<std::size_t>(prev) * w;
+      const int x0 = std::max(0, -dx);
+      const int x1 = std::min(w, w - dx);
+      if (src == nullptr) {
+        std::fill(out_dist, out_dist + w, kNone);
+      } else {
+        if (x0 > 0) out_dist[0] = kNone;
+        if (x1 < w) out_dist[w - 1] = kNone;
+        for (int x = x0; x < x1; ++x) {
+          const float v = src[x + dx];
+          const bool valid = v > 0.0f;
+          val[x] = valid ? v : pval[x + dx];
+          const int next = std::min<int>(dist[x + dx] + 1, kNone);
+          out_dist[x] = static_cast<std::uint8_t>(valid ? 1 : next);
+        }
+      }
       for (int x = 0; x < w; ++x) {
-        const int xs = x + dx;
-        if (src == nullptr || xs < 0 || xs >= w) {
-          val[x] = 0.0f;
-          dist[x] = kNone;
-        } else if (src[xs] > 0.0f) {
-          val[x] = src[xs];
-          dist[x] = 1;
-        } else {
-          val[x] = pval[xs];
-          dist[x] = pdist[xs] >= limit ? kNone : static_cast<std::uint8_t>(pdist[xs] + 1);
-        }
-        if (dist[x] <= limit && row[x] == 0.0f && m[x] != 0) {
-          sum_row[x] += val[x];
-          ++count_row[x];
-        }
+        const bool use = (hole[x] != 0) & (out_dist[x] <= limit);
+        sum_row[x] += use ? val[x] : 0.0f;
+        count_row[x] = static_cast<std::uint8_t>(count_row[x] + (use ? 1 : 0));
       }
     }
     cur = prev;

@@ -84,6 +84,13 @@ void Reconstruction::Prepare(cv::Size size) {
   }
   roi_box_ = cv::boundingRect(mask_);
   roi_pixels_ = cv::countNonZero(mask_);
+  const int grow = options_.interpolation_distance;
+  interp_box_ = cv::Rect(roi_box_.x - grow, roi_box_.y - grow, roi_box_.width + 2 * grow, roi_box_.height + 2 * grow) &
+                cv::Rect(0, 0, size.width, size.height);
+  // The left margin OpenCV cannot match matters only when the ROI reaches into it.
+  const int margin = options_.matcher.min_disparity +
+                     NumDisparities(options_.matcher.min_disparity, options_.matcher.max_disparity);
+  matcher_.set_full_width(options_.matcher.full_width && roi_box_.x < margin + options_.matcher.block_size);
   if (calibration_) {
     const auto& c = *calibration_;
     cv::initUndistortRectifyMap(c.left.k, c.left.d, c.left.r, c.left.p, size, CV_16SC2, map_left_[0], map_left_[1]);
@@ -125,7 +132,12 @@ FrameStats Reconstruction::Process(const cv::Mat& left, const cv::Mat& right, co
   FrameStats stats;
   stats.roi_pixels = roi_pixels_;
   stats.matched = CountValid(disparity, mask_, roi_box_);
-  if (options_.interpolate) stats.interpolated = interpolator_.Fill(disparity, mask_);
+  if (options_.interpolate) {
+    // Sources farther than the interpolation distance from the ROI cannot reach it: work on the
+    // ROI's box grown by that distance only.
+    cv::Mat d = disparity(interp_box_), m = mask_(interp_box_);
+    stats.interpolated = interpolator_.Fill(d, m);
+  }
   Reproject(disparity, camera, cloud);
   return stats;
 }

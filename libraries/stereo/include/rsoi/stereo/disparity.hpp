@@ -7,6 +7,7 @@
 /// per-frame allocation happens here beyond what OpenCV's matchers do inside compute().
 
 #include <cstdint>
+#include <vector>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
@@ -26,12 +27,13 @@ struct MatcherOptions {
   int prefilter_cap = 31;
   int texture_threshold = 10;     ///< BM
   int uniqueness_ratio = 10;      ///< percent
-  int speckle_window = 100;       ///< px, 0 = off
+  int speckle_window = 100;       ///< px, 0 = off (BM: filtered in parallel row bands; a region cut by a band edge counts per band)
   int speckle_range = 2;          ///< px of disparity within a speckle
   int disp12_max_diff = 1;        ///< left-right check (px), < 0 = off
   /// OpenCV leaves the left-most min + num disparities columns unmatched (the full range does
   /// not fit there). Padding both images on the left with black lets every column be matched
   /// over the disparities that fit (d <= x); a match reaching into the padding is discarded.
+  /// Reconstruction turns it off when the region of interest lies right of that margin.
   bool full_width = true;
   int sgbm_mode = cv::StereoSGBM::MODE_SGBM;
   int sgbm_p1 = 0;                ///< 0: 8 * block_size^2
@@ -52,11 +54,13 @@ class DisparityMatcher {
   /// left, right: CV_8UC1 of one size. disparity: CV_32FC1 in px, 0 where there is none.
   void Compute(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity);
   const MatcherOptions& options() const { return options_; }
+  void set_full_width(bool on) { options_.full_width = on; }
 
  private:
   MatcherOptions options_;
   cv::Ptr<cv::StereoMatcher> matcher_;
   cv::Mat blur_left_, blur_right_, padded_left_, padded_right_, fixed_point_;
+  std::vector<cv::Mat> speckle_buffers_;
 };
 
 /// Hole interpolation of SCIENCE §6: every pixel of `mask` (CV_8UC1, non-zero = region of
@@ -79,6 +83,7 @@ class HoleInterpolator {
   cv::Mat sum_[2], count_[2];
   std::vector<float> line_val_[2][3];
   std::vector<std::uint8_t> line_dist_[2][3];
+  std::vector<std::uint8_t> hole_[2];
 };
 
 }  // namespace rsoi::stereo

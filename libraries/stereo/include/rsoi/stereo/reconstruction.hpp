@@ -70,7 +70,7 @@ class Reconstruction {
   HoleInterpolator interpolator_;
   cv::Size size_;
   cv::Mat mask_;
-  cv::Rect roi_box_;
+  cv::Rect roi_box_, interp_box_;
   int roi_pixels_ = 0;
   cv::Mat map_left_[2], map_right_[2];
   cv::Mat rect_left_, rect_right_, gray_left_, gray_right_;

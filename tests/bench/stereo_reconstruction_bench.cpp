@@ -1,0 +1,127 @@
+// Stereo reconstruction frames/s at 1280 x 768 with 208 disparities (the default range [1, 200]
+// rounded up to a multiple of 16), interpolation included, beside OpenCV's raw StereoBM on the
+// same pair in the same run. Images: the Middlebury Aloe pair of opencv-doc resized to
+// 1280 x 768 (disparities ~40-180 px, real holes), or a synthetic textured pair without it.
+//
+//   build/tests/bench/rsoi_stereo_bench --benchmark_counters_tabular=true
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "rsoi/stereo/reconstruction.hpp"
+
+namespace rsoi::stereo {
+namespace {
+
+const cv::Size kSize(1280, 768);
+
+struct Pair {
+  cv::Mat left, right, gray_left, gray_right;
+};
+
+const Pair& Images() {
+  static const Pair pair = [] {
+    Pair p;
+    const std::filesystem::path dir = RSOI_OPENCV_DATA_DIR;
+    cv::Mat l = cv::imread((dir / "aloeL.jpg").string(), cv::IMREAD_COLOR);
+    cv::Mat r = cv::imread((dir / "aloeR.jpg").string(), cv::IMREAD_COLOR);
+    if (l.empty() || r.empty()) {
+      cv::Mat small(kSize.height / 2, kSize.width / 2 + 100, CV_8UC3);
+      cv::RNG(1).fill(small, cv::RNG::UNIFORM, 0, 256);
+      cv::Mat big;
+      cv::resize(small, big, {}, 2.0, 2.0);
+      l = big(cv::Rect(0, 0, kSize.width, kSize.height)).clone();
+      r = big(cv::Rect(120, 0, kSize.width, kSize.height)).clone();
+    }
+    cv::resize(l, p.left, kSize, 0, 0, cv::INTER_AREA);
+    cv::resize(r, p.right, kSize, 0, 0, cv::INTER_AREA);
+    cv::cvtColor(p.left, p.left, cv::COLOR_BGR2RGB);
+    cv::cvtColor(p.right, p.right, cv::COLOR_BGR2RGB);
+    cv::cvtColor(p.left, p.gray_left, cv::COLOR_RGB2GRAY);
+    cv::cvtColor(p.right, p.gray_right, cv::COLOR_RGB2GRAY);
+    return p;
+  }();
+  return pair;
+}
+
+RectifiedCamera Camera() {
+  msg::CameraInfo info;
+  info.p = {985, 0, 639.5, 0, 0, 985, 383.5, 0, 0, 0, 1, 0};
+  info.baseline_m = 0.12;
+  return RectifiedCamera::FromCameraInfo(info);
+}
+
+void FramesPerSecond(benchmark::State& state) {
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["threads"] = cv::getNumThreads();
+}
+
+void BM_OpenCvStereoBMRaw(benchmark::State& state) {
+  const Pair& p = Images();
+  auto bm = cv::StereoBM::create(NumDisparities(1, 200), 13);
+  bm->setMinDisparity(1);
+  cv::Mat d;
+  for (auto _ : state) {
+    bm->compute(p.gray_left, p.gray_right, d);
+    benchmark::DoNotOptimize(d.data);
+  }
+  FramesPerSecond(state);
+}
+BENCHMARK(BM_OpenCvStereoBMRaw)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The plugin's per-frame work from rgb8 images: grey, low-pass, padded BM, range check, hole
+// interpolation, and the cloud (xyz, rgb, row, col). Arg 1: the ROI is the whole image; arg 0:
+// the central quarter.
+void BM_Reconstruction(benchmark::State& state, MatcherKind kind, bool interpolate) {
+  const Pair& p = Images();
+  ReconstructionOptions o;
+  o.matcher.kind = kind;
+  o.interpolate = interpolate;
+  if (state.range(0) == 0) o.roi = {{320, 192}, {960, 192}, {960, 576}, {320, 576}};
+  Reconstruction rec(o);
+  const RectifiedCamera cam = Camera();
+  cv::Mat d;
+  msg::PointCloudData cloud;
+  FrameStats s;
+  for (auto _ : state) {
+    s = rec.Process(p.left, p.right, cam, d, cloud);
+    benchmark::DoNotOptimize(cloud.xyz.data());
+  }
+  FramesPerSecond(state);
+  state.counters["points"] = static_cast<double>(cloud.size());
+  state.counters["filled"] = s.interpolated;
+}
+BENCHMARK_CAPTURE(BM_Reconstruction, bm, MatcherKind::kBlockMatching, true)
+    ->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Reconstruction, bm_no_interpolation, MatcherKind::kBlockMatching, false)
+    ->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Reconstruction, sgbm, MatcherKind::kSemiGlobal, true)
+    ->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+void BM_HoleInterpolation(benchmark::State& state) {
+  const Pair& p = Images();
+  MatcherOptions mo;
+  DisparityMatcher m(mo);
+  cv::Mat raw, d;
+  m.Compute(p.gray_left, p.gray_right, raw);
+  const cv::Mat mask(kSize, CV_8UC1, cv::Scalar(255));
+  HoleInterpolator interp(20);
+  int filled = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    raw.copyTo(d);
+    state.ResumeTiming();
+    filled = interp.Fill(d, mask);
+  }
+  state.counters["filled"] = filled;
+}
+BENCHMARK(BM_HoleInterpolation)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace rsoi::stereo
+
+BENCHMARK_MAIN();
