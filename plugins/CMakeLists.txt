@@ -32,3 +32,6 @@ add_subdirectory(estimator/rls_hunt_crossley)
 add_subdirectory(estimator/rls_kelvin_voigt)
 add_subdirectory(estimator/adaptive_identification)
 add_subdirectory(estimator/multi_estimator)
+# Stereo reconstruction (issue 8).
+add_subdirectory(vision/stereo_reconstruction)
+add_subdirectory(sensor/stereo_files)
