@@ -75,6 +75,7 @@ add_subdirectory(sdk)
 add_subdirectory(framework)
 add_subdirectory(sdk/testing)
 add_subdirectory(libraries/phantom)  # domain library for plugins: the tissue phantom model
+add_subdirectory(libraries/frvf)  # domain library: the point-cloud forbidden-region virtual fixture
 add_subdirectory(plugins)
 if(RSOI_BUILD_TESTS OR RSOI_BUILD_BENCHMARKS)
   add_subdirectory(tests)

@@ -26,3 +26,10 @@ add_subdirectory(sensor/stereo_camera_sim)
 add_subdirectory(robot/sim_arm)
 add_subdirectory(operator/scripted)
 add_subdirectory(controller/position_position)
+
+# Forbidden-region virtual fixtures.
+add_subdirectory(controller/wrench_sum)
+add_subdirectory(vision/depth_to_cloud)
+add_subdirectory(vision/forbidden_region)
+add_subdirectory(virtual_fixture/point_cloud_frvf)
+add_subdirectory(sink/fixture_metrics)
