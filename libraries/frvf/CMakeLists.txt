@@ -15,4 +15,16 @@ if(RSOI_BUILD_TESTS)
   add_executable(rsoi_frvf_test test/kd_tree_test.cpp test/fixture_test.cpp)
   target_link_libraries(rsoi_frvf_test PRIVATE rsoi_frvf rsoi_build_flags GTest::gtest_main)
   gtest_discover_tests(rsoi_frvf_test)
+
+  # The dissertation's studies (4.3.4) on the phantom seen by the simulated camera: CSV + PNG here.
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+  add_executable(rsoi_frvf_study_test test/frvf_study_test.cpp
+                 ${PROJECT_SOURCE_DIR}/plugins/sensor/stereo_camera_sim/src/camera.cpp)
+  target_include_directories(rsoi_frvf_study_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/sensor/stereo_camera_sim/src)
+  target_include_directories(rsoi_frvf_study_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(rsoi_frvf_study_test PRIVATE rsoi_frvf rsoi_phantom rsoi::sdk opencv_core opencv_imgproc
+                        opencv_imgcodecs rsoi_build_flags GTest::gtest_main)
+  target_compile_definitions(rsoi_frvf_study_test PRIVATE RSOI_PHANTOM_DIR="${PROJECT_SOURCE_DIR}/manifests/phantoms"
+                             RSOI_STUDY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  gtest_discover_tests(rsoi_frvf_study_test PROPERTIES TIMEOUT 600)
 endif()
