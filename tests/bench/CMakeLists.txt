@@ -18,3 +18,11 @@ add_dependencies(rsoi_realtime_bench rsoi_test_plugins)
 # Keep the binaries next to this file's build directory (build-*/tests/bench/), not in bin/.
 set_target_properties(rsoi_bench rsoi_realtime_bench PROPERTIES
                       RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# rsoi_frvf_bench: the virtual fixture's per-tick force query against PCL's k-d tree and the
+# dissertation's sort-all search, N = 1k, 10k, 100k.
+find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree)
+add_executable(rsoi_frvf_bench frvf_bench.cpp)
+target_include_directories(rsoi_frvf_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(rsoi_frvf_bench PRIVATE rsoi_frvf ${PCL_LIBRARIES} benchmark::benchmark rsoi_build_flags)
+set_target_properties(rsoi_frvf_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

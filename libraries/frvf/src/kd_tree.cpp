@@ -25,16 +25,18 @@ KdTree::KdTree(const std::vector<Eigen::Vector3d>& points) {
 std::uint32_t KdTree::Build(std::uint32_t begin, std::uint32_t end, int depth) {
   const auto id = static_cast<std::uint32_t>(nodes_.size());
   nodes_.emplace_back();
-  if (end - begin <= kLeafSize || depth >= kMaxDepth - 1) {
-    nodes_[id].begin = begin;
-    nodes_[id].end = end;
-    return id;
-  }
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
   for (std::uint32_t i = begin; i < end; ++i) {
     lo = lo.cwiseMin(pts_[original_index_[i]]);
     hi = hi.cwiseMax(pts_[original_index_[i]]);
+  }
+  nodes_[id].lo = lo;
+  nodes_[id].hi = hi;
+  if (end - begin <= kLeafSize || depth >= kMaxDepth - 1) {
+    nodes_[id].begin = begin;
+    nodes_[id].end = end;
+    return id;
   }
   int axis = 0;
   (hi - lo).maxCoeff(&axis);
@@ -43,12 +45,10 @@ std::uint32_t KdTree::Build(std::uint32_t begin, std::uint32_t end, int depth) {
   std::nth_element(first + begin, first + mid, first + end, [&](std::uint32_t a, std::uint32_t b) {
     return pts_[a][axis] < pts_[b][axis];
   });
-  const double split = pts_[original_index_[mid]][axis];
   const std::uint32_t left = Build(begin, mid, depth + 1);
   const std::uint32_t right = Build(mid, end, depth + 1);
   Node& node = nodes_[id];
-  node.axis = axis;
-  node.split = split;
+  node.leaf = false;
   node.left = left;
   node.right = right;
   return id;
@@ -64,19 +64,26 @@ std::uint32_t KdTree::Nearest(const Eigen::Vector3d& q, std::uint32_t hint) cons
   };
   Pending stack[kMaxDepth + 1];
   int top = 0;
-  stack[top++] = {0u, 0.0};
+  stack[top++] = {0u, BoxDistance2(nodes_[0], q)};
   while (top > 0) {
     const Pending p = stack[--top];
     if (p.lower_d2 >= best_d2) continue;
     const Node* node = &nodes_[p.node];
-    while (node->axis >= 0) {
-      const double diff = q[node->axis] - node->split;
-      const std::uint32_t near = diff < 0.0 ? node->left : node->right;
-      const std::uint32_t far = diff < 0.0 ? node->right : node->left;
-      // Points equal to the split sit on either side, so the far side's bound is |diff|, never less.
-      if (diff * diff < best_d2) stack[top++] = {far, diff * diff};
+    bool pruned = false;
+    while (!node->leaf) {
+      const double dl = BoxDistance2(nodes_[node->left], q), dr = BoxDistance2(nodes_[node->right], q);
+      const bool left_first = dl <= dr;
+      const std::uint32_t near = left_first ? node->left : node->right;
+      const std::uint32_t far = left_first ? node->right : node->left;
+      const double near_d2 = left_first ? dl : dr, far_d2 = left_first ? dr : dl;
+      if (far_d2 < best_d2) stack[top++] = {far, far_d2};
+      if (near_d2 >= best_d2) {
+        pruned = true;
+        break;
+      }
       node = &nodes_[near];
     }
+    if (pruned) continue;
     for (std::uint32_t i = node->begin; i < node->end; ++i) {
       const double d2 = (pts_[i] - q).squaredNorm();
       if (d2 < best_d2) {

@@ -33,14 +33,21 @@ class KdTree {
   bool empty() const { return original_index_.empty(); }
 
  private:
+  // Each node keeps the bounding box of its points: the box distance, not the split plane's, is
+  // what prunes when the tool hovers millimetres above a dense surface (a split-plane bound sees
+  // only the lateral offset and would visit every point under the ball of radius "height").
   struct Node {
-    double split = 0.0;
+    Eigen::Vector3d lo = Eigen::Vector3d::Zero();
+    Eigen::Vector3d hi = Eigen::Vector3d::Zero();
     std::uint32_t begin = 0;  // leaf: range in pts_
     std::uint32_t end = 0;
     std::uint32_t left = 0;   // inner: the children
     std::uint32_t right = 0;
-    std::int32_t axis = -1;   // -1: leaf
+    bool leaf = true;
   };
+  static double BoxDistance2(const Node& n, const Eigen::Vector3d& q) {
+    return (q.cwiseMax(n.lo).cwiseMin(n.hi) - q).squaredNorm();
+  }
   std::uint32_t Build(std::uint32_t begin, std::uint32_t end, int depth);
 
   static constexpr std::uint32_t kLeafSize = 8;
