@@ -33,3 +33,7 @@ add_subdirectory(vision/depth_to_cloud)
 add_subdirectory(vision/forbidden_region)
 add_subdirectory(virtual_fixture/point_cloud_frvf)
 add_subdirectory(sink/fixture_metrics)
+
+# Stereo reconstruction (issue 8).
+add_subdirectory(vision/stereo_reconstruction)
+add_subdirectory(sensor/stereo_files)
