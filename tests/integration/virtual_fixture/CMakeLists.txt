@@ -8,6 +8,6 @@ target_include_directories(rsoi_virtual_fixture_test SYSTEM PRIVATE ${OpenCV_INC
 target_compile_definitions(rsoi_virtual_fixture_test PRIVATE RSOI_BINARY="$<TARGET_FILE:rsoi>"
                            RSOI_FIGURE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 add_dependencies(rsoi_virtual_fixture_test rsoi sim_arm position_position scripted tissue_phantom force_sensor
-                 csv_sink stereo_camera_sim depth_to_cloud forbidden_region point_cloud_frvf wrench_sum fixture_metrics)
+                 csv_sink stereo_camera_sim stereo_reconstruction forbidden_region point_cloud_frvf wrench_sum fixture_metrics)
 gtest_discover_tests(rsoi_virtual_fixture_test DISCOVERY_MODE PRE_TEST WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                      PROPERTIES TIMEOUT 900)
