@@ -38,9 +38,11 @@ fs::path Dir(const std::string& tag) {
   return d;
 }
 
-// The bound stated in the manifest's README section: the operator traces with 0.5 N against a
-// 160 N/m wall, i.e. 3.1 mm at rest, plus the touch-down overshoot and the smoothing of the hill.
-constexpr double kPenetrationBoundM = 0.006;
+// The bound stated in the README section: the operator traces with 0.5 N against a 160 N/m wall,
+// i.e. 3.1 mm at rest, plus how far the reconstructed and filtered wall lies below the true one
+// (about 2 mm here), plus up to 2 mm of touch-down overshoot and lag of the master-slave loop.
+constexpr double kPenetrationBoundM = 0.008;
+constexpr double kSpringM = 0.5 / 160.0, kOvershootM = 0.002;
 
 TEST(VirtualFixtureDemo, TheFixtureKeepsTheSlaveAboveTheWallAndTeleoperationAloneDoesNot) {
   const fs::path vf = Dir("vf"), vf2 = Dir("vf2"), tele = Dir("tele");
@@ -53,6 +55,7 @@ TEST(VirtualFixtureDemo, TheFixtureKeepsTheSlaveAboveTheWallAndTeleoperationAlon
   EXPECT_TRUE(m["fixture_active"].get<bool>());
   EXPECT_GT(m["ticks_inside_region"].get<int>(), 3000) << "the path must cross the region";
   EXPECT_LE(m["penetration_max_m"].get<double>(), kPenetrationBoundM);
+  EXPECT_LE(m["penetration_max_m"].get<double>(), kSpringM + m["surface_below_truth_max_m"].get<double>() + kOvershootM);
   EXPECT_EQ(m["tissue_penetration_max_m"].get<double>(), 0.0) << "inside the region the slave never touches the tissue";
   EXPECT_GT(m["cloud_points"].get<int>(), 100);
   EXPECT_LT(m["normal_error_deg_mean"].get<double>(), 10.0);

@@ -132,9 +132,12 @@ class FixtureMetrics final : public rsoi::Component {
     m["wall_clearance_min_m"] = measured ? nlohmann::json(-wall_pen_) : nlohmann::json(nullptr);
     m["tissue_penetration_max_m"] = measured ? nlohmann::json(std::max(0.0, tissue_pen_)) : nlohmann::json(nullptr);
     if (surface_msg_ && surface_msg_->normals.size() == surface_msg_->size() && surface_msg_->size() > 0) {
-      double sum = 0.0, worst = 0.0;
+      double sum = 0.0, worst = 0.0, height_sum = 0.0, below = 0.0;
       for (std::size_t i = 0; i < surface_msg_->size(); ++i) {
         const Eigen::Vector3d p = surface_msg_->xyz[i].cast<double>() - origin_;
+        const double dz = p.z() - phantom_->Height(p.x(), p.y());
+        height_sum += std::abs(dz);
+        below = std::max(below, -dz);
         const Eigen::Vector3d n = surface_msg_->normals[i].cast<double>().normalized();
         const double e = std::acos(std::clamp(n.dot(phantom_->Normal(p.x(), p.y())), -1.0, 1.0)) * 180.0 / M_PI;
         sum += e;
@@ -143,6 +146,8 @@ class FixtureMetrics final : public rsoi::Component {
       m["cloud_points"] = surface_msg_->size();
       m["normal_error_deg_mean"] = sum / static_cast<double>(surface_msg_->size());
       m["normal_error_deg_max"] = worst;
+      m["surface_height_error_mean_m"] = height_sum / static_cast<double>(surface_msg_->size());
+      m["surface_below_truth_max_m"] = below;
     } else {
       m["cloud_points"] = region_points_;  // no fixture ran: the cloud is the region's
       m["normal_error_deg_mean"] = nullptr;
