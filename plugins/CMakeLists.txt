@@ -32,6 +32,13 @@ add_subdirectory(estimator/rls_hunt_crossley)
 add_subdirectory(estimator/rls_kelvin_voigt)
 add_subdirectory(estimator/adaptive_identification)
 add_subdirectory(estimator/multi_estimator)
+# Forbidden-region virtual fixtures.
+add_subdirectory(controller/wrench_sum)
+add_subdirectory(vision/depth_to_cloud)
+add_subdirectory(vision/forbidden_region)
+add_subdirectory(virtual_fixture/point_cloud_frvf)
+add_subdirectory(sink/fixture_metrics)
+
 # Stereo reconstruction (issue 8).
 add_subdirectory(vision/stereo_reconstruction)
 add_subdirectory(sensor/stereo_files)

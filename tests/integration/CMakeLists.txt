@@ -12,3 +12,4 @@ add_subdirectory(multiprocess)
 
 # Palpation trials and the offline tissue-model validation (rsoi-tissue-validate).
 add_subdirectory(palpation_trials)
+add_subdirectory(virtual_fixture)
