@@ -75,6 +75,8 @@ add_subdirectory(sdk)
 add_subdirectory(framework)
 add_subdirectory(sdk/testing)
 add_subdirectory(libraries/phantom)  # domain library for plugins: the tissue phantom model
+add_subdirectory(libraries/registration)  # robot, camera and local frames: three-point frame, rigid fit
+add_subdirectory(libraries/stiffness_map)  # the stiffness map and its HSL overlay rendering
 add_subdirectory(plugins)
 if(RSOI_BUILD_TESTS OR RSOI_BUILD_BENCHMARKS)
   add_subdirectory(tests)
