@@ -26,3 +26,9 @@ add_subdirectory(sensor/stereo_camera_sim)
 add_subdirectory(robot/sim_arm)
 add_subdirectory(operator/scripted)
 add_subdirectory(controller/position_position)
+
+# Palpation with the stiffness overlay (registration, overlay, image output, lump evaluation).
+add_subdirectory(vision/tool_registration)
+add_subdirectory(overlay/stiffness_map)
+add_subdirectory(sink/image_writer)
+add_subdirectory(sink/lump_evaluation)

@@ -18,3 +18,8 @@ add_dependencies(rsoi_realtime_bench rsoi_test_plugins)
 # Keep the binaries next to this file's build directory (build-*/tests/bench/), not in bin/.
 set_target_properties(rsoi_bench rsoi_realtime_bench PROPERTIES
                       RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# rsoi_overlay_bench: the stiffness overlay's render time at 1280 x 768 (one core).
+add_executable(rsoi_overlay_bench stiffness_overlay_bench.cpp)
+target_link_libraries(rsoi_overlay_bench PRIVATE rsoi_stiffness_map benchmark::benchmark rsoi_build_flags)
+set_target_properties(rsoi_overlay_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

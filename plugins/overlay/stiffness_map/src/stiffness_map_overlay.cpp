@@ -1,0 +1,344 @@
+// overlay/stiffness_map: the HSL stiffness map of the palpated tissue on the stereo video
+// (Yamamoto 2011, 2.4.2 and 4.2.7). See README.md.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <rsoi/rsoi.hpp>
+#include <rsoi/stiffness_map/stiffness_map.hpp>
+
+namespace {
+
+namespace sm = rsoi::stiffness_map;
+
+struct Palpation {
+  Eigen::Vector3d location = Eigen::Vector3d::Zero();  // robot frame, fixed at contact
+  double stiffness = 0.0;
+  bool painted = false;  // a usable estimate arrived (and, if asked, the estimator converged)
+};
+
+bool SameTransform(const rsoi::msg::Transform& a, const rsoi::msg::Transform& b) {
+  return a.translation == b.translation && a.rotation.coeffs() == b.rotation.coeffs();
+}
+
+rsoi::msg::Image NewImage(const rsoi::msg::Header& header, int width, int height, const std::string& encoding,
+                          int bytes_per_pixel, cv::Mat* view) {
+  rsoi::msg::Image image;
+  image.header = header;
+  image.width = static_cast<std::uint32_t>(width);
+  image.height = static_cast<std::uint32_t>(height);
+  image.stride = static_cast<std::uint32_t>(width * bytes_per_pixel);
+  image.encoding = encoding;
+  auto data = std::make_shared<std::vector<std::uint8_t>>(static_cast<std::size_t>(image.stride) * image.height);
+  *view = cv::Mat(height, width, bytes_per_pixel == 3 ? CV_8UC3 : CV_32FC2, data->data(), image.stride);
+  image.data = std::move(data);
+  return image;
+}
+
+class StiffnessMapOverlay final : public rsoi::Component {
+ public:
+  StiffnessMapOverlay()
+      : estimate_(DeclareInput<rsoi::msg::TissueEstimate>(
+            "estimate", {.units = "N/m^n, m", .doc = "Online tissue estimate: stiffness, contact, palpated point (robot frame)."})),
+        stereo_(DeclareInput<rsoi::msg::StereoImage>("stereo", {.units = "", .doc = "Rectified stereo video, rgb8."})),
+        camera_info_(DeclareInput<rsoi::msg::CameraInfo>(
+            "camera_info", {.units = "px, m", .doc = "The left camera's model and the stereo baseline."})),
+        camera_to_robot_(DeclareInput<rsoi::msg::Transform>(
+            "camera_to_robot", {.units = "m", .doc = "Pose of the left camera in the robot frame (registration)."})),
+        local_to_robot_(DeclareInput<rsoi::msg::Transform>(
+            "local_to_robot",
+            {.units = "m", .doc = "Pose of the local tissue frame in the robot frame; the map lies in its x-y plane.",
+             .required = false})),
+        overlay_left_(DeclareOutput<rsoi::msg::Image>("overlay_left", {.units = "", .doc = "Left video with the overlay, rgb8."})),
+        overlay_right_(
+            DeclareOutput<rsoi::msg::Image>("overlay_right", {.units = "", .doc = "Right video with the overlay, rgb8."})),
+        map_(DeclareOutput<rsoi::msg::Image>("map", {.units = "", .doc = "The map texture alone with a colour bar, rgb8, +y up."})),
+        map_values_(DeclareOutput<rsoi::msg::Image>(
+            "map_values", {.units = "N/m^n, 1",
+                           .doc = "Per texel of the region of interest: blended stiffness and summed saturation, 32FC2, row 0 = smallest y."})) {}
+
+ protected:
+  rsoi::CallbackReturn OnConfigure(const rsoi::Config& config) override {
+    style_.k_min = config.Get<double>("k_min");
+    style_.k_max = config.Get<double>("k_max");
+    if (!(style_.k_max > style_.k_min)) config.Fail("k_max", "expected k_max > k_min");
+    style_.alpha = config.Get<double>("alpha");
+    style_.cutoff = config.Get<double>("cutoff");
+    adaptive_ = config.Get<std::string>("range") == "adaptive";
+    use_index_ = config.Get<std::string>("stiffness_field") == "stiffness_index";
+    wait_converged_ = config.Get<bool>("wait_for_converged");
+    disc_radius_ = config.Get<double>("disc_radius_m");
+    floor_ = config.Get<double>("floor");
+    if (floor_ > style_.cutoff) config.Fail("floor", "expected floor <= cutoff (a circle is drawn out to the cutoff)");
+    texel_ = config.Get<double>("texel_m");
+    const std::vector<double> roi = config.Get<std::vector<double>>("roi_m");
+    if (roi.size() != 4 || !(roi[2] > roi[0]) || !(roi[3] > roi[1])) {
+      config.Fail("roi_m", "expected [x_min, y_min, x_max, y_max] with x_max > x_min and y_max > y_min");
+    }
+    roi_origin_ = {roi[0], roi[1]};
+    const double cols = std::ceil((roi[2] - roi[0]) / texel_ - 1e-9);
+    const double rows = std::ceil((roi[3] - roi[1]) / texel_ - 1e-9);
+    if (cols * rows > 4.0e7) config.Fail("texel_m", "expected at most 4e7 texels over roi_m");
+    map_acc_.emplace(static_cast<int>(cols), static_cast<int>(rows), floor_);
+    map_scale_ = config.Get<int>("map_scale");
+    colour_bar_ = config.Get<bool>("colour_bar");
+    units_ = config.Get<std::string>("units");
+    frame_id_ = config.Get<std::string>("frame_id");
+    return rsoi::CallbackReturn::kSuccess;
+  }
+
+  rsoi::CallbackReturn OnActivate() override {
+    finished_.clear();
+    current_.reset();
+    dropped_ = 0;
+    have_camera_ = false;
+    have_info_ = false;
+    local_in_robot_ = Eigen::Isometry3d::Identity();
+    local_msg_ = {};
+    RebuildMap();
+    left_acc_.reset();
+    right_acc_.reset();
+    return rsoi::CallbackReturn::kSuccess;
+  }
+
+  rsoi::StepResult OnStep() override {
+    const bool palpations_changed = DrainEstimates();
+    const bool geometry_changed = ReadGeometry();
+    if (geometry_changed) RebuildImages();
+    if (palpations_changed) UpdateRange();
+    if (stereo_.Read() == rsoi::ReadStatus::kNew) RenderOverlays();
+    RenderMapOutputs();
+    return rsoi::StepResult::kOk;
+  }
+
+  rsoi::CallbackReturn OnDeactivate() override {
+    Log(rsoi::LogLevel::kInfo, std::to_string(finished_.size()) + " palpations mapped, " + std::to_string(dropped_) +
+                                   " dropped (no usable estimate before release)");
+    return rsoi::CallbackReturn::kSuccess;
+  }
+
+ private:
+  double ValueOf(const rsoi::msg::TissueEstimate& e) const { return use_index_ ? e.stiffness_index : e.stiffness; }
+
+  // Palpated point fixed at contact, released at loss of contact; true when a palpation finished.
+  bool DrainEstimates() {
+    bool finished = false;
+    while (estimate_.Read() == rsoi::ReadStatus::kNew) {
+      const rsoi::msg::TissueEstimate& e = estimate_.value();
+      if (e.in_contact && !current_ && e.contact_location.allFinite()) current_ = Palpation{e.contact_location, 0.0, false};
+      if (e.in_contact && current_) {
+        const double k = ValueOf(e);
+        if (std::isfinite(k) && (!wait_converged_ || e.converged)) {
+          current_->stiffness = k;
+          current_->painted = true;
+        }
+      }
+      if (!e.in_contact && current_) {
+        if (current_->painted) {
+          finished_.push_back(*current_);
+          AddToAccumulators(finished_.back());
+        } else {
+          ++dropped_;
+        }
+        current_.reset();
+        finished = true;
+      }
+    }
+    return finished || current_.has_value();
+  }
+
+  bool ReadGeometry() {
+    bool changed = false;
+    if (IsFresh(camera_to_robot_.Read())) {
+      const auto& t = camera_to_robot_.value();
+      if (t.translation.allFinite() && t.rotation.coeffs().allFinite() && t.rotation.norm() > 0.5 &&
+          (!have_camera_ || !SameTransform(t, camera_msg_))) {
+        camera_msg_ = t;
+        camera_in_robot_ = t.ToIsometry();
+        camera_in_robot_.linear() = t.rotation.normalized().toRotationMatrix();
+        have_camera_ = true;
+        changed = true;
+      }
+    }
+    if (local_to_robot_.connected() && IsFresh(local_to_robot_.Read())) {
+      const auto& t = local_to_robot_.value();
+      if (t.translation.allFinite() && t.rotation.coeffs().allFinite() && t.rotation.norm() > 0.5 &&
+          !SameTransform(t, local_msg_)) {
+        local_msg_ = t;
+        local_in_robot_ = t.ToIsometry();
+        local_in_robot_.linear() = t.rotation.normalized().toRotationMatrix();
+        RebuildMap();
+      }
+    }
+    if (IsFresh(camera_info_.Read())) {
+      const auto& c = camera_info_.value();
+      sm::StereoModel m{.fx = c.k[0], .fy = c.k[4], .cx = c.k[2], .cy = c.k[5], .baseline = c.baseline_m,
+                        .width = static_cast<int>(c.width), .height = static_cast<int>(c.height)};
+      const bool valid = m.fx > 0 && m.fy > 0 && m.width > 0 && m.height > 0 && std::isfinite(m.cx) &&
+                         std::isfinite(m.cy) && std::isfinite(m.baseline);
+      if (valid && (!have_info_ || m.fx != model_.fx || m.fy != model_.fy || m.cx != model_.cx || m.cy != model_.cy ||
+                    m.baseline != model_.baseline || m.width != model_.width || m.height != model_.height)) {
+        model_ = m;
+        have_info_ = true;
+        changed = true;
+      }
+    }
+    return changed;
+  }
+
+  std::optional<sm::Splat> ImageSplat(const Palpation& p, bool right) const {
+    const Eigen::Vector3d c = camera_in_robot_.inverse() * p.location;
+    const auto uv = model_.Project(c, right);
+    if (!uv) return std::nullopt;
+    return sm::Splat{uv->x(), uv->y(), sm::SigmaForRadius(model_.RadiusPx(disc_radius_, c.z())), p.stiffness};
+  }
+
+  sm::Splat MapSplat(const Palpation& p) const {
+    const Eigen::Vector3d l = local_in_robot_.inverse() * p.location;  // projected along local z
+    return {(l.x() - roi_origin_.x()) / texel_ - 0.5, (l.y() - roi_origin_.y()) / texel_ - 0.5,
+            sm::SigmaForRadius(disc_radius_ / texel_), p.stiffness};
+  }
+
+  void AddToAccumulators(const Palpation& p) {
+    map_acc_->Add(MapSplat(p));
+    if (left_acc_ && right_acc_) {
+      if (const auto s = ImageSplat(p, false)) left_acc_->Add(*s);
+      if (const auto s = ImageSplat(p, true)) right_acc_->Add(*s);
+    }
+  }
+
+  void RebuildImages() {
+    left_acc_.reset();
+    right_acc_.reset();
+    if (!have_camera_ || !have_info_) return;
+    left_acc_.emplace(model_.width, model_.height, floor_);
+    right_acc_.emplace(model_.width, model_.height, floor_);
+    for (const Palpation& p : finished_) {
+      if (const auto s = ImageSplat(p, false)) left_acc_->Add(*s);
+      if (const auto s = ImageSplat(p, true)) right_acc_->Add(*s);
+    }
+  }
+
+  void RebuildMap() {
+    map_acc_->Clear();
+    for (const Palpation& p : finished_) map_acc_->Add(MapSplat(p));
+  }
+
+  void UpdateRange() {
+    if (!adaptive_) return;
+    double lo = INFINITY;
+    double hi = -INFINITY;
+    for (const Palpation& p : finished_) {
+      lo = std::min(lo, p.stiffness);
+      hi = std::max(hi, p.stiffness);
+    }
+    if (current_ && current_->painted) {
+      lo = std::min(lo, current_->stiffness);
+      hi = std::max(hi, current_->stiffness);
+    }
+    if (hi > lo) {
+      style_.k_min = lo;
+      style_.k_max = hi;
+    }
+  }
+
+  void RenderOne(const rsoi::msg::Image& in, bool right, rsoi::OutputPort<rsoi::msg::Image>& port) {
+    if (in.empty() || in.encoding != "rgb8" || in.stride < 3 * in.width ||
+        in.data->size() < static_cast<std::size_t>(in.stride) * in.height) {
+      return;  // not an image this overlay can draw on: nothing is published rather than a wrong one
+    }
+    const cv::Mat video(static_cast<int>(in.height), static_cast<int>(in.width), CV_8UC3,
+                        const_cast<std::uint8_t*>(in.data->data()), in.stride);
+    cv::Mat out;
+    rsoi::msg::Image msg = NewImage(in.header, video.cols, video.rows, "rgb8", 3, &out);
+    std::optional<sm::Accumulator>& acc = right ? right_acc_ : left_acc_;
+    if (acc && acc->width() == video.cols && acc->height() == video.rows) {
+      std::optional<sm::Splat> live;
+      if (current_ && current_->painted) live = ImageSplat(*current_, right);
+      sm::Composite(video, *acc, live, style_, scratch_, out);
+    } else {
+      video.copyTo(out);  // no registration or camera model yet: the plain video
+    }
+    if (colour_bar_) {
+      const int h = std::max(20, video.rows / 3);
+      const int w = std::max(8, video.cols / 60);
+      sm::DrawColourBar(out, cv::Rect(video.cols - w - 70, 12, w, h), style_, units_);
+    }
+    port.Write(msg);
+  }
+
+  void RenderOverlays() {
+    const rsoi::msg::StereoImage& s = stereo_.value();
+    RenderOne(s.left, false, overlay_left_);
+    RenderOne(s.right, true, overlay_right_);
+  }
+
+  void RenderMapOutputs() {
+    rsoi::msg::Header header;
+    header.stamp_ns = Now();
+    header.frame_id = frame_id_;
+    header.seq = ++map_seq_;
+    const cv::Mat rendered = sm::RenderMap(*map_acc_, style_, map_scale_, units_);
+    cv::Mat view;
+    rsoi::msg::Image map = NewImage(header, rendered.cols, rendered.rows, "rgb8", 3, &view);
+    rendered.copyTo(view);
+    map_.Write(map);
+    rsoi::msg::Image values = NewImage(header, map_acc_->width(), map_acc_->height(), "32FC2", 8, &view);
+    for (int y = 0; y < map_acc_->height(); ++y) {
+      auto* row = view.ptr<cv::Vec2f>(y);
+      for (int x = 0; x < map_acc_->width(); ++x) {
+        const float h = map_acc_->sum_h(x, y);
+        row[x] = cv::Vec2f(h > 0.0f ? map_acc_->sum_hk(x, y) / h : 0.0f, h);
+      }
+    }
+    map_values_.Write(values);
+  }
+
+  rsoi::InputPort<rsoi::msg::TissueEstimate>& estimate_;
+  rsoi::InputPort<rsoi::msg::StereoImage>& stereo_;
+  rsoi::InputPort<rsoi::msg::CameraInfo>& camera_info_;
+  rsoi::InputPort<rsoi::msg::Transform>& camera_to_robot_;
+  rsoi::InputPort<rsoi::msg::Transform>& local_to_robot_;
+  rsoi::OutputPort<rsoi::msg::Image>& overlay_left_;
+  rsoi::OutputPort<rsoi::msg::Image>& overlay_right_;
+  rsoi::OutputPort<rsoi::msg::Image>& map_;
+  rsoi::OutputPort<rsoi::msg::Image>& map_values_;
+
+  sm::Style style_;
+  bool adaptive_ = false;
+  bool use_index_ = false;
+  bool wait_converged_ = false;
+  double disc_radius_ = 0.005;
+  double floor_ = 1e-3;
+  double texel_ = 0.0005;
+  Eigen::Vector2d roi_origin_ = Eigen::Vector2d::Zero();
+  int map_scale_ = 2;
+  bool colour_bar_ = true;
+  std::string units_;
+  std::string frame_id_;
+
+  std::vector<Palpation> finished_;
+  std::optional<Palpation> current_;
+  std::uint64_t dropped_ = 0;
+  std::uint64_t map_seq_ = 0;
+  bool have_camera_ = false;
+  bool have_info_ = false;
+  rsoi::msg::Transform camera_msg_;
+  rsoi::msg::Transform local_msg_;
+  Eigen::Isometry3d camera_in_robot_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d local_in_robot_ = Eigen::Isometry3d::Identity();
+  sm::StereoModel model_;
+  std::optional<sm::Accumulator> left_acc_;
+  std::optional<sm::Accumulator> right_acc_;
+  std::optional<sm::Accumulator> map_acc_;
+  sm::Scratch scratch_;
+};
+
+}  // namespace
+
+RSOI_PLUGIN(StiffnessMapOverlay, "stiffness_map", "1.0.0")

@@ -1,0 +1,295 @@
+// sink/lump_evaluation: how well the stiffness map finds the phantom's lump (Yamamoto 2011,
+// 2.6.3): TPR, PPV and the centroid error over a sweep of stiffness thresholds. See README.md.
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <rsoi/phantom/phantom.hpp>
+#include <rsoi/rsoi.hpp>
+
+namespace {
+
+struct Row {
+  double threshold = 0.0;
+  double tpr = 0.0;
+  double ppv = 0.0;
+  std::optional<double> centroid_error;
+  std::optional<Eigen::Vector2d> centroid;
+  std::size_t detected = 0;
+};
+
+std::string Num(const std::optional<double>& v) {
+  if (!v) return "null";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.9g", *v);
+  return b;
+}
+
+class LumpEvaluation final : public rsoi::Component {
+ public:
+  LumpEvaluation()
+      : map_values_(DeclareInput<rsoi::msg::Image>(
+            "map_values", {.units = "N/m^n, 1", .doc = "The stiffness map's texels (stiffness_map.map_values, 32FC2)."})),
+        local_to_robot_(DeclareInput<rsoi::msg::Transform>(
+            "local_to_robot", {.units = "m", .doc = "Pose of the map's local frame in the robot frame.", .required = false})),
+        estimate_(DeclareInput<rsoi::msg::TissueEstimate>(
+            "estimate", {.units = "", .doc = "Tissue estimates (a queue), to count palpations.", .required = false})) {}
+
+ protected:
+  rsoi::CallbackReturn OnConfigure(const rsoi::Config& config) override {
+    const std::string name = config.Get<std::string>("phantom");
+    try {
+      phantom_.emplace(rsoi::phantom::Phantom::Load(FindDataFile(name)));
+    } catch (const std::runtime_error& e) {
+      config.Fail("phantom", std::string("cannot load the phantom: ") + e.what());
+    }
+    origin_ = config.Get<Eigen::Vector3d>("phantom_origin_m");
+    sample_depth_ = config.Get<double>("sample_depth_m", phantom_->lump_depth());
+    level_ = config.Get<double>("lump_fraction_level");
+    coverage_ = config.Get<double>("min_coverage");
+    const std::vector<double> roi = config.Get<std::vector<double>>("roi_m");
+    if (roi.size() != 4 || !(roi[2] > roi[0]) || !(roi[3] > roi[1])) {
+      config.Fail("roi_m", "expected [x_min, y_min, x_max, y_max] with x_max > x_min and y_max > y_min");
+    }
+    roi_ = {roi[0], roi[1]};
+    texel_ = config.Get<double>("texel_m");
+    cols_ = static_cast<int>(std::ceil((roi[2] - roi[0]) / texel_ - 1e-9));
+    rows_ = static_cast<int>(std::ceil((roi[3] - roi[1]) / texel_ - 1e-9));
+    const std::vector<double> sweep = config.Get<std::vector<double>>("thresholds");
+    if (sweep.size() != 3 || !(sweep[1] > sweep[0]) || !(sweep[2] >= 2)) {
+      config.Fail("thresholds", "expected [first, last, count] with last > first and count >= 2");
+    }
+    sweep_ = sweep;
+    roc_file_ = config.Get<std::string>("roc_file");
+    plot_file_ = config.Get<std::string>("plot_file");
+    metrics_file_ = config.Get<std::string>("metrics_file");
+    return rsoi::CallbackReturn::kSuccess;
+  }
+
+  rsoi::CallbackReturn OnActivate() override {
+    last_.reset();
+    palpations_ = 0;
+    in_contact_ = false;
+    local_ = Eigen::Isometry3d::Identity();
+    return rsoi::CallbackReturn::kSuccess;
+  }
+
+  rsoi::StepResult OnStep() override {
+    if (map_values_.Read() == rsoi::ReadStatus::kNew) last_ = map_values_.value();
+    if (local_to_robot_.connected() && IsFresh(local_to_robot_.Read())) {
+      const auto& t = local_to_robot_.value();
+      if (t.translation.allFinite() && t.rotation.coeffs().allFinite() && t.rotation.norm() > 0.5) {
+        local_ = t.ToIsometry();
+        local_.linear() = t.rotation.normalized().toRotationMatrix();
+      }
+    }
+    if (estimate_.connected()) {
+      while (estimate_.Read() == rsoi::ReadStatus::kNew) {
+        const bool c = estimate_.value().in_contact;
+        if (c && !in_contact_) ++palpations_;
+        in_contact_ = c;
+      }
+    }
+    return rsoi::StepResult::kOk;
+  }
+
+  rsoi::CallbackReturn OnDeactivate() override {
+    if (!last_ || last_->empty()) {
+      Log(rsoi::LogLevel::kWarn, "no stiffness map received: nothing evaluated");
+      return rsoi::CallbackReturn::kSuccess;
+    }
+    const rsoi::msg::Image& m = *last_;
+    if (m.encoding != "32FC2" || static_cast<int>(m.width) != cols_ || static_cast<int>(m.height) != rows_ ||
+        m.stride < 8 * m.width || m.data->size() < static_cast<std::size_t>(m.stride) * m.height) {
+      throw std::runtime_error("map_values is " + std::to_string(m.width) + "x" + std::to_string(m.height) + " " +
+                               m.encoding + ", expected " + std::to_string(cols_) + "x" + std::to_string(rows_) +
+                               " 32FC2 (roi_m and texel_m must match the stiffness map's)");
+    }
+    Evaluate(m);
+    return rsoi::CallbackReturn::kSuccess;
+  }
+
+ private:
+  // Phantom-frame (x, y) of texel (c, r): its centre in the local x-y plane, through the robot frame.
+  Eigen::Vector2d TexelInPhantom(int c, int r) const {
+    const Eigen::Vector3d local(roi_.x() + (c + 0.5) * texel_, roi_.y() + (r + 0.5) * texel_, 0.0);
+    return (local_ * local - origin_).head<2>();
+  }
+
+  void Evaluate(const rsoi::msg::Image& m) {
+    const cv::Mat values(rows_, cols_, CV_32FC2, const_cast<std::uint8_t*>(m.data->data()), m.stride);
+    std::vector<Eigen::Vector2d> where;
+    std::vector<float> stiffness;
+    std::vector<char> lump;
+    std::size_t lump_count = 0;
+    for (int r = 0; r < rows_; ++r) {
+      for (int c = 0; c < cols_; ++c) {
+        const Eigen::Vector2d p = TexelInPhantom(c, r);
+        const cv::Vec2f v = values.at<cv::Vec2f>(r, c);
+        const bool is_lump = phantom_->LumpFraction(p.x(), p.y(), sample_depth_) >= level_;
+        lump_count += is_lump ? 1 : 0;
+        where.push_back(p);
+        stiffness.push_back(v[1] >= coverage_ ? v[0] : -INFINITY);  // uncovered texels detect nothing
+        lump.push_back(is_lump ? 1 : 0);
+      }
+    }
+    const Eigen::Vector2d centre = phantom_->lump_center();
+    std::vector<Row> rows;
+    const int n = static_cast<int>(sweep_[2]);
+    for (int i = 0; i < n; ++i) {
+      Row row;
+      row.threshold = sweep_[0] + (sweep_[1] - sweep_[0]) * i / (n - 1);
+      std::size_t a = 0;
+      Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+      for (std::size_t t = 0; t < stiffness.size(); ++t) {
+        if (!(stiffness[t] >= row.threshold)) continue;
+        ++row.detected;
+        a += static_cast<std::size_t>(lump[t]);
+        sum += where[t];
+      }
+      row.tpr = lump_count > 0 ? static_cast<double>(a) / static_cast<double>(lump_count) : 0.0;
+      row.ppv = row.detected > 0 ? static_cast<double>(a) / static_cast<double>(row.detected) : 0.0;
+      if (row.detected > 0) {
+        row.centroid = sum / static_cast<double>(row.detected);
+        row.centroid_error = (*row.centroid - centre).norm();
+      }
+      rows.push_back(row);
+    }
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+      if (rows[i].tpr + rows[i].ppv > rows[best].tpr + rows[best].ppv) best = i;
+    }
+    WriteCsv(rows);
+    WritePlot(rows, best);
+    WriteMetrics(rows[best], lump_count, centre);
+    Log(rsoi::LogLevel::kInfo, "best threshold " + Num(rows[best].threshold) + ": TPR " + Num(rows[best].tpr) + ", PPV " +
+                                   Num(rows[best].ppv) + ", centroid error " + Num(rows[best].centroid_error) + " m over " +
+                                   std::to_string(palpations_) + " palpations");
+  }
+
+  std::FILE* Open(const std::string& name, std::string* path) const {
+    *path = OutputPath(name);
+    std::FILE* f = std::fopen(path->c_str(), "w");
+    if (f == nullptr) throw std::runtime_error("cannot write " + *path + ": " + std::strerror(errno));
+    return f;
+  }
+
+  void WriteCsv(const std::vector<Row>& rows) const {
+    std::string path;
+    std::FILE* f = Open(roc_file_, &path);
+    std::fprintf(f, "threshold,tpr,ppv,centroid_error_m,detected_texels\n");
+    for (const Row& r : rows) {
+      std::fprintf(f, "%.9g,%.9g,%.9g,%s,%zu\n", r.threshold, r.tpr, r.ppv,
+                   r.centroid_error ? Num(r.centroid_error).c_str() : "nan", r.detected);
+    }
+    std::fclose(f);
+  }
+
+  void WriteMetrics(const Row& best, std::size_t lump_texels, const Eigen::Vector2d& centre) const {
+    std::string path;
+    std::FILE* f = Open(metrics_file_, &path);
+    std::fprintf(f,
+                 "{\n  \"tpr\": %.9g,\n  \"ppv\": %.9g,\n  \"centroid_error_m\": %s,\n  \"threshold\": %.9g,\n"
+                 "  \"palpations\": %llu,\n  \"lump_texels\": %zu,\n  \"detected_texels\": %zu,\n"
+                 "  \"texel_m\": %.9g,\n  \"lump_center_m\": [%.9g, %.9g],\n  \"detected_centroid_m\": %s\n}\n",
+                 best.tpr, best.ppv, Num(best.centroid_error).c_str(), best.threshold,
+                 static_cast<unsigned long long>(palpations_), lump_texels, best.detected, texel_, centre.x(), centre.y(),
+                 best.centroid ? ("[" + Num(best.centroid->x()) + ", " + Num(best.centroid->y()) + "]").c_str() : "null");
+    std::fclose(f);
+  }
+
+  void WritePlot(const std::vector<Row>& rows, std::size_t best) const {
+    const int w = 760;
+    const int h = 460;
+    const int l = 70;
+    const int r = 80;
+    const int t = 40;
+    const int b = 60;
+    cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+    const double x0 = rows.front().threshold;
+    const double x1 = rows.back().threshold;
+    const double e_max = 0.02;  // right axis: centroid error, 0..20 mm
+    auto X = [&](double v) { return static_cast<int>(std::lround(l + (v - x0) / (x1 - x0) * (w - l - r))); };
+    auto Y = [&](double v) { return static_cast<int>(std::lround(h - b - std::clamp(v, 0.0, 1.0) * (h - t - b))); };
+    const cv::Scalar ink(30, 30, 30);
+    const cv::Scalar grid(225, 225, 225);
+    for (int i = 0; i <= 10; ++i) cv::line(img, {l, Y(i / 10.0)}, {w - r, Y(i / 10.0)}, grid, 1);
+    cv::rectangle(img, cv::Point(l, t), cv::Point(w - r, h - b), ink, 1);
+    auto text = [&](const std::string& s, cv::Point p, double scale = 0.45) {
+      cv::putText(img, s, p, cv::FONT_HERSHEY_SIMPLEX, scale, ink, 1, cv::LINE_AA);
+    };
+    for (int i = 0; i <= 5; ++i) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.1f", i / 5.0);
+      text(buf, {l - 34, Y(i / 5.0) + 5});
+      std::snprintf(buf, sizeof buf, "%.0f", e_max * 1000.0 * i / 5.0);
+      text(buf, {w - r + 8, Y(i / 5.0) + 5});
+      const double xv = x0 + (x1 - x0) * i / 5.0;
+      std::snprintf(buf, sizeof buf, "%.4g", xv);
+      text(buf, {X(xv) - 18, h - b + 20});
+    }
+    text("stiffness threshold (N/m^n)", {l + 180, h - 18}, 0.5);
+    text("TPR, PPV", {8, t - 12}, 0.5);
+    text("centroid error (mm)", {w - r - 110, t - 12}, 0.5);
+    const cv::Scalar tpr_c(200, 60, 30);  // BGR, as imwrite expects
+    const cv::Scalar ppv_c(30, 120, 220);
+    const cv::Scalar err_c(120, 120, 120);
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+      const Row& p = rows[i - 1];
+      const Row& q = rows[i];
+      cv::line(img, {X(p.threshold), Y(p.tpr)}, {X(q.threshold), Y(q.tpr)}, tpr_c, 2, cv::LINE_AA);
+      cv::line(img, {X(p.threshold), Y(p.ppv)}, {X(q.threshold), Y(q.ppv)}, ppv_c, 2, cv::LINE_AA);
+      if (p.centroid_error && q.centroid_error) {
+        cv::line(img, {X(p.threshold), Y(*p.centroid_error / e_max)}, {X(q.threshold), Y(*q.centroid_error / e_max)}, err_c,
+                 1, cv::LINE_AA);
+      }
+    }
+    cv::line(img, {X(rows[best].threshold), t}, {X(rows[best].threshold), h - b}, cv::Scalar(0, 160, 0), 1);
+    char legend[160];
+    std::snprintf(legend, sizeof legend, "best %.4g: TPR %.2f  PPV %.2f  error %s mm", rows[best].threshold, rows[best].tpr,
+                  rows[best].ppv,
+                  rows[best].centroid_error ? Num(*rows[best].centroid_error * 1000.0).substr(0, 5).c_str() : "-");
+    text(legend, {l + 10, t + 20}, 0.5);
+    cv::putText(img, "TPR", {l + 10, t + 42}, cv::FONT_HERSHEY_SIMPLEX, 0.5, tpr_c, 2);
+    cv::putText(img, "PPV", {l + 60, t + 42}, cv::FONT_HERSHEY_SIMPLEX, 0.5, ppv_c, 2);
+    cv::putText(img, "centroid error", {l + 110, t + 42}, cv::FONT_HERSHEY_SIMPLEX, 0.5, err_c, 1);
+    const std::string path = OutputPath(plot_file_);
+    if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write " + path);
+  }
+
+  rsoi::InputPort<rsoi::msg::Image>& map_values_;
+  rsoi::InputPort<rsoi::msg::Transform>& local_to_robot_;
+  rsoi::InputPort<rsoi::msg::TissueEstimate>& estimate_;
+
+  std::optional<rsoi::phantom::Phantom> phantom_;
+  Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
+  double sample_depth_ = 0.0;
+  double level_ = 0.5;
+  double coverage_ = 0.5;
+  Eigen::Vector2d roi_ = Eigen::Vector2d::Zero();
+  double texel_ = 0.0005;
+  int cols_ = 0;
+  int rows_ = 0;
+  std::vector<double> sweep_;
+  std::string roc_file_;
+  std::string plot_file_;
+  std::string metrics_file_;
+
+  std::optional<rsoi::msg::Image> last_;
+  Eigen::Isometry3d local_ = Eigen::Isometry3d::Identity();
+  std::uint64_t palpations_ = 0;
+  bool in_contact_ = false;
+};
+
+}  // namespace
+
+RSOI_PLUGIN(LumpEvaluation, "lump_evaluation", "1.0.0")

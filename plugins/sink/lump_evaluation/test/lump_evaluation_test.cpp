@@ -1,0 +1,134 @@
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <rsoi/phantom/phantom.hpp>
+
+#include "harness.hpp"
+#include "rsoi/msg/all.hpp"
+
+namespace rsoi {
+namespace {
+
+using nlohmann::json;
+
+// Scripted palpations on a grid over the slab phantom, each with the phantom's true stiffness
+// at the point (as a perfect estimator would report), mapped by stiffness_map and scored.
+class LumpEvaluationTest : public ::testing::Test {
+ protected:
+  json RunGrid(const std::string& phantom_file, const Eigen::Vector3d& origin, double spacing, const json& eval_extra = json::object()) {
+    const auto phantom = phantom::Phantom::Load(std::string(RSOI_PHANTOM_DIR) + "/" + phantom_file);
+    json p = json::array();
+    int i = 0;
+    for (double x = 0.01; x <= 0.09 + 1e-9; x += spacing) {
+      for (double y = 0.01; y <= 0.09 + 1e-9; y += spacing) {
+        const double k = phantom.TissueAt(x, y, phantom.lump_depth()).k;
+        const Eigen::Vector3d at = origin + Eigen::Vector3d(x, y, phantom.Height(x, y));
+        p.push_back({{"at", {at.x(), at.y(), at.z()}}, {"k", k}, {"from_s", 0.01 + 0.12 * i}, {"to_s", 0.12 + 0.12 * i}});
+        ++i;
+      }
+    }
+    const json roi = {0.0, 0.0, 0.1, 0.1};
+    json eval = {{"phantom", std::string(RSOI_PHANTOM_DIR) + "/" + phantom_file},
+                 {"phantom_origin_m", {origin.x(), origin.y(), origin.z()}},
+                 {"roi_m", roi},
+                 {"texel_m", 0.0005}};
+    eval.update(eval_extra);
+    json m = testing::DeploymentHarness::Manifest(0.12 * i + 0.1);
+    m["instances"] = {
+        {{"id", "script"}, {"plugin", "test_palpation_script"},
+         {"config", {{"palpations", p}, {"camera_translation", {0, 0, 0}}, {"camera_rotation_xyzw", {0, 0, 0, 1}},
+                     {"local_translation", {origin.x(), origin.y(), origin.z()}}}}},
+        {{"id", "map"}, {"plugin", "stiffness_map"}, {"trigger", {{"rate_hz", 10}}},
+         {"config", {{"roi_m", roi}, {"texel_m", 0.0005}}}},
+        {{"id", "eval"}, {"plugin", "lump_evaluation"}, {"trigger", {{"rate_hz", 10}}}, {"config", eval}}};
+    // No camera: the map (texture) does not need one. A constant stereo frame is not needed either,
+    // but the overlay requires the ports, so they come from a camera of minimal size.
+    m["instances"].push_back({{"id", "camera"}, {"plugin", "stereo_camera_sim"},
+                              {"trigger", {{"rate_hz", 10}}},
+                              {"config", {{"width", 16}, {"height", 12}, {"supersample", 1}}}});
+    m["connections"] = {{{"from", "script.estimate"}, {"to", "map.estimate"}, {"policy", "queue"}, {"depth", 256}},
+                        {{"from", "script.estimate"}, {"to", "eval.estimate"}, {"policy", "queue"}, {"depth", 256}},
+                        {{"from", "script.camera_to_robot"}, {"to", "map.camera_to_robot"}},
+                        {{"from", "script.local_to_robot"}, {"to", "map.local_to_robot"}},
+                        {{"from", "script.local_to_robot"}, {"to", "eval.local_to_robot"}},
+                        {{"from", "camera.stereo"}, {"to", "map.stereo"}},
+                        {{"from", "camera.camera_info"}, {"to", "map.camera_info"}},
+                        {{"from", "map.map_values"}, {"to", "eval.map_values"}}};
+    auto& d = h_.Create(m);
+    EXPECT_EQ(d.Run(), framework::ExitCode::kOk);
+    std::ifstream f(h_.output_dir() + "/metrics.json");
+    EXPECT_TRUE(f.good());
+    palpations_ = i;
+    return f.good() ? json::parse(f) : json();
+  }
+  int palpations_ = 0;
+  testing::DeploymentHarness h_{{RSOI_PLUGIN_DIR, RSOI_TEST_PLUGIN_DIR, RSOI_SCRIPT_PLUGIN_DIR}, testing::CurrentTestName()};
+};
+
+TEST_F(LumpEvaluationTest, AMapOfTheTrueStiffnessFindsTheLump) {
+  const Eigen::Vector3d origin(-0.05, -0.05, -0.03);
+  const json m = RunGrid("slab.json", origin, 0.005);
+  ASSERT_TRUE(m.is_object());
+  EXPECT_EQ(m.at("palpations").get<int>(), palpations_);
+  EXPECT_GE(m.at("tpr").get<double>(), 0.8);
+  EXPECT_GE(m.at("ppv").get<double>(), 0.8);
+  EXPECT_LT(m.at("centroid_error_m").get<double>(), 0.002);
+  EXPECT_NEAR(m.at("lump_center_m")[0].get<double>(), 0.05, 1e-12);
+  // roc.csv: one row per threshold of the default sweep, TPR falling as the threshold rises.
+  std::ifstream roc(h_.output_dir() + "/roc.csv");
+  std::string line;
+  std::getline(roc, line);
+  EXPECT_EQ(line, "threshold,tpr,ppv,centroid_error_m,detected_texels");
+  int rows = 0;
+  double last_tpr = 2.0;
+  while (std::getline(roc, line)) {
+    std::stringstream s(line);
+    std::string threshold, tpr;
+    std::getline(s, threshold, ',');
+    std::getline(s, tpr, ',');
+    EXPECT_LE(std::stod(tpr), last_tpr + 1e-12);
+    last_tpr = std::stod(tpr);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 91);
+  EXPECT_TRUE(std::ifstream(h_.output_dir() + "/roc.png").good());
+}
+
+TEST_F(LumpEvaluationTest, AMapOfTheWrongPlaceScoresBadly) {
+  // The map is made over the slab as it is, but scored against a phantom whose lump is elsewhere:
+  // the evaluation knows the lump only from its phantom file.
+  const Eigen::Vector3d origin(0, 0, 0);
+  json moved = json::parse(std::ifstream(std::string(RSOI_PHANTOM_DIR) + "/slab.json"));
+  moved["lump"]["center_m"] = {0.025, 0.075};
+  const std::string file = ::testing::TempDir() + "/lump_evaluation_slab_moved.json";
+  std::ofstream(file) << moved.dump(2);
+  const json m = RunGrid("slab.json", origin, 0.005, {{"phantom", file}});
+  ASSERT_TRUE(m.is_object());
+  EXPECT_LT(m.at("tpr").get<double>() + m.at("ppv").get<double>(), 1.0);
+}
+
+TEST_F(LumpEvaluationTest, AMapOfAnotherSizeIsRefusedNamingTheMismatch) {
+  const Eigen::Vector3d origin(0, 0, 0);
+  json m = testing::DeploymentHarness::Manifest(0.2);
+  m["instances"] = {
+      {{"id", "script"}, {"plugin", "test_palpation_script"},
+       {"config", {{"palpations", json::array()}, {"camera_translation", {0, 0, 0}}, {"camera_rotation_xyzw", {0, 0, 0, 1}}}}},
+      {{"id", "camera"}, {"plugin", "stereo_camera_sim"}, {"config", {{"width", 16}, {"height", 12}, {"supersample", 1}}}},
+      {{"id", "map"}, {"plugin", "stiffness_map"}, {"config", {{"roi_m", {0, 0, 0.02, 0.02}}, {"texel_m", 0.001}}}},
+      {{"id", "eval"}, {"plugin", "lump_evaluation"},
+       {"config", {{"phantom", std::string(RSOI_PHANTOM_DIR) + "/slab.json"}, {"roi_m", {0, 0, 0.03, 0.02}}, {"texel_m", 0.001}}}}};
+  m["connections"] = {{{"from", "script.estimate"}, {"to", "map.estimate"}},
+                      {{"from", "script.camera_to_robot"}, {"to", "map.camera_to_robot"}},
+                      {{"from", "camera.stereo"}, {"to", "map.stereo"}},
+                      {{"from", "camera.camera_info"}, {"to", "map.camera_info"}},
+                      {{"from", "map.map_values"}, {"to", "eval.map_values"}}};
+  auto& d = h_.Create(m);
+  (void)d.Run();
+  EXPECT_FALSE(std::ifstream(h_.output_dir() + "/metrics.json").good());
+}
+
+}  // namespace
+}  // namespace rsoi
