@@ -27,6 +27,8 @@ add_subdirectory(robot/sim_arm)
 add_subdirectory(operator/scripted)
 add_subdirectory(controller/position_position)
 
+# Online tissue estimators (shared code in libraries/estimation).
+add_subdirectory(estimator/rls_hunt_crossley)
 # Palpation with the stiffness overlay (registration, overlay, image output, lump evaluation).
 add_subdirectory(vision/tool_registration)
 add_subdirectory(overlay/stiffness_map)
