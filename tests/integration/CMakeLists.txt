@@ -8,3 +8,4 @@ gtest_discover_tests(rsoi_cli_test DISCOVERY_MODE PRE_TEST WORKING_DIRECTORY ${P
 
 # The simulated testbed's whole-manifest tests.
 add_subdirectory(teleoperation)
+add_subdirectory(palpation)

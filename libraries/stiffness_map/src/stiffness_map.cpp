@@ -81,9 +81,9 @@ struct Cell {
   float hk;
 };
 
-inline Cell Sum(const Accumulator& acc, const std::optional<Splat>& extra, int x, int y) {
+inline Cell Sum(const Accumulator& acc, const std::optional<Splat>& extra, const cv::Rect& extra_window, int x, int y) {
   Cell c{acc.sum_h(x, y), acc.sum_hk(x, y)};
-  if (extra) {
+  if (extra && extra_window.contains({x, y})) {
     const auto h = static_cast<float>(Weight(*extra, x, y, acc.floor()));
     c.h += h;
     c.hk += h * static_cast<float>(extra->stiffness);
@@ -98,10 +98,8 @@ void Composite(const cv::Mat& video, const Accumulator& acc, const std::optional
   CV_Assert(video.type() == CV_8UC3 && video.cols == acc.width() && video.rows == acc.height());
   video.copyTo(out);
   cv::Rect roi = acc.touched();
-  if (extra) {
-    const cv::Rect w = acc.Window(*extra);
-    roi = roi.empty() ? w : (w.empty() ? roi : (roi | w));
-  }
+  const cv::Rect extra_window = extra ? acc.Window(*extra) : cv::Rect();
+  if (!extra_window.empty()) roi = roi.empty() ? extra_window : (roi | extra_window);
   if (roi.empty()) return;
   scratch.hls.create(roi.height, roi.width, CV_32FC3);
   scratch.mask.create(roi.height, roi.width, CV_8UC1);
@@ -110,7 +108,7 @@ void Composite(const cv::Mat& video, const Accumulator& acc, const std::optional
     auto* hls = scratch.hls.ptr<cv::Vec3f>(r);
     auto* m = scratch.mask.ptr<std::uint8_t>(r);
     for (int c = 0; c < roi.width; ++c) {
-      const Cell s = Sum(acc, extra, roi.x + c, roi.y + r);
+      const Cell s = Sum(acc, extra, extra_window, roi.x + c, roi.y + r);
       const double k = s.h > 0.0f ? static_cast<double>(s.hk / s.h) : style.k_min;
       m[c] = s.h >= cutoff ? 1 : 0;
       hls[c] = cv::Vec3f(static_cast<float>(HueDegrees(StiffnessFraction(k, style.k_min, style.k_max))), 0.5f,

@@ -1,0 +1,115 @@
+// manifests/palpation.json run by the rsoi binary: on the default phantom the map finds the lump
+// (TPR, PPV >= 0.8, centroid error <= 5 mm) and two runs give identical metrics and PNGs; with the
+// lump moved in a copy of the phantom file (and nothing else changed) the map finds it there.
+// The PNGs of the default run are copied into this test's build directory to be looked at.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+int RunRsoi(const std::string& args, std::string* out) {
+  FILE* p = popen((std::string(RSOI_BINARY) + " " + args + " 2>/dev/null").c_str(), "r");
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out->append(buf.data(), n);
+  const int status = pclose(p);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path Dir(const std::string& what) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("rsoi_palpation_" + std::to_string(getpid()) + "_" + what);
+  fs::remove_all(d);
+  return d;
+}
+
+json Metrics(const fs::path& dir) { return json::parse(std::ifstream(dir / "metrics.json")); }
+
+void PrintSummary(const char* what, const json& m, const std::string& summary) {
+  const json s = json::parse(summary, nullptr, false);
+  double wall = 0.0;
+  if (s.is_object() && s.contains("wall_s")) wall = s.at("wall_s").get<double>();
+  std::printf("%s: TPR %.3f, PPV %.3f, centroid error %.2f mm at threshold %.0f over %d palpations; %.1f s wall\n", what,
+              m.at("tpr").get<double>(), m.at("ppv").get<double>(), m.at("centroid_error_m").get<double>() * 1000.0,
+              m.at("threshold").get<double>(), m.at("palpations").get<int>(), wall);
+}
+
+TEST(Palpation, FindsTheLumpOnTheDefaultPhantomAndRunsTwiceIdentically) {
+  const std::array<fs::path, 2> dirs = {Dir("a"), Dir("b")};
+  std::array<std::string, 2> summary;
+  for (int k = 0; k < 2; ++k) {
+    ASSERT_EQ(RunRsoi("run manifests/palpation.json --json --out " + dirs[k].string(), &summary[k]), 0) << summary[k];
+  }
+  const json m = Metrics(dirs[0]);
+  PrintSummary("default phantom", m, summary[0]);
+  EXPECT_GE(m.at("tpr").get<double>(), 0.8);
+  EXPECT_GE(m.at("ppv").get<double>(), 0.8);
+  EXPECT_LE(m.at("centroid_error_m").get<double>(), 0.005);
+  EXPECT_GE(m.at("palpations").get<int>(), 100);
+  for (const char* f : {"overlay_left.png", "overlay_right.png", "stiffness_map.png", "roc.csv", "roc.png", "metrics.json",
+                        "registration.json", "summary.json"}) {
+    EXPECT_TRUE(fs::exists(dirs[0] / f)) << f;
+  }
+  for (const char* f : {"overlay_left.png", "overlay_right.png", "stiffness_map.png", "roc.csv", "roc.png", "metrics.json",
+                        "registration.json"}) {
+    EXPECT_EQ(Slurp(dirs[0] / f), Slurp(dirs[1] / f)) << f << " differs between two runs";
+    fs::copy_file(dirs[0] / f, fs::path(RSOI_FIGURE_DIR) / ("palpation_" + std::string(f)), fs::copy_options::overwrite_existing);
+  }
+  // The camera was registered from the tool, not read from its config: the residual is reported.
+  const json reg = json::parse(std::ifstream(dirs[0] / "registration.json"));
+  EXPECT_LT(reg.at("rms_m").get<double>(), 0.002);
+}
+
+TEST(Palpation, MovingTheLumpInThePhantomFileMovesWhatTheMapFinds) {
+  // The lump from under the right hill to under the left one (the hills are mirror images, so
+  // it lies as deep); every instance reads the moved copy, nothing else changes.
+  const fs::path dir = Dir("moved");
+  const fs::path work = Dir("moved_manifest");
+  fs::create_directories(work);
+  json phantom = json::parse(std::ifstream("manifests/phantoms/prostate.json"));
+  phantom["lump"]["center_m"] = {0.035, 0.06};
+  std::ofstream(work / "prostate_moved.json") << phantom.dump(2);
+  json manifest = json::parse(std::ifstream("manifests/palpation.json"));
+  int uses = 0;
+  for (auto& inst : manifest.at("instances")) {
+    if (inst.contains("config") && inst["config"].contains("phantom")) {
+      inst["config"]["phantom"] = (work / "prostate_moved.json").string();
+      ++uses;
+    }
+  }
+  EXPECT_EQ(uses, 3);  // the tissue, the camera (its surface) and the evaluation
+  std::ofstream(work / "palpation_moved.json") << manifest.dump(2);
+  std::string summary;
+  ASSERT_EQ(RunRsoi("run " + (work / "palpation_moved.json").string() + " --json --out " + dir.string(), &summary), 0)
+      << summary;
+  const json m = Metrics(dir);
+  PrintSummary("lump moved to (0.035, 0.06)", m, summary);
+  EXPECT_NEAR(m.at("lump_center_m")[0].get<double>(), 0.035, 1e-12);
+  EXPECT_GE(m.at("tpr").get<double>(), 0.8);
+  EXPECT_GE(m.at("ppv").get<double>(), 0.8);
+  EXPECT_LE(m.at("centroid_error_m").get<double>(), 0.005);
+  const json c = m.at("detected_centroid_m");
+  EXPECT_NEAR(c[0].get<double>(), 0.035, 0.005);
+  fs::copy_file(dir / "stiffness_map.png", fs::path(RSOI_FIGURE_DIR) / "palpation_moved_stiffness_map.png",
+                fs::copy_options::overwrite_existing);
+}
+
+}  // namespace
