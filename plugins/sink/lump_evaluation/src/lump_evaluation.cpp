@@ -110,9 +110,11 @@ class LumpEvaluation final : public rsoi::Component {
     const rsoi::msg::Image& m = *last_;
     if (m.encoding != "32FC2" || static_cast<int>(m.width) != cols_ || static_cast<int>(m.height) != rows_ ||
         m.stride < 8 * m.width || m.data->size() < static_cast<std::size_t>(m.stride) * m.height) {
-      throw std::runtime_error("map_values is " + std::to_string(m.width) + "x" + std::to_string(m.height) + " " +
-                               m.encoding + ", expected " + std::to_string(cols_) + "x" + std::to_string(rows_) +
-                               " 32FC2 (roi_m and texel_m must match the stiffness map's)");
+      // Said loudly, but not thrown: deactivation must complete for the rest of the deployment.
+      Log(rsoi::LogLevel::kError, "map_values is " + std::to_string(m.width) + "x" + std::to_string(m.height) + " " +
+                                      m.encoding + ", expected " + std::to_string(cols_) + "x" + std::to_string(rows_) +
+                                      " 32FC2 (roi_m and texel_m must match the stiffness map's): nothing evaluated");
+      return rsoi::CallbackReturn::kSuccess;
     }
     Evaluate(m);
     return rsoi::CallbackReturn::kSuccess;

@@ -46,6 +46,7 @@ class ToolRegistration final : public rsoi::Component {
     max_motion_ = config.Get<double>("max_motion_m");
     min_spread_ = config.Get<double>("min_spread_m");
     local_from_contacts_ = config.Get<bool>("local_frame_from_contacts");
+    local_separation_ = config.Get<double>("local_frame_min_separation_m");
     robot_frame_ = config.Get<std::string>("robot_frame_id");
     camera_frame_ = config.Get<std::string>("camera_frame_id");
     local_frame_ = config.Get<std::string>("local_frame_id");
@@ -105,7 +106,8 @@ class ToolRegistration final : public rsoi::Component {
     if (!contact_.connected()) return;
     while (contact_.Read() == rsoi::ReadStatus::kNew) {
       const auto& c = contact_.value();
-      if (c.in_contact && !in_contact_ && local_from_contacts_ && touched_.size() < 3 && c.location.allFinite()) {
+      if (c.in_contact && !in_contact_ && local_from_contacts_ && touched_.size() < 3 && c.location.allFinite() &&
+          IsNewPoint(c.location)) {
         touched_.push_back(c.location);
         if (touched_.size() == 3) {
           try {
@@ -117,6 +119,14 @@ class ToolRegistration final : public rsoi::Component {
       }
       in_contact_ = c.in_contact;
     }
+  }
+
+  // A contact onset near an already measured point is the same touch again (a bounce), not a new point.
+  bool IsNewPoint(const Eigen::Vector3d& p) const {
+    for (const auto& q : touched_) {
+      if ((p - q).norm() < local_separation_) return false;
+    }
+    return true;
   }
 
   void Sample(const Eigen::Vector3d& tip) {
@@ -199,6 +209,7 @@ class ToolRegistration final : public rsoi::Component {
   double max_motion_ = 0.001;
   double min_spread_ = 0.005;
   bool local_from_contacts_ = true;
+  double local_separation_ = 0.01;
   std::string robot_frame_;
   std::string camera_frame_;
   std::string local_frame_;

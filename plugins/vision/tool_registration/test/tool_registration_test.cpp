@@ -97,13 +97,15 @@ TEST_F(ToolRegistrationTest, RecoversTheCameraPoseFromTheTipSeenInTheStereoPair)
               (est.translation() - truth.translation()).norm() * 1000);
 }
 
-TEST_F(ToolRegistrationTest, TheLocalFrameComesFromTheFirstThreeContacts) {
+TEST_F(ToolRegistrationTest, TheLocalFrameComesFromTheFirstThreeDistinctContacts) {
   json p = json::array();
-  const std::vector<Eigen::Vector3d> at = {{0.01, 0.02, 0.0}, {0.11, 0.02, 0.0}, {0.01, 0.1, 0.0}, {0.05, 0.05, 0.0}};
+  // The second contact is a bounce on the first point: skipped.
+  const std::vector<Eigen::Vector3d> at = {{0.01, 0.02, 0.0}, {0.0102, 0.0201, 0.0}, {0.11, 0.02, 0.0}, {0.01, 0.1, 0.0},
+                                           {0.05, 0.05, 0.0}};
   for (std::size_t i = 0; i < at.size(); ++i) {
     p.push_back({{"at", {at[i].x(), at[i].y(), at[i].z()}}, {"k", 5000}, {"from_s", 0.01 + 0.1 * static_cast<double>(i)}, {"to_s", 0.06 + 0.1 * static_cast<double>(i)}});
   }
-  const Out out = Run(json::array(), 0.5, p, Eigen::Vector3d::Zero(), 160);
+  const Out out = Run(json::array(), 0.6, p, Eigen::Vector3d::Zero(), 160);
   EXPECT_TRUE(out.camera.empty());  // no tool positions: no camera registration
   ASSERT_FALSE(out.local.empty());
   const Eigen::Isometry3d l = out.local.back().ToIsometry();
