@@ -79,6 +79,8 @@ add_subdirectory(libraries/tissue_models)  # the seven tissue models, batch fits
 add_subdirectory(libraries/estimation)  # online tissue estimators' shared code and models
 add_subdirectory(libraries/frvf)  # domain library: the point-cloud forbidden-region virtual fixture
 add_subdirectory(libraries/stereo)  # stereo calibration and reconstruction (OpenCV)
+add_subdirectory(libraries/registration)  # robot, camera and local frames: three-point frame, rigid fit
+add_subdirectory(libraries/stiffness_map)  # the stiffness map and its HSL overlay rendering
 add_subdirectory(plugins)
 if(RSOI_BUILD_TESTS OR RSOI_BUILD_BENCHMARKS)
   add_subdirectory(tests)

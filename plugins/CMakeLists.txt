@@ -42,3 +42,8 @@ add_subdirectory(sink/fixture_metrics)
 # Stereo reconstruction (issue 8).
 add_subdirectory(vision/stereo_reconstruction)
 add_subdirectory(sensor/stereo_files)
+# Palpation with the stiffness overlay (registration, overlay, image output, lump evaluation).
+add_subdirectory(vision/tool_registration)
+add_subdirectory(overlay/stiffness_map)
+add_subdirectory(sink/image_writer)
+add_subdirectory(sink/lump_evaluation)

@@ -41,3 +41,7 @@ add_executable(rsoi_frvf_bench frvf_bench.cpp)
 target_include_directories(rsoi_frvf_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(rsoi_frvf_bench PRIVATE rsoi_frvf ${PCL_LIBRARIES} benchmark::benchmark rsoi_build_flags)
 set_target_properties(rsoi_frvf_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# rsoi_overlay_bench: the stiffness overlay's render time at 1280 x 768 (one core).
+add_executable(rsoi_overlay_bench stiffness_overlay_bench.cpp)
+target_link_libraries(rsoi_overlay_bench PRIVATE rsoi_stiffness_map benchmark::benchmark rsoi_build_flags)
+set_target_properties(rsoi_overlay_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

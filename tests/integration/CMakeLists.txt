@@ -13,3 +13,4 @@ add_subdirectory(multiprocess)
 # Palpation trials and the offline tissue-model validation (rsoi-tissue-validate).
 add_subdirectory(palpation_trials)
 add_subdirectory(virtual_fixture)
+add_subdirectory(palpation)
