@@ -107,9 +107,7 @@ struct HcData {
     }
   }
   /// x^n, 0 where x <= 0.
-  Eigen::VectorXd Pow(double n) const {
-    return positive.select((n * log_x.array()).exp(), 0.0).matrix();
-  }
+  Eigen::VectorXd Pow(double n) const { return positive.select((n * log_x.array()).exp(), 0.0).matrix(); }
   /// Residual f - g(theta) and, when `jacobian` is set, dg/dtheta.
   Eigen::VectorXd Residual(const Eigen::Vector4d& t, Eigen::MatrixXd* jacobian) const {
     const Eigen::VectorXd xn = Pow(t(3));
@@ -254,8 +252,8 @@ FitResult FitHuntCrossley(std::span<const Sample> samples, const HuntCrossleyOpt
   if (r.status == FitStatus::kNotConverged && r.message.empty()) {
     r.iterations = options.max_iterations;
     r.message = "hunt_crossley: did not converge in " + std::to_string(options.max_iterations) +
-                " iterations: last accepted increment norm " + Num(r.increment_norm) + " >= " +
-                Num(options.increment_tolerance);
+                " iterations: last accepted increment norm " + Num(r.increment_norm) +
+                " >= " + Num(options.increment_tolerance);
   }
   r.theta = ConvertParameters(kModel, theta, Units::kDissertation, Units::kSI);
   r.rms_residual = Rms(residual);

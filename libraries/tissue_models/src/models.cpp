@@ -26,12 +26,12 @@ constexpr std::array<ParameterInfo, 4> kHc{
 
 constexpr std::array<ModelInfo, 7> kModels{{
     {ModelId::kKelvinVoigt, 1, "kelvin_voigt", "Kelvin-Voigt", "f = a0 + k x + b xdot", kKv, true},
-    {ModelId::kMassDamperSpring, 2, "mass_damper_spring", "mass-damper-spring", "f = a0 + k x + b xdot + m xddot",
-     kMds, true},
+    {ModelId::kMassDamperSpring, 2, "mass_damper_spring", "mass-damper-spring", "f = a0 + k x + b xdot + m xddot", kMds,
+     true},
     {ModelId::kPolynomial2, 3, "polynomial2", "2nd-order polynomial", "f = a0 + a1 x + a2 x^2", kP2, true},
     {ModelId::kPolynomial3, 4, "polynomial3", "3rd-order polynomial", "f = a0 + a1 x + a2 x^2 + a3 x^3", kP3, true},
-    {ModelId::kPolynomial4, 5, "polynomial4", "4th-order polynomial", "f = a0 + a1 x + a2 x^2 + a3 x^3 + a4 x^4",
-     kP4, true},
+    {ModelId::kPolynomial4, 5, "polynomial4", "4th-order polynomial", "f = a0 + a1 x + a2 x^2 + a3 x^3 + a4 x^4", kP4,
+     true},
     {ModelId::kPolynomial2Damping, 6, "polynomial2_damping", "2nd-order polynomial + damping",
      "f = a0 + a1 x + a2 x^2 + b xdot", kP2d, true},
     {ModelId::kHuntCrossley, 7, "hunt_crossley", "Hunt-Crossley", "f = a0 + k x^n + lambda x^n xdot", kHc, false},

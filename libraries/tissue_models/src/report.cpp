@@ -18,8 +18,7 @@ std::string Cell(const TableCell& c, bool std_dev) {
   return F("%.4f", std_dev ? c.std : c.mean);
 }
 
-void ErrorTable(const ValidationReport& report, const std::vector<std::array<TableCell, 2>>& table,
-                std::ostream& out) {
+void ErrorTable(const ValidationReport& report, const std::vector<std::array<TableCell, 2>>& table, std::ostream& out) {
   out << "| # | model | soft mean | soft std | hard mean | hard std | sets (soft/hard) |\n"
          "|---|---|---|---|---|---|---|\n";
   for (std::size_t m = 0; m < report.models.size(); ++m) {
@@ -84,8 +83,9 @@ void WriteMarkdown(const ValidationReport& report, std::ostream& out, Units unit
   ErrorTable(report, report.cross, out);
 
   const std::string length = units == Units::kSI ? "m" : "cm";
-  out << "\n## Fitted parameters\n\nUnits: N, " << length << ", s" << (units == Units::kSI ? "" : " (the dissertation's)")
-      << ". K = k x_c^n at x_c = " << F("%g", report.x_c * 1e3) << " mm (N).\n";
+  out << "\n## Fitted parameters\n\nUnits: N, " << length << ", s"
+      << (units == Units::kSI ? "" : " (the dissertation's)") << ". K = k x_c^n at x_c = " << F("%g", report.x_c * 1e3)
+      << " mm (N).\n";
   for (std::size_t m = 0; m < report.models.size(); ++m) {
     const ModelId id = report.models[m];
     const ModelInfo& info = Info(id);

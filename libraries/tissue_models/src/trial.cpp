@@ -93,8 +93,9 @@ Trial ReadTrialCsv(const std::filesystem::path& file) {
     if (region) {
       const Region here = ParseRegion(csv, r, *region);
       if (r > 0 && here != trial.region) {
-        csv.Fail(r, *region, "expected the same region on every row (\"" + std::string(ToString(trial.region)) +
-                                 "\" above), got \"" + csv.Cell(r, *region) + "\"");
+        csv.Fail(r, *region,
+                 "expected the same region on every row (\"" + std::string(ToString(trial.region)) +
+                     "\" above), got \"" + csv.Cell(r, *region) + "\"");
       }
       trial.region = here;
     }
@@ -159,9 +160,8 @@ CutResult CutRecording(const std::filesystem::path& dir, const CutOptions& optio
     ++number;
     const std::string at = contact.csv.Cell(begin, contact.stamp) + " s";
     if (end - begin < options.min_samples) {
-      result.skipped.push_back("contact " + std::to_string(number) + " at " + at + ": " +
-                               std::to_string(end - begin) + " samples, fewer than " +
-                               std::to_string(options.min_samples));
+      result.skipped.push_back("contact " + std::to_string(number) + " at " + at + ": " + std::to_string(end - begin) +
+                               " samples, fewer than " + std::to_string(options.min_samples));
       continue;
     }
     Trial trial;

@@ -23,14 +23,21 @@ Eigen::VectorXd Cm(std::initializer_list<double> v) {
 /// Plausible parameters in the dissertation's units (N, cm, s), of the size of Table 2.3.
 Eigen::VectorXd TruthCm(ModelId m) {
   switch (m) {
-    case ModelId::kKelvinVoigt: return Cm({0.05, 2.0, 0.5});
-    case ModelId::kMassDamperSpring: return Cm({0.05, 2.0, 0.5, 0.005});  // m = 0.5 kg
-    case ModelId::kPolynomial2: return Cm({0.02, 1.0, 2.0});
-    case ModelId::kPolynomial3: return Cm({0.02, 1.0, 2.0, -0.5});
+    case ModelId::kKelvinVoigt:
+      return Cm({0.05, 2.0, 0.5});
+    case ModelId::kMassDamperSpring:
+      return Cm({0.05, 2.0, 0.5, 0.005});  // m = 0.5 kg
+    case ModelId::kPolynomial2:
+      return Cm({0.02, 1.0, 2.0});
+    case ModelId::kPolynomial3:
+      return Cm({0.02, 1.0, 2.0, -0.5});
     // Top coefficients large enough to matter over 8 mm: x^3 and x^4 are nearly collinear there.
-    case ModelId::kPolynomial4: return Cm({0.02, 1.0, 2.0, -2.0, 1.5});
-    case ModelId::kPolynomial2Damping: return Cm({0.02, 1.0, 2.0, 0.3});
-    case ModelId::kHuntCrossley: return Cm({0.02, 5.0, 0.5, 1.5});
+    case ModelId::kPolynomial4:
+      return Cm({0.02, 1.0, 2.0, -2.0, 1.5});
+    case ModelId::kPolynomial2Damping:
+      return Cm({0.02, 1.0, 2.0, 0.3});
+    case ModelId::kHuntCrossley:
+      return Cm({0.02, 5.0, 0.5, 1.5});
   }
   return {};
 }
@@ -80,7 +87,8 @@ TEST(HuntCrossleyFit, ConvergesFromAPoorStart) {
   const Trial trial = SyntheticTrial(ModelId::kHuntCrossley, HcTruth(), {.seed = 7});
   HuntCrossleyOptions options;
   // a0 = 0, k = 1 N/cm^3, lambda = 0, n = 3: far from (0.02, 5, 0.5, 1.5).
-  options.initial = ConvertParameters(ModelId::kHuntCrossley, Cm({0.0, 1.0, 0.0, 3.0}), Units::kDissertation, Units::kSI);
+  options.initial =
+      ConvertParameters(ModelId::kHuntCrossley, Cm({0.0, 1.0, 0.0, 3.0}), Units::kDissertation, Units::kSI);
   const FitResult fit = FitHuntCrossley(trial.samples, options);
   ASSERT_TRUE(fit.ok()) << fit.message;
   const Eigen::VectorXd got = ConvertParameters(ModelId::kHuntCrossley, fit.theta, Units::kSI, Units::kDissertation);
@@ -96,14 +104,16 @@ TEST(HuntCrossleyFit, ConvergesFromZero) {
   // get out of the flat start (k = lambda = 0 makes dg/dn vanish).
   HuntCrossleyOptions options;
   options.initial = Eigen::Vector4d::Zero();
-  const FitResult fit = FitHuntCrossley(SyntheticTrial(ModelId::kHuntCrossley, HcTruth(), {.seed = 8}).samples, options);
+  const FitResult fit =
+      FitHuntCrossley(SyntheticTrial(ModelId::kHuntCrossley, HcTruth(), {.seed = 8}).samples, options);
   ASSERT_TRUE(fit.ok()) << fit.message;
   EXPECT_NEAR(fit.theta(3), 1.5, 0.075);
 }
 
 TEST(HuntCrossleyFit, ReportsNonConvergenceWithTheLastIncrement) {
   HuntCrossleyOptions options;
-  options.initial = ConvertParameters(ModelId::kHuntCrossley, Cm({0.0, 1.0, 0.0, 3.0}), Units::kDissertation, Units::kSI);
+  options.initial =
+      ConvertParameters(ModelId::kHuntCrossley, Cm({0.0, 1.0, 0.0, 3.0}), Units::kDissertation, Units::kSI);
   options.max_iterations = 2;
   const FitResult fit = FitHuntCrossley(SyntheticTrial(ModelId::kHuntCrossley, HcTruth()).samples, options);
   EXPECT_EQ(fit.status, FitStatus::kNotConverged);

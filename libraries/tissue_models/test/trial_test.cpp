@@ -57,7 +57,8 @@ TEST_F(TrialFiles, RoundTripKeepsSamplesRegionAndContact) {
 }
 
 TEST_F(TrialFiles, ColumnsInAnyOrderOtherColumnsIgnoredRegionOptional) {
-  const Trial t = ReadTrialCsv(Write("a.csv", "# comment\nf,xddot,note,xdot,x,t\n0.1,0,a,0.01,0.001,0\n0.2,0,b,0.01,0.002,0.001\n"));
+  const Trial t = ReadTrialCsv(
+      Write("a.csv", "# comment\nf,xddot,note,xdot,x,t\n0.1,0,a,0.01,0.001,0\n0.2,0,b,0.01,0.002,0.001\n"));
   ASSERT_EQ(t.samples.size(), 2u);
   EXPECT_EQ(t.region, Region::kUnknown);
   EXPECT_DOUBLE_EQ(t.samples[1].x, 0.002);
@@ -66,8 +67,9 @@ TEST_F(TrialFiles, ColumnsInAnyOrderOtherColumnsIgnoredRegionOptional) {
 
 TEST_F(TrialFiles, MissingColumnNamesExpectedAndPresentColumns) {
   const fs::path f = Write("b.csv", "t,x,xdot,f\n0,0,0,0\n");
-  EXPECT_EQ(ErrorOf(f), f.string() + ":1: missing column \"xddot\"; expected the columns t,x,xdot,xddot,f (optional "
-                                     "region, contact_x, contact_y, contact_z), got t,x,xdot,f");
+  EXPECT_EQ(ErrorOf(f), f.string() +
+                            ":1: missing column \"xddot\"; expected the columns t,x,xdot,xddot,f (optional "
+                            "region, contact_x, contact_y, contact_z), got t,x,xdot,f");
 }
 
 TEST_F(TrialFiles, BadNumberNamesLineAndColumn) {
@@ -85,8 +87,8 @@ TEST_F(TrialFiles, WrongFieldCountTimeOrderAndRegionAreErrors) {
   const fs::path c = Write("f.csv", "t,x,xdot,xddot,f,region\n0,0,0,0,0,soft\n0.001,0,0,0,0,lump\n");
   EXPECT_EQ(ErrorOf(c), c.string() + ":3: column 6 (region): expected \"soft\" or \"hard\", got \"lump\"");
   const fs::path d = Write("h.csv", "t,x,xdot,xddot,f,region\n0,0,0,0,0,soft\n0.001,0,0,0,0,hard\n");
-  EXPECT_EQ(ErrorOf(d), d.string() +
-                            ":3: column 6 (region): expected the same region on every row (\"soft\" above), got \"hard\"");
+  EXPECT_EQ(ErrorOf(d),
+            d.string() + ":3: column 6 (region): expected the same region on every row (\"soft\" above), got \"hard\"");
   EXPECT_EQ(ErrorOf(dir_ / "absent.csv"), (dir_ / "absent.csv").string() + ": cannot open the file for reading");
   const fs::path e = Write("i.csv", "t,x,xdot,xddot,f\n");
   EXPECT_EQ(ErrorOf(e), e.string() + ": no samples after the header");
@@ -108,8 +110,12 @@ void WriteRecording(const fs::path& dir, bool drop_force_row) {
     const double depth = first ? (i - 100) * 1e-6 : 0.0;
     cp << stamp << "," << i << ",slave,0.035,0.001," << -0.01 - depth << ",1,0,0,0\n";
     cv << stamp << "," << i << ",slave,0,0," << (first ? -1e-3 : 0.0) << ",0,0,0\n";
-    if (!(drop_force_row && i == 200)) f << stamp << "," << i << ",slave,0,0," << (first ? 0.1 + 100 * depth : 0.0) << ",0,0,0\n";
-    c << stamp << "," << i << ",slave," << (first || flicker ? 1 : 0) << "," << (first ? "0.035,0.001,-0.0101" : flicker ? "-0.035,0,-0.01" : "0,0,0")
+    if (!(drop_force_row && i == 200))
+      f << stamp << "," << i << ",slave,0,0," << (first ? 0.1 + 100 * depth : 0.0) << ",0,0,0\n";
+    c << stamp << "," << i << ",slave," << (first || flicker ? 1 : 0) << ","
+      << (first     ? "0.035,0.001,-0.0101"
+          : flicker ? "-0.035,0,-0.01"
+                    : "0,0,0")
       << ",0\n";
   }
 }

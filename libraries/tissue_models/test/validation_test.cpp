@@ -28,10 +28,10 @@ std::vector<Trial> Trials() {
   std::vector<Trial> trials;
   for (int i = 0; i < 4; ++i) {
     const SyntheticOptions o{.depth = 0.004 + 0.0005 * i, .seed = static_cast<std::uint64_t>(10 + i)};
-    trials.push_back(SyntheticTrial(ModelId::kHuntCrossley, Hc(5.0 + 0.2 * i, 1.5), o, Region::kSoft,
-                                    "soft_" + std::to_string(i)));
-    trials.push_back(SyntheticTrial(ModelId::kHuntCrossley, Hc(9.5 - 0.2 * i, 1.5), o, Region::kHard,
-                                    "hard_" + std::to_string(i)));
+    trials.push_back(
+        SyntheticTrial(ModelId::kHuntCrossley, Hc(5.0 + 0.2 * i, 1.5), o, Region::kSoft, "soft_" + std::to_string(i)));
+    trials.push_back(
+        SyntheticTrial(ModelId::kHuntCrossley, Hc(9.5 - 0.2 * i, 1.5), o, Region::kHard, "hard_" + std::to_string(i)));
   }
   return trials;
 }
@@ -131,7 +131,8 @@ TEST_F(Tool, FitsADirectoryLabelledByFileNameAndWritesTheTables) {
   const std::string out = RunTool("fit " + (dir_ / "trials").string() + " --out " + (dir_ / "tables").string(), &code);
   ASSERT_EQ(code, 0) << out;
   EXPECT_NE(out.find("8 trials (4 soft, 4 hard)"), std::string::npos) << out;
-  for (const char* f : {"tables.md", "self_validation.csv", "cross_validation.csv", "parameters.csv", "trial_errors.csv"}) {
+  for (const char* f :
+       {"tables.md", "self_validation.csv", "cross_validation.csv", "parameters.csv", "trial_errors.csv"}) {
     EXPECT_TRUE(fs::exists(dir_ / "tables" / f)) << f;
   }
   std::ifstream self(dir_ / "tables" / "self_validation.csv");

@@ -102,8 +102,7 @@ int FitAll(const FitArgs& a) {
         throw std::invalid_argument(file.string() + ": no soft/hard label: no region column, and the file name " +
                                     (is_soft ? "matches both" : "matches neither") + " --soft-pattern \"" +
                                     a.soft_pattern + (is_soft ? "\" and" : "\" nor") + " --hard-pattern \"" +
-                                    a.hard_pattern +
-                                    "\" (or give --label soft|hard)");
+                                    a.hard_pattern + "\" (or give --label soft|hard)");
       }
       t.region = is_hard ? Region::kHard : Region::kSoft;
     }
@@ -145,7 +144,9 @@ int main(int argc, char** argv) {
   cut_cmd->add_option("--hard-center", cut.hard_center, "X,Y,Z (m): centre of the hard region, robot frame")
       ->delimiter(',')
       ->expected(3);
-  cut_cmd->add_option("--hard-radius", cut.hard_radius, "Radius (m) across the palpation axis: contacts within it are hard")
+  cut_cmd
+      ->add_option("--hard-radius", cut.hard_radius,
+                   "Radius (m) across the palpation axis: contacts within it are hard")
       ->check(CLI::NonNegativeNumber);
   cut_cmd->add_option("--direction", cut.direction, "X,Y,Z: palpation direction, into the tissue")
       ->delimiter(',')
@@ -165,8 +166,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"cm", "si"}));
   fit_cmd->add_option("--label", fit.label, "Label every trial soft or hard (overrides region columns)")
       ->check(CLI::IsMember({"soft", "hard"}));
-  fit_cmd->add_option("--soft-pattern", fit.soft_pattern, "Regex on the file name for soft trials without a region column");
-  fit_cmd->add_option("--hard-pattern", fit.hard_pattern, "Regex on the file name for hard trials without a region column");
+  fit_cmd->add_option("--soft-pattern", fit.soft_pattern,
+                      "Regex on the file name for soft trials without a region column");
+  fit_cmd->add_option("--hard-pattern", fit.hard_pattern,
+                      "Regex on the file name for hard trials without a region column");
   fit_cmd->add_option("--xc-mm", fit.xc_mm, "Indentation depth x_c (mm) of the stiffness index K = k x_c^n")
       ->check(CLI::PositiveNumber);
   fit_cmd->add_option("--models", fit.models, "Models to fit (keys or numbers 1-7; default all)")->delimiter(',');

@@ -87,15 +87,16 @@ class PalpationTrials : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = fs::path(::testing::TempDir()) / ("rsoi_palpation_trials_" + std::to_string(getpid()));
     fs::remove_all(dir_);
-    log_ = Shell(std::string(RSOI_BINARY) + " run manifests/palpation_trials.json --quiet --out " + dir_.string(), &run_code_);
+    log_ = Shell(std::string(RSOI_BINARY) + " run manifests/palpation_trials.json --quiet --out " + dir_.string(),
+                 &run_code_);
     if (run_code_ != 0) return;
     log_ += Shell(std::string(RSOI_TISSUE_VALIDATE) + " cut " + dir_.string() + " --out " + (dir_ / "trials").string() +
-                    " --hard-center 0.035,0,0 --hard-radius 0.006",
-                &cut_code_);
+                      " --hard-center 0.035,0,0 --hard-radius 0.006",
+                  &cut_code_);
     if (cut_code_ != 0) return;
     tables_ = Shell(std::string(RSOI_TISSUE_VALIDATE) + " fit " + (dir_ / "trials").string() + " --out " +
-                      (dir_ / "tables").string(),
-                  &fit_code_);
+                        (dir_ / "tables").string(),
+                    &fit_code_);
     std::ofstream(fs::path(RSOI_FIGURE_DIR) / "validation_tables.md") << tables_;
   }
   void SetUp() override {
@@ -134,9 +135,10 @@ TEST_F(PalpationTrials, HuntCrossleyIsBestOrNearBestInSelfAndCrossValidation) {
   const Means self = MeanErrors(dir_ / "tables" / "self_validation.csv");
   const Means cross = MeanErrors(dir_ / "tables" / "cross_validation.csv");
   std::printf("%s\n", tables_.c_str());
-  std::printf("Mean |f - f_hat| (N), ours (simulated prostate phantom) vs the dissertation's Table 2.2 "
-              "(artificial heart tissue):\n\n| # | self soft | (2.2) | self hard | (2.2) | cross soft | (2.2) | "
-              "cross hard | (2.2) |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "Mean |f - f_hat| (N), ours (simulated prostate phantom) vs the dissertation's Table 2.2 "
+      "(artificial heart tissue):\n\n| # | self soft | (2.2) | self hard | (2.2) | cross soft | (2.2) | "
+      "cross hard | (2.2) |\n|---|---|---|---|---|---|---|---|---|\n");
   for (int m = 1; m <= 7; ++m) {
     const auto i = static_cast<std::size_t>(m - 1);
     std::printf("| %d | %.4f | %.3f | %.4f | %.3f | %.4f | %.3f | %.4f | %.3f |\n", m, self.at(m).at("soft"),
@@ -180,16 +182,18 @@ TEST_F(PalpationTrials, HuntCrossleyStiffnessSeparatesTheLumpFromSoftTissue) {
   const auto [Ks_lo, Ks_hi] = range(big_k["soft"]);
   const auto [Kh_lo, Kh_hi] = range(big_k["hard"]);
   std::vector<double> ds(kKSoft.begin(), kKSoft.end()), dh(kKHard.begin(), kKHard.end());
-  std::printf("Hunt-Crossley k (N/cm^n): ours soft %.3f..%.3f (mean %.3f, n mean %.3f), hard %.3f..%.3f (mean %.3f, "
-              "n mean %.3f); phantom truth 5.0 / 9.5 with n = 1.5; dissertation Table 2.3 soft %.3f..%.3f (mean "
-              "%.3f), calcified artery %.3f..%.3f (mean %.3f)\n",
-              *ks_lo, *ks_hi, mean(k["soft"]), mean(n["soft"]), *kh_lo, *kh_hi, mean(k["hard"]), mean(n["hard"]),
-              *std::min_element(ds.begin(), ds.end()), *std::max_element(ds.begin(), ds.end()), mean(ds),
-              *std::min_element(dh.begin(), dh.end()), *std::max_element(dh.begin(), dh.end()), mean(dh));
+  std::printf(
+      "Hunt-Crossley k (N/cm^n): ours soft %.3f..%.3f (mean %.3f, n mean %.3f), hard %.3f..%.3f (mean %.3f, "
+      "n mean %.3f); phantom truth 5.0 / 9.5 with n = 1.5; dissertation Table 2.3 soft %.3f..%.3f (mean "
+      "%.3f), calcified artery %.3f..%.3f (mean %.3f)\n",
+      *ks_lo, *ks_hi, mean(k["soft"]), mean(n["soft"]), *kh_lo, *kh_hi, mean(k["hard"]), mean(n["hard"]),
+      *std::min_element(ds.begin(), ds.end()), *std::max_element(ds.begin(), ds.end()), mean(ds),
+      *std::min_element(dh.begin(), dh.end()), *std::max_element(dh.begin(), dh.end()), mean(dh));
   const double truth_soft = 5000 * std::pow(0.003, 1.5), truth_hard = 9500 * std::pow(0.003, 1.5);
-  std::printf("K = k x_c^n at 3 mm (N): soft %.3f..%.3f (mean %.3f), hard %.3f..%.3f (mean %.3f); phantom truth %.3f / "
-              "%.3f\n",
-              *Ks_lo, *Ks_hi, mean(big_k["soft"]), *Kh_lo, *Kh_hi, mean(big_k["hard"]), truth_soft, truth_hard);
+  std::printf(
+      "K = k x_c^n at 3 mm (N): soft %.3f..%.3f (mean %.3f), hard %.3f..%.3f (mean %.3f); phantom truth %.3f / "
+      "%.3f\n",
+      *Ks_lo, *Ks_hi, mean(big_k["soft"]), *Kh_lo, *Kh_hi, mean(big_k["hard"]), truth_soft, truth_hard);
   EXPECT_LT(*ks_hi, *kh_lo) << "every lump trial's k above every soft trial's";
   EXPECT_LT(*Ks_hi, *Kh_lo) << "and the stiffness index too";
   // The sensor detects contact a few tenths of a millimetre into the tissue (the 0.002 N^2 rule),

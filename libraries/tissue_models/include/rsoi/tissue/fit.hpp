@@ -31,9 +31,9 @@ std::string_view ToString(FitStatus status);
 struct FitResult {
   ModelId model = ModelId::kKelvinVoigt;
   FitStatus status = FitStatus::kDegenerate;
-  std::string message;     ///< why, when not kOk
-  Eigen::VectorXd theta;   ///< SI; kOk: the estimate; kNotConverged: the last iterate; kDegenerate: empty
-  int iterations = 0;      ///< Levenberg-Marquardt iterations (accepted and rejected steps); 0 for linear fits
+  std::string message;          ///< why, when not kOk
+  Eigen::VectorXd theta;        ///< SI; kOk: the estimate; kNotConverged: the last iterate; kDegenerate: empty
+  int iterations = 0;           ///< Levenberg-Marquardt iterations (accepted and rejected steps); 0 for linear fits
   double increment_norm = 0.0;  ///< norm of the last accepted increment, dissertation units (Hunt-Crossley)
   double rms_residual = 0.0;    ///< sqrt(mean((f - f_hat)^2)), N
   /// kOk: 1-sigma standard errors of theta (SI), from s^2 (X^T X)^-1 with s^2 = SSE / (N - p)
@@ -49,7 +49,7 @@ struct HuntCrossleyOptions {
   std::optional<Eigen::Vector4d> initial;
   double increment_tolerance = 1e-3;  ///< on ||delta theta|| in N, cm units (the dissertation's 0.001)
   int max_iterations = 200;
-  double initial_damping = 1e-3;      ///< Marquardt's mu, relative to diag(J^T J)
+  double initial_damping = 1e-3;  ///< Marquardt's mu, relative to diag(J^T J)
 };
 
 /// Least-squares fit of a linear model (1-6) to the samples.

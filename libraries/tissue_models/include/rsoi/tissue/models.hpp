@@ -37,7 +37,7 @@ enum class ModelId {
   kHuntCrossley = 7,
 };
 inline constexpr std::array<ModelId, 7> kAllModels = {
-    ModelId::kKelvinVoigt, ModelId::kMassDamperSpring,    ModelId::kPolynomial2,  ModelId::kPolynomial3,
+    ModelId::kKelvinVoigt, ModelId::kMassDamperSpring,   ModelId::kPolynomial2, ModelId::kPolynomial3,
     ModelId::kPolynomial4, ModelId::kPolynomial2Damping, ModelId::kHuntCrossley};
 
 /// One sample of a palpation: SI, x and xdot along the palpation direction (into the tissue),
@@ -66,12 +66,12 @@ struct ParameterInfo {
 /// Static description of a model.
 struct ModelInfo {
   ModelId id;
-  int number;              ///< 1..7, Table 2.1
-  std::string_view key;    ///< "kelvin_voigt", "mass_damper_spring", "polynomial2", ..., "hunt_crossley"
-  std::string_view name;   ///< "Kelvin-Voigt", ...
+  int number;             ///< 1..7, Table 2.1
+  std::string_view key;   ///< "kelvin_voigt", "mass_damper_spring", "polynomial2", ..., "hunt_crossley"
+  std::string_view name;  ///< "Kelvin-Voigt", ...
   std::string_view equation;
   std::span<const ParameterInfo> parameters;
-  bool linear;             ///< linear in its parameters (models 1-6)
+  bool linear;  ///< linear in its parameters (models 1-6)
 };
 
 const ModelInfo& Info(ModelId id);

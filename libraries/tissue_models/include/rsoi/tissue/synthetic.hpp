@@ -14,8 +14,8 @@
 namespace rsoi::tissue {
 
 struct SyntheticOptions {
-  double depth = 0.005;      ///< m, peak indentation scale
-  double duration = 2.0;     ///< s
+  double depth = 0.005;   ///< m, peak indentation scale
+  double duration = 2.0;  ///< s
   double rate_hz = 1000.0;
   int cycles = 2;            ///< palpations within the trial (without losing contact)
   double noise_std = 0.003;  ///< N, Gaussian force noise (the force_sensor's default)

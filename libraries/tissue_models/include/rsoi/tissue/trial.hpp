@@ -58,10 +58,10 @@ struct CutOptions {
   std::optional<Eigen::Vector3d> hard_center;
   double hard_radius = 0.0;
   /// File names inside the recording directory (csv_sink output).
-  std::string position_file = "slave_cp.csv";      ///< rsoi.msg.Pose: x, y, z
-  std::string velocity_file = "slave_cv.csv";      ///< rsoi.msg.Twist: vx, vy, vz
-  std::string force_file = "force.csv";            ///< rsoi.msg.Wrench: fx, fy, fz (force on the tool)
-  std::string contact_file = "sensor_contact.csv"; ///< rsoi.msg.ContactEvent: in_contact, x, y, z
+  std::string position_file = "slave_cp.csv";       ///< rsoi.msg.Pose: x, y, z
+  std::string velocity_file = "slave_cv.csv";       ///< rsoi.msg.Twist: vx, vy, vz
+  std::string force_file = "force.csv";             ///< rsoi.msg.Wrench: fx, fy, fz (force on the tool)
+  std::string contact_file = "sensor_contact.csv";  ///< rsoi.msg.ContactEvent: in_contact, x, y, z
 };
 
 struct CutResult {

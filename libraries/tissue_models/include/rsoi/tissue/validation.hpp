@@ -62,9 +62,7 @@ struct Separation {
   double soft_min = 0.0, soft_max = 0.0, hard_min = 0.0, hard_max = 0.0;
   int soft = 0, hard = 0;  ///< trials counted
   /// Both regions present and their ranges disjoint (every hard value above every soft one, or below).
-  [[nodiscard]] bool separated() const {
-    return soft > 0 && hard > 0 && (soft_max < hard_min || hard_max < soft_min);
-  }
+  [[nodiscard]] bool separated() const { return soft > 0 && hard > 0 && (soft_max < hard_min || hard_max < soft_min); }
 };
 /// Hunt-Crossley's k (in `units`) when `stiffness_index` is false, else K = k x_c^n (N).
 Separation HuntCrossleySeparation(const ValidationReport& report, bool stiffness_index, Units units);
