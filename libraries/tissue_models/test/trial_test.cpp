@@ -35,6 +35,7 @@ class TrialFiles : public ::testing::Test {
     }
     return "no error";
   }
+  void TearDown() override { fs::remove_all(dir_); }
   fs::path dir_;
 };
 

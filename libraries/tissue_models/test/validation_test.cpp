@@ -123,6 +123,7 @@ class Tool : public ::testing::Test {
       WriteTrialCsv(t, dir_ / "trials" / (t.name + ".csv"));
     }
   }
+  void TearDown() override { fs::remove_all(dir_); }
   fs::path dir_;
 };
 

@@ -99,6 +99,7 @@ class PalpationTrials : public ::testing::Test {
                     &fit_code_);
     std::ofstream(fs::path(RSOI_FIGURE_DIR) / "validation_tables.md") << tables_;
   }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
   void SetUp() override {
     ASSERT_EQ(run_code_, 0) << log_;
     ASSERT_EQ(cut_code_, 0) << log_;
