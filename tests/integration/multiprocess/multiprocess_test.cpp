@@ -304,6 +304,28 @@ TEST(MultiProcess, RunWithoutProcessRefusesASplitManifestWithAHint) {
       << Slurp(out / "all.log");
 }
 
+TEST(MultiProcess, AnUnknownProcessNameIsRefusedWithTheNearestOne) {
+  const fs::path out = Temp("unknown_process");
+  RsoiProcess p({kDir + "two_process.json", "--process", "robto", "--out", out.string(), "-q"}, out / "p.log");
+  EXPECT_EQ(p.Wait(), 1);
+  EXPECT_EQ(Slurp(out / "p.log"), kDir + "two_process.json: --process \"robto\" names no process of this manifest "
+                                          "(did you mean \"robot\"?) (processes: \"vision\", \"robot\")\n");
+}
+
+TEST(MultiProcess, SplitDeploymentsOnTheSimClockAreRefused) {
+  const fs::path out = Temp("sim_split");
+  std::ifstream in(kDir + "two_process.json");
+  json m = json::parse(in);
+  m["clock"] = "sim";
+  const fs::path manifest = out / "sim_split.json";
+  std::ofstream(manifest) << m.dump(2);
+  RsoiProcess p({manifest.string(), "--process", "robot", "--out", (out / "run").string(), "-q"}, out / "p.log");
+  EXPECT_EQ(p.Wait(), 1);
+  EXPECT_NE(Slurp(out / "p.log").find("/clock: a deployment split over processes needs \"clock\": \"real\""),
+            std::string::npos)
+      << Slurp(out / "p.log");
+}
+
 TEST(MultiProcess, SigtermStopsAProcessCleanlyWithItsSummary) {
   const fs::path out = Temp("sigterm");
   RsoiProcess robot(Args("two_process.json", "robot", out / "robot", 47, Partition("sigterm"), 30.0), out / "robot.log");
