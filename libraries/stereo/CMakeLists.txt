@@ -29,3 +29,6 @@ if(RSOI_BUILD_TESTS)
   add_dependencies(rsoi_stereo_test rsoi-stereo-calibrate)
   gtest_discover_tests(rsoi_stereo_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 600)
 endif()
+
+# For the plugins linking rsoi_stereo: see plugin_symbols.map.
+set(RSOI_STEREO_PLUGIN_LINK_OPTIONS "-Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/plugin_symbols.map" CACHE INTERNAL "")

@@ -1,4 +1,5 @@
 rsoi_add_plugin(stereo_reconstruction MANIFEST plugin.json SOURCES src/stereo_reconstruction.cpp LINK rsoi_stereo)
+target_link_options(stereo_reconstruction PRIVATE ${RSOI_STEREO_PLUGIN_LINK_OPTIONS})
 
 rsoi_add_plugin_test(stereo_reconstruction test/stereo_reconstruction_test.cpp test/phantom_measurement_test.cpp)
 if(TARGET stereo_reconstruction_test)

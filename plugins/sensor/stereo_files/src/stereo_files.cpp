@@ -124,14 +124,7 @@ class StereoFiles final : public rsoi::Component {
   // A glob pattern (sorted matches) or a list of files, each resolved with FindDataFile.
   std::vector<std::string> Files(const rsoi::Config& config, const char* key) const {
     std::vector<std::string> out;
-    const bool is_list = [&] {
-      try {
-        (void)config.Get<std::vector<std::string>>(key);
-        return true;
-      } catch (const rsoi::ConfigError&) {
-        return false;
-      }
-    }();
+    const bool is_list = config.Get<rsoi::Config>(key).Dump().starts_with("[");
     try {
       if (is_list) {
         for (const auto& f : config.Get<std::vector<std::string>>(key)) out.push_back(FindDataFile(f));
