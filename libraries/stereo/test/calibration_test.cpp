@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "rsoi/stereo/calibration.hpp"
+#include "rsoi/stereo/reconstruction.hpp"
 
 namespace rsoi::stereo {
 namespace {
@@ -54,6 +55,56 @@ TEST(StereoCalibrateTool, CalibratesTheOpenCvChessboardSetWithSubPixelRms) {
   }
   std::cout << "rectified row difference, pair 03: max " << worst << " px\n";
   EXPECT_LT(worst, 1.0);
+}
+
+// An unrectified pair through Reconstruction with the calibration: the chessboard's points in
+// the cloud (left camera frame) lie on the board plane that cv::solvePnP finds from the corners.
+TEST(Reconstruction, RectifiesWithTheCalibrationAndReturnsPointsInTheLeftCameraFrame) {
+  if (!fs::exists(kData / "left01.jpg")) GTEST_SKIP() << kData << " has no left01.jpg (install opencv-doc)";
+  const ChessboardOptions board{{9, 6}, 0.025};
+  std::vector<fs::path> left, right;
+  for (const char* n : {"01", "02", "03", "04", "05", "06", "07", "08", "09", "11", "12", "13", "14"}) {
+    left.push_back(kData / (std::string("left") + n + ".jpg"));
+    right.push_back(kData / (std::string("right") + n + ".jpg"));
+  }
+  const StereoCalibration cal = CalibrateStereo(DetectChessboards(left, right, board), board);
+  const cv::Mat l = cv::imread((kData / "left03.jpg").string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat r = cv::imread((kData / "right03.jpg").string(), cv::IMREAD_GRAYSCALE);
+  ReconstructionOptions o;
+  o.matcher.block_size = 9;  // the board at ~0.34 m is at d ~ 130 px: the default range [1, 200]
+  Reconstruction rec(o, cal);
+  cv::Mat disparity;
+  msg::PointCloudData cloud;
+  (void)rec.Process(l, r, RectifiedCamera::FromCalibration(cal), disparity, cloud);
+  ASSERT_GT(cloud.size(), 1000u);
+
+  const auto det = DetectChessboards({kData / "left03.jpg"}, {kData / "right03.jpg"}, board);
+  std::vector<cv::Point3f> object;
+  for (int y = 0; y < 6; ++y) {
+    for (int x = 0; x < 9; ++x) object.emplace_back(static_cast<float>(x * 0.025), static_cast<float>(y * 0.025), 0.0f);
+  }
+  cv::Vec3d rvec, tvec;
+  ASSERT_TRUE(cv::solvePnP(object, det.left[0], cal.left.k, cal.left.d, rvec, tvec));
+  cv::Matx33d rot;
+  cv::Rodrigues(rvec, rot);
+  const cv::Vec3d normal = rot * cv::Vec3d(0, 0, 1);
+  const double offset = normal.dot(tvec);
+  // The board's inner region in the rectified left image.
+  std::vector<cv::Point2f> rectified;
+  cv::undistortPoints(det.left[0], rectified, cal.left.k, cal.left.d, cal.left.r, cal.left.p);
+  const cv::Rect inner = cv::boundingRect(rectified);
+  std::vector<double> distance;
+  for (std::size_t k = 0; k < cloud.size(); ++k) {
+    if (!inner.contains(cv::Point(cloud.col[k], cloud.row[k]))) continue;
+    const cv::Vec3d p(cloud.xyz[k].x(), cloud.xyz[k].y(), cloud.xyz[k].z());
+    distance.push_back(std::abs(normal.dot(p) - offset));
+  }
+  ASSERT_GT(distance.size(), 500u);
+  std::nth_element(distance.begin(), distance.begin() + static_cast<long>(distance.size() / 2), distance.end());
+  const double median = distance[distance.size() / 2];
+  std::cout << distance.size() << " board points, median distance to the solvePnP plane " << median * 1e3
+            << " mm (board at " << cv::norm(tvec) << " m)\n";
+  EXPECT_LT(median, 0.01 * cv::norm(tvec)) << "within 1 % of the distance";
 }
 
 TEST(StereoCalibrateTool, FailsWithAMessageOnMissingImages) {
