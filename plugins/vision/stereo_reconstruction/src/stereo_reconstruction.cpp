@@ -121,6 +121,9 @@ class StereoReconstruction final : public rsoi::Component {
         return Skip("camera_info is " + std::to_string(info.width) + "x" + std::to_string(info.height) +
                     " but the images are " + std::to_string(pair.left.width) + "x" + std::to_string(pair.left.height));
       }
+      for (double k : info.d) {
+        if (k != 0.0) return Skip("camera_info has distortion: the pair is not rectified; configure \"calibration\"");
+      }
       try {
         camera = RectifiedCamera::FromCameraInfo(info);
       } catch (const std::invalid_argument& e) {
