@@ -22,9 +22,10 @@ if(RSOI_BUILD_TESTS)
                  ${PROJECT_SOURCE_DIR}/plugins/sensor/stereo_camera_sim/src/camera.cpp)
   target_include_directories(rsoi_frvf_study_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/sensor/stereo_camera_sim/src)
   target_include_directories(rsoi_frvf_study_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-  target_link_libraries(rsoi_frvf_study_test PRIVATE rsoi_frvf rsoi_phantom rsoi::sdk opencv_core opencv_imgproc
+  target_link_libraries(rsoi_frvf_study_test PRIVATE rsoi_frvf rsoi_phantom rsoi_test_harness opencv_core opencv_imgproc
                         opencv_imgcodecs rsoi_build_flags GTest::gtest_main)
   target_compile_definitions(rsoi_frvf_study_test PRIVATE RSOI_PHANTOM_DIR="${PROJECT_SOURCE_DIR}/manifests/phantoms"
-                             RSOI_STUDY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+                             RSOI_STUDY_DIR="${CMAKE_CURRENT_BINARY_DIR}" RSOI_PLUGIN_DIR="${RSOI_PLUGIN_OUTPUT_DIR}")
+  add_dependencies(rsoi_frvf_study_test stereo_camera_sim stereo_reconstruction forbidden_region)
   gtest_discover_tests(rsoi_frvf_study_test PROPERTIES TIMEOUT 600)
 endif()

@@ -20,6 +20,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "camera.hpp"
+#include "frvf_scene.hpp"
+#include "harness.hpp"
+#include "rsoi/msg/all.hpp"
 #include "rsoi/frvf/fixture.hpp"
 #include "rsoi/phantom/phantom.hpp"
 
@@ -62,11 +65,6 @@ const Study& TheStudy() {
 
 double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180.0 / M_PI;
-}
-
-// The dissertation's half FRPC: 2,316 points.
-std::vector<Eigen::Vector3d> HalfFrpc(const Study& s) {
-  return UniformDownsample(s.cloud, LeafForCount(s.cloud, 2316));
 }
 
 // R^2 between a 6th-order polynomial fit z(x) of the slice |y| < 1.5 mm and the reference curve.
@@ -112,9 +110,8 @@ std::pair<double, double> NormalError(const Study& s, const std::vector<Eigen::V
   return {sum / static_cast<double>(pts.size()), worst};
 }
 
-TEST(FrvfStudy, PositionFilterCutsTheHeightScatterAndTheNormalFilterCutsTheAngleError) {
-  const Study& s = TheStudy();
-  const auto pts = HalfFrpc(s);
+void FilterStudy(const Study& s, const std::vector<Eigen::Vector3d>& cloud, const std::string& tag) {
+  const auto pts = UniformDownsample(cloud, LeafForCount(cloud, 2316));
   ASSERT_GT(pts.size(), 2000u);
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   const auto nb = NearestNeighbours(pts, 6);
@@ -128,13 +125,13 @@ TEST(FrvfStudy, PositionFilterCutsTheHeightScatterAndTheNormalFilterCutsTheAngle
   };
   const double rms_raw = rms_height(pts), rms_filtered = rms_height(filtered);
 
-  std::ofstream csv(std::string(RSOI_STUDY_DIR) + "/frvf_filter_study.csv");
+  std::ofstream csv(std::string(RSOI_STUDY_DIR) + "/frvf_filter_study_" + tag + ".csv");
   csv << "points,cloud_points_before_downsampling,depth_noise_m,r2_without_position_filter,r2_with_position_filter,"
          "rms_height_error_without_m,rms_height_error_with_m\n"
-      << pts.size() << "," << s.cloud.size() << "," << kDepthNoiseM << "," << r2_raw << "," << r2_filtered << ","
+      << pts.size() << "," << cloud.size() << "," << (tag == "ray_cast" ? kDepthNoiseM : 0.0) << "," << r2_raw << "," << r2_filtered << ","
       << rms_raw << "," << rms_filtered << "\n";
   csv << "weighting,case,normal_error_deg_mean,normal_error_deg_max\n";
-  std::cout << "cloud " << s.cloud.size() << " points, downsampled to " << pts.size() << "\n"
+  std::cout << "[" << tag << "] cloud " << cloud.size() << " points, downsampled to " << pts.size() << "\n"
             << "slice R^2: without position filter " << r2_raw << ", with " << r2_filtered
             << " (dissertation 0.9935 / 0.9960); RMS height error " << rms_raw << " m without, " << rms_filtered
             << " m with\n";
@@ -157,26 +154,82 @@ TEST(FrvfStudy, PositionFilterCutsTheHeightScatterAndTheNormalFilterCutsTheAngle
   // The filter halves the height scatter, but the 6th-order fit of a slice already averages the
   // scatter out, so R^2 barely moves (here it drops in the 5th digit: the filter also flattens
   // the hill's top a little). Both must stay close to 1.
-  EXPECT_LT(rms_filtered, 0.7 * rms_raw);
-  EXPECT_GT(r2_raw, 0.99);
-  EXPECT_GT(r2_filtered, 0.99);
+  if (tag == "ray_cast") {
+    // Zero-mean noise only: the filter halves the height scatter, but the 6th-order fit of a
+    // slice already averages the scatter out, so R^2 barely moves (here it drops in the 5th
+    // digit: the filter also flattens the hill's top a little).
+    EXPECT_LT(rms_filtered, 0.7 * rms_raw);
+    EXPECT_GT(r2_raw, 0.99);
+    EXPECT_GT(r2_filtered, 0.99);
+  } else {
+    // Block-matching error is mostly locally correlated (window-sized), not white: the filter
+    // removes little of it, yet raises R^2 as in the dissertation.
+    EXPECT_LT(rms_filtered, rms_raw);
+    EXPECT_GT(r2_filtered, r2_raw);
+    EXPECT_GT(r2_raw, 0.9);
+  }
+}
+
+TEST(FrvfStudy, PositionFilterCutsTheHeightScatterAndTheNormalFilterCutsTheAngleError) {
+  FilterStudy(TheStudy(), TheStudy().cloud, "ray_cast");
+}
+
+// What the pipeline really sees: stereo_camera_sim (1280 x 768) -> stereo_reconstruction (block
+// matching, hole interpolation over the ROI) -> forbidden_region, inside the study's rectangle.
+std::vector<Eigen::Vector3d> RunStereo() {
+  const Study& s = TheStudy();
+  testing::FrvfScene scene;
+  scene.width = 1280;
+  scene.height = 768;
+  const nlohmann::json poly = scene.Polygon(s.phantom, kX0, kX1, kY0, kY1, 8);
+  nlohmann::json cam = scene.CameraConfig();
+  cam["phantom"] = std::string(RSOI_PHANTOM_DIR) + "/prostate.json";
+  cam["seed"] = 7;
+  nlohmann::json m = testing::DeploymentHarness::Manifest(0.01);
+  m["instances"] = {{{"id", "cam"}, {"plugin", "stereo_camera_sim"}, {"config", cam}},
+                    {{"id", "rec"}, {"plugin", "stereo_reconstruction"}, {"config", {{"roi", scene.Roi(poly, 16.0)}}}},
+                    {{"id", "fr"}, {"plugin", "forbidden_region"},
+                     {"config", {{"roi", scene.Roi(poly, 16.0)}, {"polygon", poly}, {"camera_pose", scene.CameraPose()}}}}};
+  m["connections"] = {{{"from", "cam.stereo"}, {"to", "rec.stereo"}},
+                      {{"from", "cam.camera_info"}, {"to", "rec.camera_info"}},
+                      {{"from", "rec.cloud"}, {"to", "fr.cloud"}}};
+  testing::DeploymentHarness h({RSOI_PLUGIN_DIR}, "frvf_study_stereo");
+  auto& d = h.Create(m);
+  auto& tap = h.Tap(d, "fr", "region");
+  std::vector<Eigen::Vector3d> cloud;
+  if (d.Run() != framework::ExitCode::kOk) return cloud;
+  const auto regions = testing::Drain<msg::PointCloud>(tap);
+  if (regions.empty()) return cloud;
+  for (const auto& p : regions[0].data->xyz) {
+    if (p.x() >= kX0 && p.x() <= kX1 && p.y() >= kY0 && p.y() <= kY1) cloud.push_back(p.cast<double>());
+  }
+  return cloud;
+}
+
+const std::vector<Eigen::Vector3d>& StereoCloud() {
+  static const std::vector<Eigen::Vector3d> cloud = RunStereo();
+  return cloud;
+}
+
+TEST(FrvfStudy, OnTheStereoReconstructionThePositionFilterRaisesR2AndTheNormalFilterCutsTheError) {
+  ASSERT_GT(StereoCloud().size(), 3000u);
+  FilterStudy(TheStudy(), StereoCloud(), "stereo");
 }
 
 // Fig. 4.14: a user on the reference curve from x = 0 to 0.05 in 0.5 mm steps (10 mm below the
 // wall), several slices y; the mean change of force magnitude and angle per step against N.
-TEST(FrvfStudy, BeyondAFewDozenPointsMorePointsMakeARougherForce) {
-  const Study& s = TheStudy();
+void ForceSmoothness(const Study& s, const std::vector<Eigen::Vector3d>& cloud, const std::string& tag) {
   const std::vector<std::size_t> counts = {8, 16, 32, 64, 128, 256, 512, 1024, 2316};
   const std::vector<double> ys = {-0.01, -0.005, 0.0, 0.005, 0.01};
-  std::ofstream csv(std::string(RSOI_STUDY_DIR) + "/frvf_force_smoothness.csv");
+  std::ofstream csv(std::string(RSOI_STUDY_DIR) + "/frvf_force_smoothness_" + tag + ".csv");
   csv << "target_points,points,mean_change_force_n,mean_change_angle_deg\n";
   std::vector<std::array<double, 3>> rows;
   for (const std::size_t n : counts) {
     OfflineParams params;
-    params.leaf_m = LeafForCount(s.cloud, n);
-    params.neighbours = std::min<int>(6, static_cast<int>(UniformDownsample(s.cloud, params.leaf_m).size()) - 1);
+    params.leaf_m = LeafForCount(cloud, n);
+    params.neighbours = std::min<int>(6, static_cast<int>(UniformDownsample(cloud, params.leaf_m).size()) - 1);
     params.area_weighted = true;
-    const Fixture fixture(Process(s.cloud, params), 160.0, 1.0);
+    const Fixture fixture(Process(cloud, params), 160.0, 1.0);
     double dmag = 0.0, dang = 0.0;
     int steps = 0;
     for (const double y : ys) {
@@ -197,7 +250,7 @@ TEST(FrvfStudy, BeyondAFewDozenPointsMorePointsMakeARougherForce) {
     ASSERT_GT(steps, 400);
     rows.push_back({static_cast<double>(fixture.size()), dmag / steps, dang / steps});
     csv << n << "," << fixture.size() << "," << dmag / steps << "," << dang / steps << "\n";
-    std::cout << "N = " << fixture.size() << ": mean |d|f|| = " << dmag / steps << " N, mean d angle = " << dang / steps
+    std::cout << "[" << tag << "] N = " << fixture.size() << ": mean |d|f|| = " << dmag / steps << " N, mean d angle = " << dang / steps
               << " deg per 0.5 mm step\n";
   }
   // Plot (log N): magnitude on top, angle below, like Fig. 4.14.
@@ -224,11 +277,18 @@ TEST(FrvfStudy, BeyondAFewDozenPointsMorePointsMakeARougherForce) {
     cv::putText(img, label + std::to_string(top).substr(0, 6) + ")  vs number of points (log)", cv::Point(60, panel * h + 25),
                 cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0));
   }
-  cv::imwrite(std::string(RSOI_STUDY_DIR) + "/frvf_force_smoothness.png", img);
+  cv::imwrite(std::string(RSOI_STUDY_DIR) + "/frvf_force_smoothness_" + tag + ".png", img);
   // Past the few-point regime the noise of close neighbours dominates: more points, rougher
   // force (the dissertation's reason to downsample 4,632 points to 220).
   EXPECT_GT(rows.back()[2], rows[3][2]);
   EXPECT_GT(rows.back()[1], rows[3][1]);
+}
+
+TEST(FrvfStudy, BeyondAFewDozenPointsMorePointsMakeARougherForce) { ForceSmoothness(TheStudy(), TheStudy().cloud, "ray_cast"); }
+
+TEST(FrvfStudy, OnTheStereoReconstructionMorePointsMakeARougherForceToo) {
+  ASSERT_GT(StereoCloud().size(), 3000u);
+  ForceSmoothness(TheStudy(), StereoCloud(), "stereo");
 }
 
 }  // namespace
