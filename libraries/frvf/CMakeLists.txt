@@ -9,6 +9,10 @@ set_target_properties(rsoi_frvf PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISI
 target_include_directories(rsoi_frvf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(rsoi_frvf SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(rsoi_frvf PRIVATE ${PCL_DEFINITIONS})
+# PCL's header templates instantiated here have function-local statics; GCC makes them
+# STB_GNU_UNIQUE symbols, which keep a plugin mapped after dlclose (the conformance suite's
+# "unloads" check). Plain local statics are enough in a library private to one plugin.
+target_compile_options(rsoi_frvf PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-gnu-unique>)
 target_link_libraries(rsoi_frvf PUBLIC Eigen3::Eigen PRIVATE ${PCL_LIBRARIES} rsoi_build_flags)
 
 if(RSOI_BUILD_TESTS)

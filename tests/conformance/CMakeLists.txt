@@ -6,3 +6,4 @@ target_compile_definitions(rsoi_conformance_test PRIVATE RSOI_PLUGIN_DIR="${RSOI
 add_dependencies(rsoi_conformance_test rsoi_test_plugins rsoi_data signal_source csv_sink mock_robot mock_sensor
                  tissue_phantom force_sensor stereo_camera_sim sim_arm scripted position_position)
 gtest_discover_tests(rsoi_conformance_test DISCOVERY_MODE PRE_TEST)
+add_dependencies(rsoi_conformance_test wrench_sum depth_to_cloud forbidden_region point_cloud_frvf fixture_metrics)

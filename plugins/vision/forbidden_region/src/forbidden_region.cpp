@@ -81,7 +81,7 @@ class ForbiddenRegion final : public rsoi::Component {
 
   rsoi::CallbackReturn OnActivate() override {
     published_ = false;
-    warned_ = false;
+    warned_ = warned_rowcol_ = false;
     return rsoi::CallbackReturn::kSuccess;
   }
 
@@ -102,8 +102,10 @@ class ForbiddenRegion final : public rsoi::Component {
     if (status != rsoi::ReadStatus::kNew && !once_) return rsoi::StepResult::kOk;
     const auto& in = *cloud_.value().data;
     if (in.row.size() != in.size() || in.col.size() != in.size()) {
-      Log(rsoi::LogLevel::kError, "the cloud has no row/col per point; cannot select by the image polygon");
-      return rsoi::StepResult::kError;
+      // Cannot select by the image polygon: said once, nothing published.
+      if (!warned_rowcol_) Log(rsoi::LogLevel::kWarn, "a cloud without row/col per point: no region can be selected from it");
+      warned_rowcol_ = true;
+      return rsoi::StepResult::kOk;
     }
     auto out = std::make_shared<rsoi::msg::PointCloudData>();
     const bool rgb = in.rgb.size() == in.size();
@@ -142,6 +144,7 @@ class ForbiddenRegion final : public rsoi::Component {
   bool once_ = true;
   bool published_ = false;
   bool warned_ = false;
+  bool warned_rowcol_ = false;
   std::string frame_id_;
   std::uint64_t seq_ = 0;
 };
