@@ -26,6 +26,7 @@ add_executable(rsoi_frvf_bench frvf_bench.cpp)
 target_include_directories(rsoi_frvf_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(rsoi_frvf_bench PRIVATE rsoi_frvf ${PCL_LIBRARIES} benchmark::benchmark rsoi_build_flags)
 set_target_properties(rsoi_frvf_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
 # rsoi_stereo_bench  Google Benchmark: stereo reconstruction frames/s at 1280 x 768 beside raw StereoBM
 add_executable(rsoi_stereo_bench stereo_reconstruction_bench.cpp)
 target_link_libraries(rsoi_stereo_bench PRIVATE rsoi_stereo benchmark::benchmark rsoi_build_flags)
