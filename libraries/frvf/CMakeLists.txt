@@ -9,6 +9,10 @@ set_target_properties(rsoi_frvf PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISI
 target_include_directories(rsoi_frvf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(rsoi_frvf SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(rsoi_frvf PRIVATE ${PCL_DEFINITIONS})
+# PCL's header templates instantiated here have function-local statics; GCC makes them
+# STB_GNU_UNIQUE symbols, which keep a plugin mapped after dlclose (the conformance suite's
+# "unloads" check). Plain local statics are enough in a library private to one plugin.
+target_compile_options(rsoi_frvf PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-gnu-unique>)
 target_link_libraries(rsoi_frvf PUBLIC Eigen3::Eigen PRIVATE ${PCL_LIBRARIES} rsoi_build_flags)
 
 if(RSOI_BUILD_TESTS)
@@ -22,9 +26,10 @@ if(RSOI_BUILD_TESTS)
                  ${PROJECT_SOURCE_DIR}/plugins/sensor/stereo_camera_sim/src/camera.cpp)
   target_include_directories(rsoi_frvf_study_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/sensor/stereo_camera_sim/src)
   target_include_directories(rsoi_frvf_study_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-  target_link_libraries(rsoi_frvf_study_test PRIVATE rsoi_frvf rsoi_phantom rsoi::sdk opencv_core opencv_imgproc
+  target_link_libraries(rsoi_frvf_study_test PRIVATE rsoi_frvf rsoi_phantom rsoi_test_harness opencv_core opencv_imgproc
                         opencv_imgcodecs rsoi_build_flags GTest::gtest_main)
   target_compile_definitions(rsoi_frvf_study_test PRIVATE RSOI_PHANTOM_DIR="${PROJECT_SOURCE_DIR}/manifests/phantoms"
-                             RSOI_STUDY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+                             RSOI_STUDY_DIR="${CMAKE_CURRENT_BINARY_DIR}" RSOI_PLUGIN_DIR="${RSOI_PLUGIN_OUTPUT_DIR}")
+  add_dependencies(rsoi_frvf_study_test stereo_camera_sim stereo_reconstruction forbidden_region)
   gtest_discover_tests(rsoi_frvf_study_test PROPERTIES TIMEOUT 600)
 endif()
