@@ -1,5 +1,6 @@
 #include "rsoi/estimation/hunt_crossley_rls.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -21,6 +22,7 @@ void HuntCrossleyRls::Configure(const HuntCrossleySettings& s) {
   const double k_w = s.k * std::pow(s.unit_m, s.n);
   const double lambda_w = s.lambda * std::pow(s.unit_m, s.n + 1.0);
   gamma1_.Configure(s.beta1, Eigen::Vector3d(s.a0, k_w, lambda_w), s.p0_1);
+  gamma1_.BoundCovariance(s.p0_1.sum());
   gamma2_.Configure(s.beta2, Eigen::Matrix<double, 1, 1>(s.n), s.p0_2);
   Reset();
 }
@@ -31,6 +33,7 @@ void HuntCrossleyRls::Reset() {
   x0_ = 0.0;
   offset_sum_ = 0.0;
   offset_count_ = 0;
+  fit_.setZero();
 }
 
 void HuntCrossleyRls::UpdateOffset(const Indentation& s) {
@@ -39,10 +42,18 @@ void HuntCrossleyRls::UpdateOffset(const Indentation& s) {
   const double resistance = t[1] + t[2] * s.xdot / s_.unit_m;
   const double pushing = s.f - t[0];
   if (!(resistance > 0.0) || !(pushing > 0.0)) return;
-  const double implied = std::pow(pushing / resistance, 1.0 / gamma2_.theta()[0]) - s.x / s_.unit_m;
+  const double x = s.x / s_.unit_m;
+  const double implied = std::pow(pushing / resistance, 1.0 / gamma2_.theta()[0]) - x;
   offset_sum_ += implied > 0.0 ? implied : 0.0;
   ++offset_count_;
   x0_ = offset_sum_ / offset_count_;
+  const double g = std::pow(std::max(s.f - s_.a0, 0.0), 1.0 / s_.n);
+  fit_ += Eigen::Vector4d(x, g, x * g, x * x);
+  if (offset_count_ < s_.offset_samples) return;
+  const double m = offset_count_;
+  const double slope = (m * fit_[2] - fit_[0] * fit_[1]) / (m * fit_[3] - fit_[0] * fit_[0]);
+  const double intercept = (fit_[1] - slope * fit_[0]) / m;
+  if (slope > 0.0 && intercept >= 0.0 && std::isfinite(intercept / slope)) x0_ = intercept / slope;
 }
 
 ModelUpdate HuntCrossleyRls::Update(const Indentation& s) {

@@ -12,10 +12,17 @@
 ///
 /// Contact offset: the contact detector fires only once the force has risen above its threshold,
 /// so the tool is already x0 into the tissue at "contact". With `compensate_contact_offset` the
-/// indentation used is x + x0, where x0 is the mean, over the first `offset_samples` samples of
-/// the palpation, of the depth each sample implies, ((f - a0) / (k + lambda xdot))^(1/n) - x, with
-/// the estimates of that moment; then it is held. (The onset sample alone is biased: the contact
-/// rule fires preferentially on a positive noise excursion.)
+/// indentation used is x + x0. x0 comes from the first `offset_samples` samples of the palpation:
+/// with the initial n, g = (f - a0)^(1/n) = (k + lambda xdot)^(1/n) (x + x0) is linear in x, so a
+/// straight-line fit g = c (x + x0) gives x0 = intercept / slope without knowing k (the damping
+/// factor is constant while the approach speed is). Until the window is full, x0 is the mean of
+/// the depths the samples imply with the current estimates, ((f - a0)/(k + lambda xdot))^(1/n) - x;
+/// if the fit fails (slope <= 0 or x0 < 0) that mean is kept. x0 is then held for the palpation.
+/// (The onset sample alone is biased: the contact rule fires preferentially on a positive noise
+/// excursion.)
+///
+/// Gamma1's covariance is bounded to trace(P0): while the tool is held still the lambda direction
+/// is not excited, and forgetting would otherwise wind P up until noise throws k about.
 ///
 /// Guards: x + x0 <= 0 skips both updates (nothing indented); Gamma2 is skipped while
 /// x + x0 <= `min_log_depth` or (f - a0) / (k + lambda xdot) <= 0; n is clamped to `n_range`.
@@ -46,7 +53,7 @@ struct HuntCrossleySettings {
   double n_min = 0.5;
   double n_max = 3.0;
   bool compensate_contact_offset = true;
-  int offset_samples = 20;
+  int offset_samples = 50;
 };
 
 class HuntCrossleyRls {
@@ -78,6 +85,7 @@ class HuntCrossleyRls {
   double x0_ = 0.0;  // working units
   double offset_sum_ = 0.0;
   int offset_count_ = 0;
+  Eigen::Vector4d fit_ = Eigen::Vector4d::Zero();  // sums of x, g, x g, x^2 for the x0 fit
   Skips skips_;
 };
 

@@ -6,7 +6,10 @@
 ///     theta_n = theta_{n-1} + L_n (y_n - phi_n^T theta_{n-1})
 ///     P_n     = (I - L_n phi_n^T) P_{n-1} / beta
 ///
+/// optionally with trace(P) bounded against wind-up (BoundCovariance).
 /// Fixed-size Eigen storage: an update never allocates.
+
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -41,8 +44,15 @@ class Rls {
     p_ = (p_ - gain * p_phi.transpose()) / beta_;
     // Keep P symmetric against round-off, which otherwise grows under forgetting.
     p_ = 0.5 * (p_ + p_.transpose()).eval();
+    // Bounded covariance (when asked): without excitation in some direction (the tool held still:
+    // xdot ~ 0) forgetting grows P there by 1/beta per update without limit ("wind-up"), and
+    // sensor noise then throws the estimate about. P is scaled back to the bound.
+    const double trace = p_.trace();
+    if (trace > max_trace_) p_ *= max_trace_ / trace;
     return error;
   }
+  /// Bounds trace(P) (default: unbounded, as the dissertation's RLS).
+  void BoundCovariance(double max_trace) { max_trace_ = max_trace; }
   /// Overwrites one parameter (the coupled Hunt-Crossley estimators clamp theirs).
   void Set(int i, double value) { theta_[i] = value; }
 
@@ -53,6 +63,7 @@ class Rls {
  private:
   double beta_ = 0.98;
   Vector p0_ = Vector::Constant(100.0);
+  double max_trace_ = std::numeric_limits<double>::infinity();
   Vector theta0_ = Vector::Zero();
   Vector theta_ = Vector::Zero();
   Matrix p_ = Matrix::Identity() * 100.0;
