@@ -18,3 +18,8 @@ add_dependencies(rsoi_realtime_bench rsoi_test_plugins)
 # Keep the binaries next to this file's build directory (build-*/tests/bench/), not in bin/.
 set_target_properties(rsoi_bench rsoi_realtime_bench PROPERTIES
                       RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# rsoi_estimation_bench  Google Benchmark: per-update cost of each online tissue estimator
+add_executable(rsoi_estimation_bench estimation_bench.cpp alloc_counter.cpp)
+target_link_libraries(rsoi_estimation_bench PRIVATE rsoi_estimation benchmark::benchmark rsoi_build_flags)
+set_target_properties(rsoi_estimation_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
