@@ -32,6 +32,20 @@ class EstimatorPluginTest : public ::testing::Test {
     return rsoi::testing::Drain<msg::TissueEstimate>(tap);
   }
 
+  /// The estimator's configure error for `config` (the deployment must refuse to start).
+  std::string ConfigureError(const nlohmann::json& config) {
+    nlohmann::json m = rsoi::testing::DeploymentHarness::Manifest(0.01);
+    m["instances"] = {{{"id", "player"}, {"plugin", "test_palpation_player"}},
+                      {{"id", "est"}, {"plugin", plugin_}, {"config", config}}};
+    m["connections"] = nlohmann::json::array();
+    for (const char* port : {"position", "velocity", "force", "contact"}) {
+      m["connections"].push_back({{"from", std::string("player.") + port}, {"to", std::string("est.") + port}});
+    }
+    auto& d = h_.Create(m);
+    EXPECT_EQ(d.Run(), framework::ExitCode::kSetup);
+    return d.FindInstance("est")->stats().last_error;
+  }
+
   // The onset of each palpation; the contact rule can chatter for a tick or two on noise right
   // at onset (each time the estimator restarts), so onsets less than 50 ms apart count as one,
   // the last.
@@ -97,6 +111,11 @@ class EstimatorPluginTest : public ::testing::Test {
       ASSERT_EQ(a.converged, b.converged) << i;                                                               \
     }                                                                                                         \
     EXPECT_TRUE(changed) << "the estimate never moved";                                                       \
+  }                                                                                                           \
+  TEST_F(Fixture, AZeroPalpationAxisIsRefusedAtConfigure) {                                                  \
+    EXPECT_NE(ConfigureError({{"palpation_axis", {0, 0, 0}}})                                                 \
+                  .find("/instances/1/config/palpation_axis: expected a non-zero vector, got [0, 0, 0]"),      \
+              std::string::npos);                                                                             \
   }                                                                                                           \
   TEST_F(Fixture, NonFiniteInputIsSkippedAndNeverReachesTheOutput) {                                          \
     const auto e = Run({{"nan_from_s", 0.5}, {"nan_to_s", 0.55}}, nlohmann::json::object(), 1.3);             \

@@ -16,7 +16,7 @@
 namespace rsoi::estimation {
 namespace {
 
-const double* benchmark_sink_ = nullptr;  // keeps the reserve observable
+const double* g_sink = nullptr;  // keeps the reserve observable
 
 template <class Model>
 std::uint64_t AllocationsIn(Model& model) {
@@ -53,7 +53,7 @@ TEST(NoAllocation, TheCounterCounts) {
   std::vector<double> v;
   v.reserve(10);
   const std::uint64_t after = bench::AllocationCount();
-  benchmark_sink_ = v.data();
+  g_sink = v.data();
   EXPECT_EQ(after - before, 1u);
 }
 

@@ -18,5 +18,12 @@ TEST_F(AdaptiveIdentificationTest, NamesItsModelAndParameters) {
   EXPECT_EQ(e[0].parameter_names[1], "k");
 }
 
+TEST_F(AdaptiveIdentificationTest, AGainThatIsNotPositiveDefiniteIsRefusedAtConfigure) {
+  const std::string e = ConfigureError({{"gain_matrix", {1.0, 2.0, 2.0, 1.0}}});
+  EXPECT_NE(e.find("/instances/1/config/gain_matrix: gain_matrix: expected a positive definite matrix"),
+            std::string::npos)
+      << e;
+}
+
 }  // namespace
 }  // namespace rsoi::estimation::testing

@@ -18,5 +18,12 @@ TEST_F(MultiEstimatorTest, NamesItsModelAndParameters) {
   EXPECT_EQ(e[0].parameter_names[1], "k");
 }
 
+TEST_F(MultiEstimatorTest, AnInvertedGridIsRefusedAtConfigure) {
+  const std::string e = ConfigureError({{"stiffness_grid", {{"min", 100.0}, {"max", 10.0}}}});
+  EXPECT_NE(e.find("/instances/1/config/stiffness_grid: expected max >= min, got [100.000000, 10.000000]"),
+            std::string::npos)
+      << e;
+}
+
 }  // namespace
 }  // namespace rsoi::estimation::testing

@@ -42,5 +42,12 @@ TEST_F(RlsHuntCrossleyTest, ConvergesWithinAFifthOfASecondOnSoftTissueAndTheLump
   }
 }
 
+TEST_F(RlsHuntCrossleyTest, AnInitialNOutsideItsRangeIsRefusedAtConfigure) {
+  const std::string e = ConfigureError({{"initial", {{"n", 4.0}}}});
+  EXPECT_NE(e.find("/instances/1/config/initial: expected n inside n_range [0.500000, 3.000000], got 4.000000"),
+            std::string::npos)
+      << e;
+}
+
 }  // namespace
 }  // namespace rsoi::estimation::testing
