@@ -45,12 +45,6 @@ set_target_properties(rsoi_frvf_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAK
 add_executable(rsoi_overlay_bench stiffness_overlay_bench.cpp)
 target_link_libraries(rsoi_overlay_bench PRIVATE rsoi_stiffness_map benchmark::benchmark rsoi_build_flags)
 set_target_properties(rsoi_overlay_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-
-# rsoi_stereo_bench  Google Benchmark: stereo reconstruction frames/s at 1280 x 768 beside raw StereoBM
-add_executable(rsoi_stereo_bench stereo_reconstruction_bench.cpp)
-target_link_libraries(rsoi_stereo_bench PRIVATE rsoi_stereo benchmark::benchmark rsoi_build_flags)
-target_compile_definitions(rsoi_stereo_bench PRIVATE RSOI_OPENCV_DATA_DIR="${RSOI_OPENCV_DATA_DIR}")
-set_target_properties(rsoi_stereo_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # rsoi_estimation_bench  Google Benchmark: per-update cost of each online tissue estimator
 add_executable(rsoi_estimation_bench estimation_bench.cpp alloc_counter.cpp)
 target_link_libraries(rsoi_estimation_bench PRIVATE rsoi_estimation benchmark::benchmark rsoi_build_flags)
