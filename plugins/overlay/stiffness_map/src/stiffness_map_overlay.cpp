@@ -34,7 +34,12 @@ rsoi::msg::Image NewImage(const rsoi::msg::Header& header, int width, int height
   image.height = static_cast<std::uint32_t>(height);
   image.stride = static_cast<std::uint32_t>(width * bytes_per_pixel);
   image.encoding = encoding;
-  auto data = std::make_shared<std::vector<std::uint8_t>>(static_cast<std::size_t>(image.stride) * image.height);
+  // Not make_shared: its control block's typeinfo for vector<uint8_t> would be a default-visibility
+  // symbol OpenCV's core also uses, and binding it here would keep this library from unloading.
+  // A deleter of a type local to this file keeps the control block local too.
+  std::shared_ptr<std::vector<std::uint8_t>> data(
+      new std::vector<std::uint8_t>(static_cast<std::size_t>(image.stride) * image.height),
+      [](std::vector<std::uint8_t>* p) { delete p; });
   *view = cv::Mat(height, width, bytes_per_pixel == 3 ? CV_8UC3 : CV_32FC2, data->data(), image.stride);
   image.data = std::move(data);
   return image;

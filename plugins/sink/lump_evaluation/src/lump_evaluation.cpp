@@ -72,6 +72,7 @@ class LumpEvaluation final : public rsoi::Component {
     roc_file_ = config.Get<std::string>("roc_file");
     plot_file_ = config.Get<std::string>("plot_file");
     metrics_file_ = config.Get<std::string>("metrics_file");
+    units_ = config.Get<std::string>("units");
     return rsoi::CallbackReturn::kSuccess;
   }
 
@@ -239,7 +240,7 @@ class LumpEvaluation final : public rsoi::Component {
       std::snprintf(buf, sizeof buf, "%.4g", xv);
       text(buf, {X(xv) - 18, h - b + 20});
     }
-    text("stiffness threshold (N/m^n)", {l + 180, h - 18}, 0.5);
+    text("stiffness threshold (" + units_ + ")", {l + 180, h - 18}, 0.5);
     text("TPR, PPV", {8, t - 12}, 0.5);
     text("centroid error (mm)", {w - r - 110, t - 12}, 0.5);
     const cv::Scalar tpr_c(200, 60, 30);  // BGR, as imwrite expects
@@ -285,6 +286,7 @@ class LumpEvaluation final : public rsoi::Component {
   std::string roc_file_;
   std::string plot_file_;
   std::string metrics_file_;
+  std::string units_;
 
   std::optional<rsoi::msg::Image> last_;
   Eigen::Isometry3d local_ = Eigen::Isometry3d::Identity();
