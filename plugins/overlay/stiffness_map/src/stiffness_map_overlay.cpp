@@ -117,7 +117,7 @@ class StiffnessMapOverlay final : public rsoi::Component {
     if (geometry_changed) RebuildImages();
     if (palpations_changed) UpdateRange();
     if (stereo_.Read() == rsoi::ReadStatus::kNew) RenderOverlays();
-    RenderMapOutputs();
+    if (map_dirty_) RenderMapOutputs();
     return rsoi::StepResult::kOk;
   }
 
@@ -147,6 +147,7 @@ class StiffnessMapOverlay final : public rsoi::Component {
         if (current_->painted) {
           finished_.push_back(*current_);
           AddToAccumulators(finished_.back());
+          map_dirty_ = true;
         } else {
           ++dropped_;
         }
@@ -230,6 +231,7 @@ class StiffnessMapOverlay final : public rsoi::Component {
   }
 
   void RebuildMap() {
+    map_dirty_ = true;
     map_acc_->Clear();
     for (const Palpation& p : finished_) map_acc_->Add(MapSplat(p));
   }
@@ -246,9 +248,10 @@ class StiffnessMapOverlay final : public rsoi::Component {
       lo = std::min(lo, current_->stiffness);
       hi = std::max(hi, current_->stiffness);
     }
-    if (hi > lo) {
+    if (hi > lo && (hi != style_.k_max || lo != style_.k_min)) {
       style_.k_min = lo;
       style_.k_max = hi;
+      map_dirty_ = true;
     }
   }
 
@@ -288,6 +291,7 @@ class StiffnessMapOverlay final : public rsoi::Component {
     header.stamp_ns = Now();
     header.frame_id = frame_id_;
     header.seq = ++map_seq_;
+    map_dirty_ = false;
     const cv::Mat rendered = sm::RenderMap(*map_acc_, style_, map_scale_, units_);
     cv::Mat view;
     rsoi::msg::Image map = NewImage(header, rendered.cols, rendered.rows, "rgb8", 3, &view);
@@ -331,6 +335,7 @@ class StiffnessMapOverlay final : public rsoi::Component {
   std::optional<Palpation> current_;
   std::uint64_t dropped_ = 0;
   std::uint64_t map_seq_ = 0;
+  bool map_dirty_ = true;  // the map outputs are published when they change (and at the first step)
   bool have_camera_ = false;
   bool have_info_ = false;
   rsoi::msg::Transform camera_msg_;
