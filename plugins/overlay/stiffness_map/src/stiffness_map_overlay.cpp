@@ -34,7 +34,12 @@ rsoi::msg::Image NewImage(const rsoi::msg::Header& header, int width, int height
   image.height = static_cast<std::uint32_t>(height);
   image.stride = static_cast<std::uint32_t>(width * bytes_per_pixel);
   image.encoding = encoding;
-  auto data = std::make_shared<std::vector<std::uint8_t>>(static_cast<std::size_t>(image.stride) * image.height);
+  // Not make_shared: its control block's typeinfo for vector<uint8_t> would be a default-visibility
+  // symbol OpenCV's core also uses, and binding it here would keep this library from unloading.
+  // A deleter of a type local to this file keeps the control block local too.
+  std::shared_ptr<std::vector<std::uint8_t>> data(
+      new std::vector<std::uint8_t>(static_cast<std::size_t>(image.stride) * image.height),
+      [](std::vector<std::uint8_t>* p) { delete p; });
   *view = cv::Mat(height, width, bytes_per_pixel == 3 ? CV_8UC3 : CV_32FC2, data->data(), image.stride);
   image.data = std::move(data);
   return image;
@@ -112,7 +117,7 @@ class StiffnessMapOverlay final : public rsoi::Component {
     if (geometry_changed) RebuildImages();
     if (palpations_changed) UpdateRange();
     if (stereo_.Read() == rsoi::ReadStatus::kNew) RenderOverlays();
-    RenderMapOutputs();
+    if (map_dirty_) RenderMapOutputs();
     return rsoi::StepResult::kOk;
   }
 
@@ -142,6 +147,7 @@ class StiffnessMapOverlay final : public rsoi::Component {
         if (current_->painted) {
           finished_.push_back(*current_);
           AddToAccumulators(finished_.back());
+          map_dirty_ = true;
         } else {
           ++dropped_;
         }
@@ -225,6 +231,7 @@ class StiffnessMapOverlay final : public rsoi::Component {
   }
 
   void RebuildMap() {
+    map_dirty_ = true;
     map_acc_->Clear();
     for (const Palpation& p : finished_) map_acc_->Add(MapSplat(p));
   }
@@ -241,9 +248,10 @@ class StiffnessMapOverlay final : public rsoi::Component {
       lo = std::min(lo, current_->stiffness);
       hi = std::max(hi, current_->stiffness);
     }
-    if (hi > lo) {
+    if (hi > lo && (hi != style_.k_max || lo != style_.k_min)) {
       style_.k_min = lo;
       style_.k_max = hi;
+      map_dirty_ = true;
     }
   }
 
@@ -283,6 +291,7 @@ class StiffnessMapOverlay final : public rsoi::Component {
     header.stamp_ns = Now();
     header.frame_id = frame_id_;
     header.seq = ++map_seq_;
+    map_dirty_ = false;
     const cv::Mat rendered = sm::RenderMap(*map_acc_, style_, map_scale_, units_);
     cv::Mat view;
     rsoi::msg::Image map = NewImage(header, rendered.cols, rendered.rows, "rgb8", 3, &view);
@@ -326,6 +335,7 @@ class StiffnessMapOverlay final : public rsoi::Component {
   std::optional<Palpation> current_;
   std::uint64_t dropped_ = 0;
   std::uint64_t map_seq_ = 0;
+  bool map_dirty_ = true;  // the map outputs are published when they change (and at the first step)
   bool have_camera_ = false;
   bool have_info_ = false;
   rsoi::msg::Transform camera_msg_;
