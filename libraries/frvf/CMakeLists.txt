@@ -9,6 +9,13 @@ set_target_properties(rsoi_frvf PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISI
 target_include_directories(rsoi_frvf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(rsoi_frvf SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(rsoi_frvf PRIVATE ${PCL_DEFINITIONS})
+# Under AddressSanitizer Eigen stops trusting malloc's 16-byte alignment and switches to its
+# hand-made aligned allocator, while Debian's PCL (not instrumented) keeps plain malloc: a
+# pcl::PointCloud allocated inside PCL and freed here would be freed the wrong way. Keep this
+# file's Eigen allocation the same as PCL's (malloc is 16-byte aligned under ASan too).
+if(RSOI_SANITIZE MATCHES "address")
+  target_compile_definitions(rsoi_frvf PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 # PCL's header templates instantiated here have function-local statics; GCC makes them
 # STB_GNU_UNIQUE symbols, which keep a plugin mapped after dlclose (the conformance suite's
 # "unloads" check). Plain local statics are enough in a library private to one plugin.
