@@ -24,6 +24,12 @@ set_target_properties(rsoi_bench rsoi_realtime_bench PROPERTIES
 add_executable(rsoi_dds_bench dds_bench.cpp)
 target_link_libraries(rsoi_dds_bench PRIVATE rsoi_exec rsoi_transport_dds benchmark::benchmark rsoi_build_flags)
 set_target_properties(rsoi_dds_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# rsoi_describe_bench: the field-list-derived CSV, JSON, finiteness, equality and DDS conversion,
+# each beside a hand-written baseline of the same work.
+add_executable(rsoi_describe_bench describe_bench.cpp)
+target_link_libraries(rsoi_describe_bench PRIVATE rsoi_transport_dds benchmark::benchmark rsoi_build_flags)
+target_include_directories(rsoi_describe_bench PRIVATE ${PROJECT_BINARY_DIR}/framework/transport/dds)
+set_target_properties(rsoi_describe_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # rsoi_tissue_bench: the offline tissue-model validation on 100 trials, and per-fit costs
 # (Hunt-Crossley Levenberg-Marquardt, the linear QR fits).
 add_executable(rsoi_tissue_bench tissue_validate_bench.cpp)

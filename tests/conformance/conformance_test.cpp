@@ -92,7 +92,27 @@ TEST(Conformance, StateSharedBetweenInstancesFails) {
 
 TEST(Conformance, ANanOutputOnAStaleInputFails) {
   const auto r = RunConformance("test_nan_on_stale", TestPlugins());
-  EXPECT_EQ(Message(r, kCheckStaleInputs), "a NaN or infinite value on port \"out\" sample 26 (fed 20 samples, then none)");
+  EXPECT_EQ(Message(r, kCheckStaleInputs),
+            "a NaN or infinite value on port \"out\" sample 26: Vector3.value.x is NaN (fed 20 samples, then none)");
+}
+
+// NaN inside a vector, a cloud's shared points and a joint array: found field by field, and named.
+TEST(Conformance, ANanInsideAnEstimatesParametersFails) {
+  const auto r = RunConformance("test_nan_parameter", TestPlugins());
+  EXPECT_EQ(Message(r, kCheckStaleInputs), "a NaN or infinite value on port \"estimate\" sample 26: "
+                                           "TissueEstimate.parameters[2] is NaN (fed 20 samples, then none)");
+}
+
+TEST(Conformance, ANanPointInACloudFails) {
+  const auto r = RunConformance("test_nan_point", TestPlugins());
+  EXPECT_EQ(Message(r, kCheckStaleInputs), "a NaN or infinite value on port \"cloud\" sample 26: "
+                                           "PointCloud.data.xyz[42].z is NaN (fed 20 samples, then none)");
+}
+
+TEST(Conformance, ANanJointEffortFails) {
+  const auto r = RunConformance("test_nan_effort", TestPlugins());
+  EXPECT_EQ(Message(r, kCheckStaleInputs), "a NaN or infinite value on port \"measured_js\" sample 26: "
+                                           "JointState.effort[1] is NaN (fed 20 samples, then none)");
 }
 
 TEST(Conformance, ARobotThatMovesOnAStaleCommandFails) {

@@ -181,7 +181,7 @@ TEST(Cli, PluginsAndInspectDescribeInstalledPlugins) {
   EXPECT_TRUE(found) << "the built plugins are found with no environment variable";
   const Result inspect = Rsoi("inspect signal_source");
   EXPECT_EQ(inspect.code, 0);
-  EXPECT_NE(inspect.out.find("load: loads; ABI version 1; compiled-in ports match plugin.json"), std::string::npos);
+  EXPECT_NE(inspect.out.find("load: loads; ABI version 2; compiled-in ports match plugin.json"), std::string::npos);
   EXPECT_NE(inspect.out.find("frequency_hz"), std::string::npos);
 }
 
@@ -190,7 +190,7 @@ TEST(Cli, InspectRefusesAPluginBuiltForAnotherAbi) {
   EXPECT_EQ(r.code, 1);
   const json j = json::parse(r.out);
   EXPECT_EQ(j["load_ok"], false);
-  EXPECT_NE(j["load"].get<std::string>().find("was built for plugin ABI version 99 but this runtime has ABI version 1"),
+  EXPECT_NE(j["load"].get<std::string>().find("was built for plugin ABI version 99 but this runtime has ABI version 2"),
             std::string::npos);
 }
 

@@ -17,7 +17,7 @@ target_compile_definitions(test_port_mismatch PRIVATE TEST_RELAY_NAME="test_port
 add_dependencies(rsoi_test_plugins test_bad_abi test_port_mismatch)
 
 # Plugins that must fail conformance, each for one reason (tests/conformance checks the messages).
-foreach(p allocating global_state nan_on_stale drifting_robot)
+foreach(p allocating global_state nan_on_stale drifting_robot nan_parameter nan_point nan_effort)
   rsoi_add_plugin(test_${p} MANIFEST broken/${p}/plugin.json SOURCES broken/${p}/${p}.cpp
                   OUTPUT_DIRECTORY ${RSOI_TEST_PLUGIN_DIR} NO_INSTALL)
   add_dependencies(rsoi_test_plugins test_${p})

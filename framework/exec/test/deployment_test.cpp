@@ -219,7 +219,7 @@ TEST_F(DeploymentTest, APluginBuiltForAnotherAbiIsRefusedAtLoad) {
   } catch (const SetupError& e) {
     ASSERT_EQ(e.diagnostics().size(), 1u);
     EXPECT_EQ(e.diagnostics()[0].pointer, "/instances/0/plugin");
-    EXPECT_NE(e.diagnostics()[0].message.find("was built for plugin ABI version 99 but this runtime has ABI version 1"),
+    EXPECT_NE(e.diagnostics()[0].message.find("was built for plugin ABI version 99 but this runtime has ABI version 2"),
               std::string::npos);
   }
 }

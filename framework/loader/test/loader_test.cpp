@@ -62,7 +62,7 @@ TEST(PluginLibrary, RefusesAWrongAbiVersionBeforeCallingAnything) {
     FAIL() << "expected LoadError";
   } catch (const LoadError& e) {
     EXPECT_EQ(std::string(e.what()), info.library_path.string() +
-                                         " was built for plugin ABI version 99 but this runtime has ABI version 1; "
+                                         " was built for plugin ABI version 99 but this runtime has ABI version 2; "
                                          "rebuild the plugin against this SDK");
   }
 }

@@ -3,11 +3,21 @@
 # that includes DDS headers.
 find_package(CycloneDDS REQUIRED)
 
-set(rsoi_dds_idl
-  idl/Header.idl idl/Vector3.idl idl/Pose.idl idl/Twist.idl idl/Wrench.idl idl/Transform.idl
-  idl/JointState.idl idl/OperatingState.idl idl/StateCommand.idl idl/ContactEvent.idl
-  idl/TissueEstimate.idl idl/Image.idl idl/StereoImage.idl idl/CameraInfo.idl idl/PointCloud.idl
-  idl/Polygon2D.idl idl/ModeCommand.idl idl/ModeAck.idl)
+# Every idl/*.idl is a wire type (Header.idl is only nested): its converter is derived from the
+# message's field list, so adding a type is its struct, its field list and its IDL file.
+file(GLOB rsoi_dds_idl CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/idl/*.idl)
+list(SORT rsoi_dds_idl)
+set(rsoi_wire_includes "")
+set(rsoi_wire_list "")
+foreach(idl ${rsoi_dds_idl})
+  get_filename_component(name ${idl} NAME_WE)
+  string(APPEND rsoi_wire_includes "#include \"${name}.h\"\n")
+  if(NOT name STREQUAL "Header")
+    string(APPEND rsoi_wire_list "RSOI_WIRE_TYPE(${name})\n")
+  endif()
+endforeach()
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/wire_includes.inc CONTENT "${rsoi_wire_includes}")
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/wire_list.inc CONTENT "${rsoi_wire_list}")
 idlc_generate(TARGET rsoi_dds_idl FILES ${rsoi_dds_idl} INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/idl
               WARNINGS no-implicit-extensibility)
 # The generated C, compiled once and without the project's C++ warning flags.

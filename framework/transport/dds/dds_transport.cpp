@@ -60,7 +60,7 @@ class DdsWriter final : public RemoteWriter {
   ~DdsWriter() override { dds_delete(writer_); }
 
   void Push(const void* value, TimeNs) override {
-    type_.to_wire(value, sample_.get(), scratch_);
+    type_.ToWire(value, sample_.get(), scratch_);
     const dds_return_t rc = dds_write(writer_, sample_.get());
     if (rc < 0) {
       if (write_errors_.fetch_add(1) == 0) spdlog::warn("dds topic '{}': write failed: {}", topic_, Reason(rc));
@@ -140,7 +140,7 @@ class DdsReader final : public RemoteReader {
       const dds_return_t n = dds_take(reader_, buf, &si, 1, 1);
       if (n <= 0) break;
       if (si.valid_data) {
-        type_.from_wire(buf[0], pending_);
+        type_.FromWire(buf[0], pending_);
         has_pending_ = true;
         arrival_ = now_ ? *now_ : 0;
       }

@@ -1,9 +1,19 @@
 #pragma once
 /// @file
-/// The wire format of every standard message (idl/*.idl, compiled by idlc) and the converters
-/// between the SDK types and the generated C structs. Private to framework/transport/dds: this
-/// header includes Cyclone DDS.
+/// The wire format of every standard message (idl/*.idl, compiled by idlc) and the one generic
+/// converter between an SDK value and its idlc-generated C struct, driven by the message's field
+/// list (rsoi/fields.hpp). Private to framework/transport/dds: this header includes Cyclone DDS.
+///
+/// The IDL of a type lists its fields in the field list's order, with these C forms:
+/// scalars as themselves (bool as boolean, uint8 as octet, int32 as long, uint32 as unsigned long,
+/// int64 as long long), enums as octet, std::string as string, fixed arrays (Eigen vectors,
+/// quaternions x y z w, std::array) as T name[N], a std::vector of scalars or of fixed arrays of
+/// scalars as one flat sequence<T>, std::vector<std::string> as sequence<string>, a described
+/// struct as the nested IDL struct, and a shared payload as its contents in place (a payload
+/// struct's members spliced into the message). WireTypes() checks each type's computed layout
+/// against idlc's (size and alignment) and refuses to start on a mismatch.
 
+#include <cstddef>
 #include <string_view>
 #include <vector>
 
@@ -14,9 +24,10 @@
 namespace rsoi::framework::dds {
 
 /// Per-writer scratch for the pointer arrays of string sequences (the strings themselves are
-/// borrowed from the SDK value, never copied).
+/// borrowed from the SDK value, never copied). Reused: no allocation once warm.
 struct WriteScratch {
-  std::vector<char*> strings[3];
+  std::vector<std::vector<char*>> strings;
+  std::size_t used = 0;
 };
 
 /// One standard message type on the wire.
@@ -24,17 +35,26 @@ struct WireType {
   std::string_view name;  ///< "rsoi.msg.Wrench"
   int version = 1;
   const dds_topic_descriptor_t* descriptor = nullptr;
-  const TypeOps* ops = nullptr;  ///< the runtime's own TypeOps of the SDK type
+  const TypeOps* ops = nullptr;  ///< the SDK's TypeOps of the type (with its description)
+
   /// Fills a generated struct from an SDK value. The struct borrows the value's buffers and
   /// strings: it is valid while the value is, and must never be freed with dds_sample_free.
-  void (*to_wire)(const void* sdk, void* wire, WriteScratch& scratch) = nullptr;
-  /// Copies a received struct into an SDK value (which owns fresh buffers afterwards).
-  void (*from_wire)(const void* wire, void* sdk) = nullptr;
+  void ToWire(const void* sdk, void* wire, WriteScratch& scratch) const;
+  /// Copies a received struct into an SDK value (shared payloads are fresh afterwards).
+  void FromWire(const void* wire, void* sdk) const;
 };
 
 /// The wire type of a message type, or nullptr when it has none.
 const WireType* FindWireType(std::string_view name, int version);
-/// Every wire type (the 17 standard messages).
+/// Every wire type (one per idl/*.idl but the nested-only Header).
 const std::vector<WireType>& WireTypes();
+
+/// The size and alignment of the C struct a description maps to (what idlc must have generated).
+struct WireLayout {
+  std::size_t size = 0;
+  std::size_t align = 1;
+};
+/// Throws std::invalid_argument naming the field when a field has no wire form.
+WireLayout LayoutOf(const ValueDescription& description);
 
 }  // namespace rsoi::framework::dds

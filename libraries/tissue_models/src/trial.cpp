@@ -131,19 +131,25 @@ CutResult CutRecording(const std::filesystem::path& dir, const CutOptions& optio
   if (!(std::abs(options.direction.norm() - 1.0) < 1e-9)) {
     throw std::invalid_argument("CutRecording: the palpation direction must be a unit vector");
   }
-  const Stamped position(dir / options.position_file, "stamp_s,seq,frame_id,x,y,z,...");
-  const Stamped velocity(dir / options.velocity_file, "stamp_s,seq,frame_id,vx,vy,vz,...");
-  const Stamped force(dir / options.force_file, "stamp_s,seq,frame_id,fx,fy,fz,...");
-  const Stamped contact(dir / options.contact_file, "stamp_s,seq,frame_id,in_contact,x,y,z,normal_force");
-  const std::size_t pc[3] = {position.csv.Require("x", "x,y,z"), position.csv.Require("y", "x,y,z"),
-                             position.csv.Require("z", "x,y,z")};
-  const std::size_t vc[3] = {velocity.csv.Require("vx", "vx,vy,vz"), velocity.csv.Require("vy", "vx,vy,vz"),
-                             velocity.csv.Require("vz", "vx,vy,vz")};
-  const std::size_t fc[3] = {force.csv.Require("fx", "fx,fy,fz"), force.csv.Require("fy", "fx,fy,fz"),
-                             force.csv.Require("fz", "fx,fy,fz")};
-  const std::size_t lc[3] = {contact.csv.Require("x", "in_contact,x,y,z"), contact.csv.Require("y", "in_contact,x,y,z"),
-                             contact.csv.Require("z", "in_contact,x,y,z")};
-  const std::size_t in_contact = contact.csv.Require("in_contact", "in_contact,x,y,z");
+  // Column names as csv_sink writes them from each message's field list.
+  const Stamped position(dir / options.position_file, "stamp_s,seq,frame_id,position.x,position.y,position.z,...");
+  const Stamped velocity(dir / options.velocity_file, "stamp_s,seq,frame_id,linear.x,linear.y,linear.z,...");
+  const Stamped force(dir / options.force_file, "stamp_s,seq,frame_id,force.x,force.y,force.z,...");
+  const Stamped contact(dir / options.contact_file,
+                        "stamp_s,seq,frame_id,in_contact,location.x,location.y,location.z,normal_force");
+  auto xyz = [](const Stamped& s, const std::string& field, std::size_t (&out)[3]) {
+    const std::string expected = field + ".x," + field + ".y," + field + ".z";
+    for (int i = 0; i < 3; ++i) out[i] = s.csv.Require(field + "." + "xyz"[i], expected);
+  };
+  std::size_t pc[3];
+  std::size_t vc[3];
+  std::size_t fc[3];
+  std::size_t lc[3];
+  xyz(position, "position", pc);
+  xyz(velocity, "linear", vc);
+  xyz(force, "force", fc);
+  xyz(contact, "location", lc);
+  const std::size_t in_contact = contact.csv.Require("in_contact", "in_contact,location.x,location.y,location.z");
   const Eigen::Vector3d& d = options.direction;
 
   CutResult result;

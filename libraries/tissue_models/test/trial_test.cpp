@@ -99,17 +99,18 @@ TEST_F(TrialFiles, WrongFieldCountTimeOrderAndRegionAreErrors) {
 /// flicker of 3 samples), the palpation direction -z.
 void WriteRecording(const fs::path& dir, bool drop_force_row) {
   std::ofstream cp(dir / "slave_cp.csv"), cv(dir / "slave_cv.csv"), f(dir / "force.csv"), c(dir / "sensor_contact.csv");
-  cp << "stamp_s,seq,frame_id,x,y,z,qw,qx,qy,qz\n";
-  cv << "stamp_s,seq,frame_id,vx,vy,vz,wx,wy,wz\n";
-  f << "stamp_s,seq,frame_id,fx,fy,fz,tx,ty,tz\n";
-  c << "stamp_s,seq,frame_id,in_contact,x,y,z,normal_force\n";
+  cp << "stamp_s,seq,frame_id,position.x,position.y,position.z,orientation.x,orientation.y,orientation.z,"
+        "orientation.w\n";
+  cv << "stamp_s,seq,frame_id,linear.x,linear.y,linear.z,angular.x,angular.y,angular.z\n";
+  f << "stamp_s,seq,frame_id,force.x,force.y,force.z,torque.x,torque.y,torque.z\n";
+  c << "stamp_s,seq,frame_id,in_contact,location.x,location.y,location.z,normal_force\n";
   for (int i = 1; i <= 1000; ++i) {
     char stamp[32];
     std::snprintf(stamp, sizeof stamp, "%.9f", i * 1e-3);
     const bool first = i > 100 && i <= 400;
     const bool flicker = i > 600 && i <= 603;
     const double depth = first ? (i - 100) * 1e-6 : 0.0;
-    cp << stamp << "," << i << ",slave,0.035,0.001," << -0.01 - depth << ",1,0,0,0\n";
+    cp << stamp << "," << i << ",slave,0.035,0.001," << -0.01 - depth << ",0,0,0,1\n";
     cv << stamp << "," << i << ",slave,0,0," << (first ? -1e-3 : 0.0) << ",0,0,0\n";
     if (!(drop_force_row && i == 200))
       f << stamp << "," << i << ",slave,0,0," << (first ? 0.1 + 100 * depth : 0.0) << ",0,0,0\n";

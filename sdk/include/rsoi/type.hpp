@@ -8,6 +8,8 @@
 #include <string>
 #include <string_view>
 
+#include "rsoi/fields.hpp"
+
 namespace rsoi {
 
 /// Type-erased operations on one message type. Instances live in the library that declared the
@@ -18,6 +20,9 @@ struct TypeOps {
   void* (*create)();
   void (*destroy)(void*) noexcept;
   void (*copy)(void* dst, const void* src);  ///< copy-assign; reuses dst's capacity
+  /// The type's field list (rsoi/fields.hpp), or nullptr when it has none. Everything generic —
+  /// CSV and JSON text, finiteness, equality, samples, the DDS wire — walks this.
+  const ValueDescription* description;
 };
 
 /// A message type: default-constructible, copyable, with a versioned registered name.
@@ -47,6 +52,13 @@ const TypeOps& TypeOpsOf() {
       []() -> void* { return new T(); },
       [](void* p) noexcept { delete static_cast<T*>(p); },
       [](void* dst, const void* src) { *static_cast<T*>(dst) = *static_cast<const T*>(src); },
+      [] {
+        if constexpr (Described<T>) {
+          return &DescriptionOf<T>();
+        } else {
+          return static_cast<const ValueDescription*>(nullptr);
+        }
+      }(),
   };
   return ops;
 }

@@ -2,6 +2,8 @@
 
 #include <dlfcn.h>
 
+#include <memory>
+
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
@@ -10,6 +12,7 @@
 #include "loader/plugin_info.hpp"
 #include "rig.hpp"
 #include "rsoi/msg/all.hpp"
+#include "rsoi/msg/inspect.hpp"
 #include "rsoi/msg/text.hpp"
 #include "samples.hpp"
 #include "schema/json_schema.hpp"
@@ -262,7 +265,7 @@ void CheckLifecycle(Context& ctx) {
   }
 }
 
-/// First non-finite output sample, as "port \"x\" sample N", or "".
+/// First non-finite output sample, as "port \"x\" sample N: Type.field[i] is NaN", or "".
 std::string NonFinite(detail::Rig& rig) {
   for (auto& tap : rig.taps(0)) {
     void* v = tap.type->create();
@@ -271,7 +274,9 @@ std::string NonFinite(detail::Rig& rig) {
     std::string found;
     while (tap.channel->Pop(v, &info)) {
       ++k;
-      if (found.empty() && !msg::AllFinite(*tap.type, v)) found = "port \"" + tap.port + "\" sample " + std::to_string(k);
+      if (!found.empty()) continue;
+      const std::string field = msg::FirstNonFinite(*tap.type, v);
+      if (!field.empty()) found = "port \"" + tap.port + "\" sample " + std::to_string(k) + ": " + field;
     }
     tap.type->destroy(v);
     if (!found.empty()) return found;
@@ -382,42 +387,59 @@ void CheckNoAllocation(Context& ctx) {
   }
 }
 
-/// Every output sample of instance `i`, as CSV rows per port.
-std::vector<std::pair<std::string, std::vector<std::string>>> Rows(detail::Rig& rig, int i) {
-  std::vector<std::pair<std::string, std::vector<std::string>>> out;
+/// Every output sample of one port, as owned copies.
+struct Recorded {
+  std::string port;
+  const TypeOps* type = nullptr;
+  std::vector<std::unique_ptr<void, void (*)(void*) noexcept>> values;
+};
+
+/// Every output sample of instance `i`, per port (only types with a field list can be compared).
+std::vector<Recorded> Record(detail::Rig& rig, int i) {
+  std::vector<Recorded> out;
   for (auto& tap : rig.taps(i)) {
-    std::vector<std::string> rows;
-    void* v = tap.type->create();
+    Recorded r{tap.port, tap.type, {}};
     rsoi::detail::SampleInfo info;
-    while (tap.channel->Pop(v, &info)) {
-      std::string row;
-      if (msg::AppendCsvRow(*tap.type, v, row)) rows.push_back(std::move(row));
+    if (tap.type->description != nullptr) {
+      for (;;) {
+        std::unique_ptr<void, void (*)(void*) noexcept> v(tap.type->create(), tap.type->destroy);
+        if (!tap.channel->Pop(v.get(), &info)) break;
+        r.values.push_back(std::move(v));
+      }
     }
-    tap.type->destroy(v);
-    out.emplace_back(tap.port, std::move(rows));
+    out.push_back(std::move(r));
   }
   return out;
+}
+
+std::string AsText(const Recorded& r, std::size_t k) {
+  std::string row;
+  if (k >= r.values.size()) return "nothing";
+  (void)msg::AppendCsvRow(*r.type, r.values[k].get(), row);
+  return row;
 }
 
 void CheckInstances(Context& ctx) {
   const int n = ctx.options.steps / 2;
   auto run = [&](int count) {
     detail::Rig rig(*ctx.info, ctx.library, count, true);
-    if (!rig.Start(ctx.example, ctx.info->manifest_path.string())) return decltype(Rows(rig, 0)){};
+    if (!rig.Start(ctx.example, ctx.info->manifest_path.string())) return std::vector<Recorded>{};
     for (int i = 0; i < n; ++i) rig.Step(true);
-    return Rows(rig, 0);
+    return Record(rig, 0);
   };
   const auto alone = run(1);
   const auto beside = run(2);
   std::size_t compared = 0;
   for (std::size_t p = 0; p < alone.size() && p < beside.size(); ++p) {
-    const auto& [port, a] = alone[p];
-    const auto& b = beside[p].second;
-    for (std::size_t k = 0; k < a.size(); ++k) {
-      if (k >= b.size() || a[k] != b[k]) {
+    const Recorded& a = alone[p];
+    const Recorded& b = beside[p];
+    for (std::size_t k = 0; k < a.values.size(); ++k) {
+      // Field by field (rsoi::msg::Equal), payloads by content: a cloud that differs only in its
+      // points differs.
+      if (k >= b.values.size() || !msg::Equal(*a.type, a.values[k].get(), b.values[k].get())) {
         ctx.Add(kCheckInstances, Outcome::kFail,
-                "instance dut0 wrote other values when a second instance ran beside it (port \"" + port + "\", sample " +
-                    std::to_string(k + 1) + ": \"" + a[k] + "\" alone, \"" + (k < b.size() ? b[k] : std::string("nothing")) +
+                "instance dut0 wrote other values when a second instance ran beside it (port \"" + a.port +
+                    "\", sample " + std::to_string(k + 1) + ": \"" + AsText(a, k) + "\" alone, \"" + AsText(b, k) +
                     "\" beside another): the instances share state (a static or global variable?)");
         return;
       }
@@ -425,7 +447,7 @@ void CheckInstances(Context& ctx) {
     }
   }
   if (compared == 0) {
-    ctx.Skip(kCheckInstances, "no standard-type output samples to compare");
+    ctx.Skip(kCheckInstances, "no output samples of a described type to compare");
   } else {
     ctx.Add(kCheckInstances, Outcome::kPass,
             std::to_string(compared) + " output samples identical with and without a second instance");

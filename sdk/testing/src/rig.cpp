@@ -93,8 +93,12 @@ Rig::Rig(const framework::PluginInfo& info, std::shared_ptr<framework::PluginLib
         continue;
       }
       if (!connect_inputs) continue;
+      // A standard type, or the plugin's own type when it has a field list (its samples are
+      // generated from that list like the standard ones').
+      const TypeOps* declared = rsoi::detail::PortAccess::DeclaredType(*port);
       const TypeOps* type = spec.type_name == kAnyTypeName ? StandardType("rsoi.msg.Wrench/1")
                                                            : StandardType(spec.FullType());
+      if (type == nullptr && declared != nullptr && declared->description != nullptr) type = declared;
       if (type == nullptr) {
         if (i == 0) unfed_.push_back(spec.name + " (" + spec.FullType() + ")");
         continue;

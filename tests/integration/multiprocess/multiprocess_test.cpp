@@ -137,10 +137,10 @@ TEST(MultiProcess, TypedDataCrossIntactAndBothSidesSummarise) {
   double last = 0;
   std::size_t moved = 0;
   for (std::size_t i = 0; i < pos.rows(); ++i) {
-    const double x = pos.At(i, "x");
+    const double x = pos.At(i, "value.x");
     EXPECT_EQ(x, std::floor(x)) << "row " << i;
-    EXPECT_EQ(pos.At(i, "y"), 0.0);
-    EXPECT_EQ(pos.At(i, "z"), 0.0);
+    EXPECT_EQ(pos.At(i, "value.y"), 0.0);
+    EXPECT_EQ(pos.At(i, "value.z"), 0.0);
     EXPECT_GE(x, last) << "row " << i;
     moved += x > last ? 1 : 0;
     last = x;
@@ -180,16 +180,16 @@ TEST(MultiProcess, KillingThePeerMakesInputsStaleTheArmHoldsAndARestartResumes) 
   enum Phase { kBefore, kFlow1, kHeld, kFlow2 } phase = kBefore;
   double held_at = 0;
   for (std::size_t i = 0; i < status.rows(); ++i) {
-    const bool hold = status.At(i, "z") == 1.0;
-    const double st = status.At(i, "x");
+    const bool hold = status.At(i, "value.z") == 1.0;
+    const double st = status.At(i, "value.x");
     if (phase == kBefore && !hold) phase = kFlow1;
     if (phase == kFlow1 && hold) {
       EXPECT_EQ(st, kStale) << "row " << i << ": the arm holds because its input is stale";
       phase = kHeld;
-      held_at = pos.At(i, "x");
+      held_at = pos.At(i, "value.x");
     }
     if (phase == kHeld && hold) {
-      EXPECT_EQ(pos.At(i, "x"), held_at) << "row " << i << ": a holding arm does not move";
+      EXPECT_EQ(pos.At(i, "value.x"), held_at) << "row " << i << ": a holding arm does not move";
     }
     if (phase == kHeld && !hold) phase = kFlow2;
   }
@@ -243,9 +243,9 @@ TEST(MultiProcess, AModeCommandFromTheConsoleSwitchesEveryProcessAndIsAcknowledg
   // One deployment-wide ModeAck: request 7, success, two instances activated (one per process).
   const CsvTable acks(out / "console" / "acks.csv");
   ASSERT_EQ(acks.rows(), 1u);
-  EXPECT_EQ(acks.At(0, "x"), 7.0);
-  EXPECT_EQ(acks.At(0, "y"), 1.0);
-  EXPECT_EQ(acks.At(0, "z"), 2.0);
+  EXPECT_EQ(acks.At(0, "value.x"), 7.0);
+  EXPECT_EQ(acks.At(0, "value.y"), 1.0);
+  EXPECT_EQ(acks.At(0, "value.z"), 2.0);
 }
 
 TEST(MultiProcess, TheTwoComputersManifestRunsAsTwoProcesses) {

@@ -94,9 +94,9 @@ TEST_F(Teleoperation, SlaveTracksMasterInFreeSpace) {
     if (t < 200'000 || t > 3'900'000) continue;
     const auto s = slave.RowAt(t);
     ASSERT_GE(s, 0);
-    xm.push_back({master.At(r, "x"), master.At(r, "y"), master.At(r, "z")});
-    xs.push_back({slave.At(static_cast<std::size_t>(s), "x"), slave.At(static_cast<std::size_t>(s), "y"),
-                  slave.At(static_cast<std::size_t>(s), "z")});
+    xm.push_back({master.At(r, "position.x"), master.At(r, "position.y"), master.At(r, "position.z")});
+    xs.push_back({slave.At(static_cast<std::size_t>(s), "position.x"), slave.At(static_cast<std::size_t>(s), "position.y"),
+                  slave.At(static_cast<std::size_t>(s), "position.z")});
   }
   auto rms = [&](std::size_t lag) {
     double sum = 0;
@@ -154,15 +154,15 @@ Curve Loading(const fs::path& dir, int n) {
   // Walk back from the operator's detection to the phantom's contact onset.
   std::size_t onset = static_cast<std::size_t>(contact.RowAt(palpation.Tick(begin)));
   while (onset > 0 && contact.At(onset - 1, "in_contact") > 0) --onset;
-  const double surface = slave.At(static_cast<std::size_t>(slave.RowAt(contact.Tick(onset))), "z");
+  const double surface = slave.At(static_cast<std::size_t>(slave.RowAt(contact.Tick(onset))), "position.z");
   Curve c;
   double deepest = 0;
   for (std::int64_t t = contact.Tick(onset); t <= palpation.Tick(end); t += 1000) {
-    const double d = surface - slave.At(static_cast<std::size_t>(slave.RowAt(t)), "z");
+    const double d = surface - slave.At(static_cast<std::size_t>(slave.RowAt(t)), "position.z");
     const auto f = static_cast<std::size_t>(force.RowAt(t));
     if (d < deepest) continue;  // loading only
     deepest = d;
-    c.emplace_back(d, std::hypot(force.At(f, "fx"), force.At(f, "fy"), force.At(f, "fz")));
+    c.emplace_back(d, std::hypot(force.At(f, "force.x"), force.At(f, "force.y"), force.At(f, "force.z")));
   }
   return c;
 }

@@ -5,13 +5,21 @@
 #include <numeric>
 
 #include "rsoi/msg/all.hpp"
+#include "rsoi/msg/inspect.hpp"
+#include "rsoi/msg/text.hpp"
 
 namespace rsoi::framework::dds::testing {
 
 inline msg::Header Head(std::uint64_t seq) { return {1'234'567'890'123 + static_cast<TimeNs>(seq), "frame_" + std::to_string(seq), seq}; }
 
+/// A distinctive value of T: hand-written below for the wave-1 types (an oracle independent of
+/// the field lists), the SDK's generated sample otherwise.
 template <class T>
-T Sample();
+T Sample() {
+  T value;
+  (void)msg::FillSample(TypeOpsOf<T>(), &value, 7, 1'234'567'890'123);
+  return value;
+}
 
 template <>
 inline msg::Vector3 Sample() { return {Head(1), {1.5, -2.25, 3e-9}}; }
@@ -97,96 +105,21 @@ inline msg::ModeAck Sample() {
   return {Head(17), 42, "palpation", "teleoperation", true, "ok", {"estimator", "overlay"}, {"fixture"}};
 }
 
-// --- exact comparison ---------------------------------------------------------------------
-inline ::testing::AssertionResult Same(const msg::Image& a, const msg::Image& b) {
-  if (!(a.header == b.header) || a.width != b.width || a.height != b.height || a.stride != b.stride ||
-      a.encoding != b.encoding) {
-    return ::testing::AssertionFailure() << "image fields differ";
-  }
-  const std::size_t na = a.data ? a.data->size() : 0;
-  const std::size_t nb = b.data ? b.data->size() : 0;
-  if (na != nb) return ::testing::AssertionFailure() << "pixel bytes " << na << " vs " << nb;
-  if (na > 0 && *a.data != *b.data) return ::testing::AssertionFailure() << "pixels differ";
-  return ::testing::AssertionSuccess();
+// --- exact comparison: field by field, from the field list -----------------------------------
+template <Message T>
+::testing::AssertionResult Same(const T& a, const T& b) {
+  if (msg::Equal(a, b)) return ::testing::AssertionSuccess();
+  std::string ja;
+  std::string jb;
+  (void)msg::AppendJson(TypeOpsOf<T>(), &a, ja);
+  (void)msg::AppendJson(TypeOpsOf<T>(), &b, jb);
+  return ::testing::AssertionFailure() << T::kTypeName << " differs:\n  " << ja << "\n  " << jb;
 }
-inline ::testing::AssertionResult Same(const msg::PointCloud& a, const msg::PointCloud& b) {
-  static const msg::PointCloudData kEmpty;
-  const auto& da = a.data ? *a.data : kEmpty;
-  const auto& db = b.data ? *b.data : kEmpty;
-  if (!(a.header == b.header)) return ::testing::AssertionFailure() << "headers differ";
-  if (da.xyz != db.xyz || da.normals != db.normals || da.rgb != db.rgb || da.row != db.row || da.col != db.col) {
-    return ::testing::AssertionFailure() << "points differ (" << da.size() << " vs " << db.size() << ")";
-  }
-  return ::testing::AssertionSuccess();
-}
-inline ::testing::AssertionResult Same(const msg::StereoImage& a, const msg::StereoImage& b) {
-  if (!(a.header == b.header)) return ::testing::AssertionFailure() << "headers differ";
-  auto l = Same(a.left, b.left);
-  if (!l) return l << " (left)";
-  auto r = Same(a.right, b.right);
-  if (!r) return r << " (right)";
-  return ::testing::AssertionSuccess();
-}
-inline bool Eq(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) { return a.coeffs() == b.coeffs(); }
-#define RSOI_SAME(cond) ((cond) ? ::testing::AssertionSuccess() : ::testing::AssertionFailure() << #cond)
-inline ::testing::AssertionResult Same(const msg::Vector3& a, const msg::Vector3& b) {
-  return RSOI_SAME(a.header == b.header && a.value == b.value);
-}
-inline ::testing::AssertionResult Same(const msg::Pose& a, const msg::Pose& b) {
-  return RSOI_SAME(a.header == b.header && a.position == b.position && Eq(a.orientation, b.orientation));
-}
-inline ::testing::AssertionResult Same(const msg::Twist& a, const msg::Twist& b) {
-  return RSOI_SAME(a.header == b.header && a.linear == b.linear && a.angular == b.angular);
-}
-inline ::testing::AssertionResult Same(const msg::Wrench& a, const msg::Wrench& b) {
-  return RSOI_SAME(a.header == b.header && a.force == b.force && a.torque == b.torque);
-}
-inline ::testing::AssertionResult Same(const msg::Transform& a, const msg::Transform& b) {
-  return RSOI_SAME(a.header == b.header && a.child_frame_id == b.child_frame_id && a.translation == b.translation &&
-                   Eq(a.rotation, b.rotation));
-}
-inline ::testing::AssertionResult Same(const msg::JointState& a, const msg::JointState& b) {
-  return RSOI_SAME(a.header == b.header && a.name == b.name && a.position == b.position && a.velocity == b.velocity &&
-                   a.effort == b.effort);
-}
-inline ::testing::AssertionResult Same(const msg::OperatingState& a, const msg::OperatingState& b) {
-  return RSOI_SAME(a.header == b.header && a.state == b.state && a.is_homed == b.is_homed && a.is_busy == b.is_busy);
-}
-inline ::testing::AssertionResult Same(const msg::StateCommand& a, const msg::StateCommand& b) {
-  return RSOI_SAME(a.header == b.header && a.command == b.command);
-}
-inline ::testing::AssertionResult Same(const msg::ContactEvent& a, const msg::ContactEvent& b) {
-  return RSOI_SAME(a.header == b.header && a.in_contact == b.in_contact && a.location == b.location &&
-                   a.normal_force == b.normal_force);
-}
-inline ::testing::AssertionResult Same(const msg::TissueEstimate& a, const msg::TissueEstimate& b) {
-  return RSOI_SAME(a.header == b.header && a.model == b.model && a.parameter_names == b.parameter_names &&
-                   a.parameters == b.parameters && a.stiffness == b.stiffness && a.stiffness_index == b.stiffness_index &&
-                   a.converged == b.converged && a.residual == b.residual && a.in_contact == b.in_contact &&
-                   a.contact_location == b.contact_location);
-}
-inline ::testing::AssertionResult Same(const msg::CameraInfo& a, const msg::CameraInfo& b) {
-  return RSOI_SAME(a.header == b.header && a.width == b.width && a.height == b.height &&
-                   a.distortion_model == b.distortion_model && a.d == b.d && a.k == b.k && a.r == b.r && a.p == b.p &&
-                   a.baseline_m == b.baseline_m);
-}
-inline ::testing::AssertionResult Same(const msg::Polygon2D& a, const msg::Polygon2D& b) {
-  return RSOI_SAME(a.header == b.header && a.points == b.points);
-}
-inline ::testing::AssertionResult Same(const msg::ModeCommand& a, const msg::ModeCommand& b) {
-  return RSOI_SAME(a.header == b.header && a.mode == b.mode && a.request_id == b.request_id);
-}
-inline ::testing::AssertionResult Same(const msg::ModeAck& a, const msg::ModeAck& b) {
-  return RSOI_SAME(a.header == b.header && a.request_id == b.request_id && a.mode == b.mode &&
-                   a.previous_mode == b.previous_mode && a.success == b.success && a.message == b.message &&
-                   a.activated == b.activated && a.deactivated == b.deactivated);
-}
-#undef RSOI_SAME
 
-using AllTypes = ::testing::Types<msg::Vector3, msg::Pose, msg::Twist, msg::Wrench, msg::Transform, msg::JointState,
-                                  msg::OperatingState, msg::StateCommand, msg::ContactEvent, msg::TissueEstimate,
-                                  msg::Image, msg::StereoImage, msg::CameraInfo, msg::PointCloud, msg::Polygon2D,
-                                  msg::ModeCommand, msg::ModeAck>;
+template <class... T>
+::testing::Types<T...> GtestTypes(msg::TypeList<T...>);
+/// Every standard type (rsoi/msg/all.hpp's list).
+using AllTypes = decltype(GtestTypes(msg::StandardTypeList{}));
 
 struct TypeNames {
   template <class T>

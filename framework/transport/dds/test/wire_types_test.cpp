@@ -7,7 +7,7 @@
 #include <algorithm>
 
 #include "OperatingState.h"
-#include "rsoi/msg/text.hpp"
+#include "rsoi/msg/inspect.hpp"
 #include "samples.hpp"
 
 namespace rsoi::framework::dds {
@@ -21,9 +21,9 @@ T ThroughWire(const T& value) {
   EXPECT_NE(type, nullptr) << T::kTypeName;
   std::vector<std::max_align_t> wire((type->descriptor->m_size + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t));
   WriteScratch scratch;
-  type->to_wire(&value, wire.data(), scratch);
+  type->ToWire(&value, wire.data(), scratch);
   T back;
-  type->from_wire(wire.data(), &back);
+  type->FromWire(wire.data(), &back);
   return back;
 }
 
@@ -47,7 +47,7 @@ TEST(WireTypes, CoverEveryStandardMessage) {
   for (const auto& name : msg::StandardTypeNames()) {
     EXPECT_NE(std::find(wire.begin(), wire.end(), name), wire.end()) << name << " has no wire type";
   }
-  EXPECT_EQ(wire.size(), 17u);
+  EXPECT_EQ(wire.size(), msg::StandardTypeNames().size());
 }
 
 TEST(WireTypes, UnknownTypeHasNone) {
@@ -88,10 +88,10 @@ TEST(WireConversion, UnknownEnumeratorsReadAsTheSafeValue) {
   std::vector<std::max_align_t> wire(sizeof(rsoi_dds_OperatingState) / sizeof(std::max_align_t) + 1);
   WriteScratch scratch;
   msg::OperatingState s = Sample<msg::OperatingState>();
-  type->to_wire(&s, wire.data(), scratch);
+  type->ToWire(&s, wire.data(), scratch);
   reinterpret_cast<std::uint8_t*>(wire.data())[offsetof(rsoi_dds_OperatingState, state)] = 200;  // from a newer peer
   msg::OperatingState back;
-  type->from_wire(wire.data(), &back);
+  type->FromWire(wire.data(), &back);
   EXPECT_EQ(back.state, msg::OperatingState::State::kFault);
 }
 

@@ -30,7 +30,7 @@ TEST_F(CsvSinkTest, RecordsEveryQueuedSampleWithTheTypesColumns) {
   auto& d = h_.Create(m);
   ASSERT_EQ(d.Run(), framework::ExitCode::kOk);
   EXPECT_EQ(Slurp(h_.output_dir() + "/w.csv"),
-            "stamp_s,seq,frame_id,fx,fy,fz,tx,ty,tz\n"
+            "stamp_s,seq,frame_id,force.x,force.y,force.z,torque.x,torque.y,torque.z\n"
             "0.000000000,1,\"world\",0,0,0,0,0,0\n"
             "0.001000000,2,\"world\",1,0,0,0,0,0\n"
             "0.002000000,3,\"world\",2,0,0,0,0,0\n");

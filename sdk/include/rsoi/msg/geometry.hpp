@@ -11,6 +11,7 @@ struct Vector3 {
   RSOI_MESSAGE_TYPE("rsoi.msg.Vector3", 1);
   Header header;
   Eigen::Vector3d value = Eigen::Vector3d::Zero();
+  RSOI_FIELDS(Vector3, header, value);
 };
 
 /// Position (m) and orientation of a frame, expressed in header.frame_id.
@@ -19,6 +20,7 @@ struct Pose {
   Header header;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  RSOI_FIELDS(Pose, header, position, orientation);
 };
 
 /// Linear (m/s) and angular (rad/s) velocity.
@@ -27,6 +29,7 @@ struct Twist {
   Header header;
   Eigen::Vector3d linear = Eigen::Vector3d::Zero();
   Eigen::Vector3d angular = Eigen::Vector3d::Zero();
+  RSOI_FIELDS(Twist, header, linear, angular);
 };
 
 /// Force (N) and torque (N m).
@@ -35,6 +38,7 @@ struct Wrench {
   Header header;
   Eigen::Vector3d force = Eigen::Vector3d::Zero();
   Eigen::Vector3d torque = Eigen::Vector3d::Zero();
+  RSOI_FIELDS(Wrench, header, force, torque);
 };
 
 /// The pose of child_frame_id in header.frame_id (the parent): p_parent = R p_child + t.
@@ -44,6 +48,7 @@ struct Transform {
   std::string child_frame_id;
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
+  RSOI_FIELDS(Transform, header, child_frame_id, translation, rotation);
 
   Eigen::Isometry3d ToIsometry() const {
     Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();

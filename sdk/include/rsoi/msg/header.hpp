@@ -3,6 +3,7 @@
 #include <string>
 #include <string_view>
 
+#include "rsoi/fields.hpp"
 #include "rsoi/time.hpp"
 
 /// Standard message types (DESIGN §8). SI units at every port: metres, newtons, seconds, radians.
@@ -15,6 +16,7 @@ struct Header {
   std::string frame_id;
   std::uint64_t seq = 0;
   bool operator==(const Header&) const = default;
+  RSOI_FIELDS(Header, stamp_ns, frame_id, seq);
 };
 
 }  // namespace rsoi::msg

@@ -13,6 +13,7 @@ struct ModeCommand {
   Header header;
   std::string mode;
   std::uint64_t request_id = 0;
+  RSOI_FIELDS(ModeCommand, header, mode, request_id);
 };
 
 /// The runtime's answer to a mode change, sent once every entering instance is active.
@@ -26,6 +27,7 @@ struct ModeAck {
   std::string message;
   std::vector<std::string> activated;
   std::vector<std::string> deactivated;
+  RSOI_FIELDS(ModeAck, header, request_id, mode, previous_mode, success, message, activated, deactivated);
 };
 
 }  // namespace rsoi::msg

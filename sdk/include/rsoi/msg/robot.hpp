@@ -14,6 +14,7 @@ struct JointState {
   std::vector<double> position;
   std::vector<double> velocity;
   std::vector<double> effort;
+  RSOI_FIELDS(JointState, header, name, position, velocity, effort);
 };
 
 /// CRTK operating_state.
@@ -24,6 +25,7 @@ struct OperatingState {
   State state = State::kDisabled;
   bool is_homed = false;
   bool is_busy = false;
+  RSOI_FIELDS(OperatingState, header, state, is_homed, is_busy);
 };
 
 /// CRTK state_command.
@@ -32,26 +34,27 @@ struct StateCommand {
   enum class Command : std::uint8_t { kEnable, kDisable, kPause, kResume };
   Header header;
   Command command = Command::kDisable;
+  RSOI_FIELDS(StateCommand, header, command);
 };
 
+/// CRTK's names; an unknown state (from a newer peer) reads as FAULT, the state that commands
+/// nothing.
+constexpr EnumNames<4> RsoiDescribeEnum(OperatingState::State) {
+  return {{"DISABLED", "ENABLED", "PAUSED", "FAULT"}, static_cast<std::uint8_t>(OperatingState::State::kFault)};
+}
+/// CRTK's names; an unknown command reads as disable, the one that stops motion.
+constexpr EnumNames<4> RsoiDescribeEnum(StateCommand::Command) {
+  return {{"enable", "disable", "pause", "resume"}, static_cast<std::uint8_t>(StateCommand::Command::kDisable)};
+}
+
 constexpr std::string_view ToString(OperatingState::State s) {
-  switch (s) {
-    case OperatingState::State::kDisabled: return "DISABLED";
-    case OperatingState::State::kEnabled: return "ENABLED";
-    case OperatingState::State::kPaused: return "PAUSED";
-    case OperatingState::State::kFault: return "FAULT";
-  }
-  return "?";
+  const auto i = static_cast<std::size_t>(s);
+  return i < 4 ? RsoiDescribeEnum(s).names[i] : "?";
 }
 
 constexpr std::string_view ToString(StateCommand::Command c) {
-  switch (c) {
-    case StateCommand::Command::kEnable: return "enable";
-    case StateCommand::Command::kDisable: return "disable";
-    case StateCommand::Command::kPause: return "pause";
-    case StateCommand::Command::kResume: return "resume";
-  }
-  return "?";
+  const auto i = static_cast<std::size_t>(c);
+  return i < 4 ? RsoiDescribeEnum(c).names[i] : "?";
 }
 
 }  // namespace rsoi::msg

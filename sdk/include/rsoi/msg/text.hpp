@@ -1,7 +1,14 @@
 #pragma once
 /// @file
-/// Text (CSV) rendering of any standard message type, for generic recorders. Dispatches on the
-/// registered type name, so it works on values whose C++ type the caller cannot name.
+/// Text renderings (CSV, JSON) of any described message type, for generic recorders, the web view
+/// and `--json` echo. Type-erased: they work on values whose C++ type the caller cannot name, by
+/// walking the type's field list (TypeOps::description, rsoi/fields.hpp).
+///
+/// CSV: the header first as `stamp_s,seq,frame_id`; then one column per scalar, named by its path
+/// (`force.x`, `k[3]`, `left.width`). Quaternions are `.x .y .z .w`, the order of Eigen's storage
+/// and of the DDS wire. A variable-length sequence is one quoted column of its scalars joined by
+/// spaces (`"0.1 0.2 0.3"`). A shared payload (image pixels, cloud points) is summarised by the
+/// length of each of its sequences (`data.size`, `data.xyz.size`).
 
 #include <string>
 #include <string_view>
@@ -12,18 +19,23 @@
 
 namespace rsoi::msg {
 
-/// Column names for `type`, after the header's (stamp_s, seq, frame_id). False if the type is not
-/// a standard type.
+/// Column names for `type`, starting with the header's (stamp_s, seq, frame_id). False if the
+/// type has no field list.
 RSOI_EXPORT bool CsvColumns(const TypeOps& type, std::vector<std::string>& columns);
 
-/// Appends one CSV row (no newline) for `value` of `type`; false if the type is not standard.
+/// Appends one CSV row (no newline) for `value` of `type`; false if the type has no field list.
 RSOI_EXPORT bool AppendCsvRow(const TypeOps& type, const void* value, std::string& row);
 
-/// False when any numeric field of `value` is NaN or infinite; true for non-standard types (which
-/// it cannot inspect — check StandardTypeNames() first).
-RSOI_EXPORT bool AllFinite(const TypeOps& type, const void* value);
+struct JsonOptions {
+  /// Render shared payloads (pixels as base64, every point) instead of their sizes.
+  bool payloads = false;
+  /// Indentation as nlohmann::json::dump takes it: -1 is one line.
+  int indent = -1;
+};
 
-/// Names of every standard message type ("rsoi.msg.Wrench/1", ...).
-RSOI_EXPORT std::vector<std::string> StandardTypeNames();
+/// Appends `value` as one JSON object in field order: structs are objects, Eigen vectors and
+/// quaternions {"x", "y", "z"(, "w")}, std::array and sequences arrays, enums their names,
+/// NaN and infinities null. False if the type has no field list.
+RSOI_EXPORT bool AppendJson(const TypeOps& type, const void* value, std::string& out, const JsonOptions& options = {});
 
 }  // namespace rsoi::msg

@@ -15,6 +15,7 @@ struct ContactEvent {
   bool in_contact = false;
   Eigen::Vector3d location = Eigen::Vector3d::Zero();  ///< tool tip at contact onset (m)
   double normal_force = 0.0;                           ///< axial force at this sample (N)
+  RSOI_FIELDS(ContactEvent, header, in_contact, location, normal_force);
 };
 
 /// Output of an online tissue estimator, published every tick.
@@ -30,6 +31,8 @@ struct TissueEstimate {
   double residual = 0.0;                     ///< |f - f_hat| (N)
   bool in_contact = false;
   Eigen::Vector3d contact_location = Eigen::Vector3d::Zero();  ///< palpated point (m)
+  RSOI_FIELDS(TissueEstimate, header, model, parameter_names, parameters, stiffness, stiffness_index, converged,
+              residual, in_contact, contact_location);
 };
 
 }  // namespace rsoi::msg

@@ -23,6 +23,7 @@ struct Image {
   std::shared_ptr<const std::vector<std::uint8_t>> data;
 
   bool empty() const { return !data || data->empty(); }
+  RSOI_FIELDS(Image, header, width, height, stride, encoding, data);
 };
 
 struct StereoImage {
@@ -30,6 +31,7 @@ struct StereoImage {
   Header header;
   Image left;
   Image right;
+  RSOI_FIELDS(StereoImage, header, left, right);
 };
 
 /// Pinhole camera model, row-major like ROS sensor_msgs/CameraInfo.
@@ -44,6 +46,7 @@ struct CameraInfo {
   std::array<double, 9> r{1, 0, 0, 0, 1, 0, 0, 0, 1};  ///< rectification
   std::array<double, 12> p{};               ///< projection
   double baseline_m = 0.0;                  ///< stereo baseline (m), 0 for a single camera
+  RSOI_FIELDS(CameraInfo, header, width, height, distortion_model, d, k, r, p, baseline_m);
 };
 
 /// Points of a cloud, struct-of-arrays; optional arrays are empty or of size().
@@ -54,6 +57,7 @@ struct PointCloudData {
   std::vector<std::int32_t> row;         ///< source image row, optional
   std::vector<std::int32_t> col;         ///< source image column, optional
   std::size_t size() const { return xyz.size(); }
+  RSOI_FIELDS(PointCloudData, xyz, normals, rgb, row, col);
 };
 
 /// A point cloud in header.frame_id; the points are shared and immutable (zero-copy).
@@ -62,6 +66,7 @@ struct PointCloud {
   Header header;
   std::shared_ptr<const PointCloudData> data;
   std::size_t size() const { return data ? data->size() : 0; }
+  RSOI_FIELDS(PointCloud, header, data);
 };
 
 /// A closed polygon in image coordinates (pixels, x = column, y = row).
@@ -69,6 +74,7 @@ struct Polygon2D {
   RSOI_MESSAGE_TYPE("rsoi.msg.Polygon2D", 1);
   Header header;
   std::vector<Eigen::Vector2d> points;
+  RSOI_FIELDS(Polygon2D, header, points);
 };
 
 }  // namespace rsoi::msg

@@ -1,0 +1,277 @@
+// The field-list-derived operations (Google Benchmark), each beside a hand-written baseline of the
+// same work measured in the same run, so only the ratio means anything:
+//   CsvRow/Wrench        derived CSV row           vs  HandCsvRow/Wrench (snprintf of the fields)
+//   CsvRow/TissueEstimate, Json/Wrench, Json/TissueEstimate (no baseline: for the record)
+//   FirstNonFinite/Cloud  100k-point cloud scan    vs  HandIsFinite/Cloud (a loop over the floats)
+//   Equal/Cloud           100k-point cloud compare vs  HandEqual/Cloud (std::vector ==)
+//   ToWire/Wrench, FromWire/Wrench                 vs  HandToWire/Wrench, HandFromWire/Wrench
+//                                                      (the wave-1 hand-written converter's code)
+//   ToWire/Cloud (borrows: O(1)), FromWire/Cloud   vs  HandFromWire/Cloud (memcpy of the arrays)
+// Run: build/tests/bench/rsoi_describe_bench [--benchmark_filter=Wire]
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "PointCloud.h"
+#include "Wrench.h"
+#include "rsoi/msg/all.hpp"
+#include "rsoi/msg/inspect.hpp"
+#include "rsoi/msg/text.hpp"
+#include "transport/dds/wire_types.hpp"
+
+namespace {
+
+using namespace rsoi;  // NOLINT
+using framework::dds::FindWireType;
+using framework::dds::WriteScratch;
+
+msg::Wrench MakeWrench() {
+  msg::Wrench w;
+  w.header = {1'234'567'890, "force_sensor", 42};
+  w.force = {0.125, -1.5, 2.75};
+  w.torque = {1e-3, -2e-3, 3e-3};
+  return w;
+}
+
+msg::TissueEstimate MakeEstimate() {
+  msg::TissueEstimate e;
+  e.header = {1'234'567'890, "robot", 42};
+  e.model = "hunt_crossley";
+  e.parameter_names = {"k", "b", "n", "a0"};
+  e.parameters = {512.5, 3.25, 1.41, -0.02};
+  e.stiffness = 512.5;
+  e.stiffness_index = 0.85;
+  e.converged = true;
+  e.in_contact = true;
+  e.contact_location = {0.03, 0.01, -0.01};
+  return e;
+}
+
+msg::PointCloud MakeCloud(std::size_t n) {
+  auto d = std::make_shared<msg::PointCloudData>();
+  for (std::size_t i = 0; i < n; ++i) {
+    const float f = static_cast<float>(i);
+    d->xyz.emplace_back(f * 1e-4f, -f * 2e-4f, 0.1f);
+    d->normals.emplace_back(0.f, 0.f, 1.f);
+    d->rgb.push_back({static_cast<std::uint8_t>(i), 7, 9});
+    d->row.push_back(static_cast<std::int32_t>(i / 1280));
+    d->col.push_back(static_cast<std::int32_t>(i % 1280));
+  }
+  msg::PointCloud c;
+  c.header = {1, "camera", 1};
+  c.data = std::move(d);
+  return c;
+}
+
+template <class T>
+void CsvRow(benchmark::State& state, const T& value) {
+  std::string row;
+  for (auto _ : state) {
+    row.clear();
+    msg::AppendCsvRow(TypeOpsOf<T>(), &value, row);
+    benchmark::DoNotOptimize(row.data());
+  }
+}
+void BM_CsvRowWrench(benchmark::State& state) { CsvRow(state, MakeWrench()); }
+void BM_CsvRowTissueEstimate(benchmark::State& state) { CsvRow(state, MakeEstimate()); }
+BENCHMARK(BM_CsvRowWrench)->Name("CsvRow/Wrench");
+BENCHMARK(BM_CsvRowTissueEstimate)->Name("CsvRow/TissueEstimate");
+
+void BM_HandCsvRowWrench(benchmark::State& state) {
+  const msg::Wrench w = MakeWrench();
+  std::string row;
+  char buf[32];
+  for (auto _ : state) {
+    row.clear();
+    std::snprintf(buf, sizeof buf, "%.9f", ToSeconds(w.header.stamp_ns));
+    row += buf;
+    row += ',';
+    row += std::to_string(w.header.seq);
+    row += ",\"";
+    row += w.header.frame_id;
+    row += '"';
+    for (const auto* v : {&w.force, &w.torque}) {
+      for (int i = 0; i < 3; ++i) {
+        std::snprintf(buf, sizeof buf, ",%.9g", (*v)[i]);
+        row += buf;
+      }
+    }
+    benchmark::DoNotOptimize(row.data());
+  }
+}
+BENCHMARK(BM_HandCsvRowWrench)->Name("HandCsvRow/Wrench");
+
+template <class T>
+void Json(benchmark::State& state, const T& value) {
+  std::string out;
+  for (auto _ : state) {
+    out.clear();
+    msg::AppendJson(TypeOpsOf<T>(), &value, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+void BM_JsonWrench(benchmark::State& state) { Json(state, MakeWrench()); }
+void BM_JsonTissueEstimate(benchmark::State& state) { Json(state, MakeEstimate()); }
+BENCHMARK(BM_JsonWrench)->Name("Json/Wrench");
+BENCHMARK(BM_JsonTissueEstimate)->Name("Json/TissueEstimate");
+
+constexpr std::size_t kCloud = 100'000;
+
+void BM_FirstNonFiniteCloud(benchmark::State& state) {
+  const msg::PointCloud c = MakeCloud(kCloud);
+  for (auto _ : state) benchmark::DoNotOptimize(msg::FirstNonFinite(c));
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(kCloud));
+}
+BENCHMARK(BM_FirstNonFiniteCloud)->Name("FirstNonFinite/Cloud");
+
+void BM_HandIsFiniteCloud(benchmark::State& state) {
+  const msg::PointCloud c = MakeCloud(kCloud);
+  for (auto _ : state) {
+    bool ok = true;
+    for (const auto& v : {&c.data->xyz, &c.data->normals}) {
+      for (const auto& p : *v) ok = ok && std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
+    }
+    benchmark::DoNotOptimize(ok);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(kCloud));
+}
+BENCHMARK(BM_HandIsFiniteCloud)->Name("HandIsFinite/Cloud");
+
+void BM_EqualCloud(benchmark::State& state) {
+  const msg::PointCloud a = MakeCloud(kCloud);
+  const msg::PointCloud b = MakeCloud(kCloud);
+  for (auto _ : state) benchmark::DoNotOptimize(msg::Equal(a, b));
+}
+BENCHMARK(BM_EqualCloud)->Name("Equal/Cloud");
+
+void BM_HandEqualCloud(benchmark::State& state) {
+  const msg::PointCloud a = MakeCloud(kCloud);
+  const msg::PointCloud b = MakeCloud(kCloud);
+  for (auto _ : state) {
+    const auto& x = *a.data;
+    const auto& y = *b.data;
+    benchmark::DoNotOptimize(a.header == b.header && x.xyz == y.xyz && x.normals == y.normals && x.rgb == y.rgb &&
+                             x.row == y.row && x.col == y.col);
+  }
+}
+BENCHMARK(BM_HandEqualCloud)->Name("HandEqual/Cloud");
+
+// --- the DDS wire -------------------------------------------------------------------------------
+
+void BM_ToWireWrench(benchmark::State& state) {
+  const auto* t = FindWireType("rsoi.msg.Wrench", 1);
+  const msg::Wrench w = MakeWrench();
+  rsoi_dds_Wrench wire{};
+  WriteScratch scratch;
+  for (auto _ : state) {
+    t->ToWire(&w, &wire, scratch);
+    benchmark::DoNotOptimize(wire);
+  }
+}
+BENCHMARK(BM_ToWireWrench)->Name("ToWire/Wrench");
+
+void BM_HandToWireWrench(benchmark::State& state) {
+  const msg::Wrench w = MakeWrench();
+  rsoi_dds_Wrench wire{};
+  for (auto _ : state) {
+    wire.header.stamp_ns = w.header.stamp_ns;
+    wire.header.frame_id = const_cast<char*>(w.header.frame_id.c_str());
+    wire.header.seq = w.header.seq;
+    std::copy_n(w.force.data(), 3, wire.force);
+    std::copy_n(w.torque.data(), 3, wire.torque);
+    benchmark::DoNotOptimize(wire);
+  }
+}
+BENCHMARK(BM_HandToWireWrench)->Name("HandToWire/Wrench");
+
+void BM_FromWireWrench(benchmark::State& state) {
+  const auto* t = FindWireType("rsoi.msg.Wrench", 1);
+  const msg::Wrench w = MakeWrench();
+  rsoi_dds_Wrench wire{};
+  WriteScratch scratch;
+  t->ToWire(&w, &wire, scratch);
+  msg::Wrench back;
+  for (auto _ : state) {
+    t->FromWire(&wire, &back);
+    benchmark::DoNotOptimize(back);
+  }
+}
+BENCHMARK(BM_FromWireWrench)->Name("FromWire/Wrench");
+
+void BM_HandFromWireWrench(benchmark::State& state) {
+  const auto* t = FindWireType("rsoi.msg.Wrench", 1);
+  const msg::Wrench w = MakeWrench();
+  rsoi_dds_Wrench wire{};
+  WriteScratch scratch;
+  t->ToWire(&w, &wire, scratch);
+  msg::Wrench back;
+  for (auto _ : state) {
+    back.header = {wire.header.stamp_ns, wire.header.frame_id, wire.header.seq};
+    back.force = {wire.force[0], wire.force[1], wire.force[2]};
+    back.torque = {wire.torque[0], wire.torque[1], wire.torque[2]};
+    benchmark::DoNotOptimize(back);
+  }
+}
+BENCHMARK(BM_HandFromWireWrench)->Name("HandFromWire/Wrench");
+
+void BM_ToWireCloud(benchmark::State& state) {
+  const auto* t = FindWireType("rsoi.msg.PointCloud", 1);
+  const msg::PointCloud c = MakeCloud(kCloud);
+  rsoi_dds_PointCloud wire{};
+  WriteScratch scratch;
+  for (auto _ : state) {
+    t->ToWire(&c, &wire, scratch);
+    benchmark::DoNotOptimize(wire);
+  }
+}
+BENCHMARK(BM_ToWireCloud)->Name("ToWire/Cloud");
+
+void BM_FromWireCloud(benchmark::State& state) {
+  const auto* t = FindWireType("rsoi.msg.PointCloud", 1);
+  const msg::PointCloud c = MakeCloud(kCloud);
+  rsoi_dds_PointCloud wire{};
+  WriteScratch scratch;
+  t->ToWire(&c, &wire, scratch);
+  msg::PointCloud back;
+  for (auto _ : state) {
+    t->FromWire(&wire, &back);
+    benchmark::DoNotOptimize(back.data.get());
+  }
+}
+BENCHMARK(BM_FromWireCloud)->Name("FromWire/Cloud");
+
+void BM_HandFromWireCloud(benchmark::State& state) {
+  // The floor: the arrays copied into a fresh payload, as the wave-1 converter did.
+  const auto* t = FindWireType("rsoi.msg.PointCloud", 1);
+  const msg::PointCloud c = MakeCloud(kCloud);
+  rsoi_dds_PointCloud wire{};
+  WriteScratch scratch;
+  t->ToWire(&c, &wire, scratch);
+  msg::PointCloud back;
+  for (auto _ : state) {
+    auto d = std::make_shared<msg::PointCloudData>();
+    d->xyz.resize(wire.xyz._length / 3);
+    std::memcpy(static_cast<void*>(d->xyz.data()), wire.xyz._buffer, wire.xyz._length * sizeof(float));
+    d->normals.resize(wire.normals._length / 3);
+    std::memcpy(static_cast<void*>(d->normals.data()), wire.normals._buffer, wire.normals._length * sizeof(float));
+    d->rgb.resize(wire.rgb._length / 3);
+    std::memcpy(static_cast<void*>(d->rgb.data()), wire.rgb._buffer, wire.rgb._length);
+    d->row.resize(wire.row._length);
+    std::memcpy(d->row.data(), wire.row._buffer, wire.row._length * sizeof(std::int32_t));
+    d->col.resize(wire.col._length);
+    std::memcpy(d->col.data(), wire.col._buffer, wire.col._length * sizeof(std::int32_t));
+    back.header.stamp_ns = wire.header.stamp_ns;
+    back.header.frame_id = wire.header.frame_id;
+    back.header.seq = wire.header.seq;
+    back.data = std::move(d);
+    benchmark::DoNotOptimize(back.data.get());
+  }
+}
+BENCHMARK(BM_HandFromWireCloud)->Name("HandFromWire/Cloud");
+
+}  // namespace
+
+BENCHMARK_MAIN();
