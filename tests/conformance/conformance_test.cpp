@@ -97,22 +97,19 @@ TEST(Conformance, ANanOutputOnAStaleInputFails) {
 }
 
 // NaN inside a vector, a cloud's shared points and a joint array: found field by field, and named.
-TEST(Conformance, ANanInsideAnEstimatesParametersFails) {
-  const auto r = RunConformance("test_nan_parameter", TestPlugins());
-  EXPECT_EQ(Message(r, kCheckStaleInputs), "a NaN or infinite value on port \"estimate\" sample 26: "
-                                           "TissueEstimate.parameters[2] is NaN (fed 20 samples, then none)");
-}
-
-TEST(Conformance, ANanPointInACloudFails) {
-  const auto r = RunConformance("test_nan_point", TestPlugins());
-  EXPECT_EQ(Message(r, kCheckStaleInputs), "a NaN or infinite value on port \"cloud\" sample 26: "
-                                           "PointCloud.data.xyz[42].z is NaN (fed 20 samples, then none)");
-}
-
-TEST(Conformance, ANanJointEffortFails) {
-  const auto r = RunConformance("test_nan_effort", TestPlugins());
-  EXPECT_EQ(Message(r, kCheckStaleInputs), "a NaN or infinite value on port \"measured_js\" sample 26: "
-                                           "JointState.effort[1] is NaN (fed 20 samples, then none)");
+TEST(Conformance, ANanInsideAVectorACloudOrAJointArrayFailsWithTheFieldNamed) {
+  const struct {
+    const char* plugin;
+    const char* port;
+    const char* field;
+  } cases[] = {{"test_nan_parameter", "estimate", "TissueEstimate.parameters[2]"},
+               {"test_nan_point", "cloud", "PointCloud.data.xyz[42].z"},
+               {"test_nan_effort", "measured_js", "JointState.effort[1]"}};
+  for (const auto& c : cases) {
+    const auto r = RunConformance(c.plugin, TestPlugins());
+    EXPECT_EQ(Message(r, kCheckStaleInputs), std::string("a NaN or infinite value on port \"") + c.port +
+                                                 "\" sample 26: " + c.field + " is NaN (fed 20 samples, then none)");
+  }
 }
 
 TEST(Conformance, ARobotThatMovesOnAStaleCommandFails) {

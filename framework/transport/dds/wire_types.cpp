@@ -79,155 +79,177 @@ WireLayout ValueLayout(const Desc& d, const std::string& path) {
   throw std::invalid_argument(path + ": no wire form");
 }
 
-// --- writing: borrow -----------------------------------------------------------------------------
+// --- the compiled conversion ---------------------------------------------------------------------
+//
+// At start-up each type's field list is compiled into a flat list of steps with the byte offsets
+// of both sides (measured on a default-constructed value); converting a message then runs that
+// list: adjacent scalars and fixed arrays are one memcpy, strings and sequences are borrowed on
+// writing, and a shared payload runs its own list against the payload.
 
-void WriteMembers(const Desc& d, const void* sdk, std::byte* wire, std::size_t& offset, WriteScratch& s);
+std::ptrdiff_t OffsetIn(const void* p, const void* origin) {
+  return static_cast<const char*>(p) - static_cast<const char*>(origin);
+}
 
-void WriteValue(const Desc& d, const void* sdk, std::byte* at, WriteScratch& s) {
-  if (IsScalar(d.kind) || d.kind == ValueKind::kEnum) {
-    std::memcpy(at, sdk, d.kind == ValueKind::kEnum ? 1 : d.size);
-    return;
+void CompileValue(const Desc& d, const void* value, const void* origin, std::size_t wire_at, std::vector<WireStep>& steps);
+
+/// The members of struct `d` (a live value at `value`), the first at wire offset `offset`.
+void CompileMembers(const Desc& d, const void* value, const void* origin, std::size_t& offset,
+                    std::vector<WireStep>& steps) {
+  for (std::size_t i = 0; i < d.field_count; ++i) {
+    const FieldDescription& f = d.fields[i];
+    const void* field = f.get(Mut(value));
+    if (SplicedPayload(*f.type)) {
+      // The payload's members continue this struct's on the wire; on our side they live in the
+      // payload, so they are compiled against a default payload and run against the real one.
+      WireStep step{WireStep::kPayload, static_cast<std::uint32_t>(OffsetIn(field, origin)), 0, 0, f.type, {}};
+      const void* payload = f.type->empty_pointee();
+      CompileMembers(*f.type->element, payload, payload, offset, step.steps);
+      steps.push_back(std::move(step));
+      continue;
+    }
+    const WireLayout l = ValueLayout(*f.type, f.name);
+    offset = AlignUp(offset, l.align);
+    CompileValue(*f.type, field, origin, offset, steps);
+    offset += l.size;
   }
-  switch (d.kind) {
-    case ValueKind::kString: {
-      const char* p = static_cast<const std::string*>(sdk)->c_str();
-      std::memcpy(at, &p, sizeof p);
+}
+
+void AddCopy(WireStep::Code code, std::ptrdiff_t sdk, std::size_t wire, std::size_t size, const Desc* d,
+             std::vector<WireStep>& steps) {
+  if (code == WireStep::kCopy && !steps.empty()) {
+    WireStep& last = steps.back();
+    if (last.code == WireStep::kCopy && last.sdk + last.size == sdk && last.wire + last.size == wire) {
+      last.size += static_cast<std::uint32_t>(size);
       return;
     }
+  }
+  steps.push_back({code, static_cast<std::uint32_t>(sdk), static_cast<std::uint32_t>(wire),
+                   static_cast<std::uint32_t>(size), d, {}});
+}
+
+void CompileValue(const Desc& d, const void* value, const void* origin, std::size_t wire_at,
+                  std::vector<WireStep>& steps) {
+  const std::ptrdiff_t at = OffsetIn(value, origin);
+  if (d.kind == ValueKind::kBool) return AddCopy(WireStep::kBool, at, wire_at, 1, &d, steps);
+  if (IsScalar(d.kind)) return AddCopy(WireStep::kCopy, at, wire_at, d.size, &d, steps);
+  switch (d.kind) {
+    case ValueKind::kEnum: return AddCopy(WireStep::kEnum, at, wire_at, 1, &d, steps);
+    case ValueKind::kString: return AddCopy(WireStep::kString, at, wire_at, 0, &d, steps);
     case ValueKind::kArray:
-      if (d.flat_count > 0) {
-        std::memcpy(at, d.element_at(Mut(sdk), 0), d.size);
+      if (d.flat_count > 0 && d.element->kind != ValueKind::kBool) {
+        return AddCopy(WireStep::kCopy, OffsetIn(d.element_at(Mut(value), 0), origin), wire_at, d.size, &d, steps);
       } else {
         const std::size_t step = ValueLayout(*d.element, "").size;
-        for (std::size_t i = 0; i < d.count; ++i) WriteValue(*d.element, d.element_at(Mut(sdk), i), at + i * step, s);
+        for (std::size_t i = 0; i < d.count; ++i) {
+          CompileValue(*d.element, d.element_at(Mut(value), i), origin, wire_at + i * step, steps);
+        }
       }
       return;
-    case ValueKind::kSequence: {
-      const std::size_t n = d.length(sdk);
-      Sequence seq{0, 0, nullptr, false};
-      if (d.element->kind == ValueKind::kString) {
+    case ValueKind::kSequence:
+      return AddCopy(d.element->kind == ValueKind::kString ? WireStep::kStringSequence : WireStep::kSequence, at,
+                     wire_at, 0, &d, steps);
+    case ValueKind::kShared: {
+      WireStep step{WireStep::kPayload, static_cast<std::uint32_t>(at), 0, 0, &d, {}};
+      const void* payload = d.empty_pointee();
+      CompileValue(*d.element, payload, payload, wire_at, step.steps);
+      steps.push_back(std::move(step));
+      return;
+    }
+    case ValueKind::kStruct: {
+      std::size_t offset = wire_at;
+      // Nested structs start aligned; their members are placed from the struct's start.
+      CompileMembers(d, value, origin, offset, steps);
+      return;
+    }
+    default: return;
+  }
+}
+
+void Write(const std::vector<WireStep>& steps, const char* sdk, std::byte* wire, WriteScratch& s) {
+  for (const WireStep& st : steps) {
+    const char* from = sdk + st.sdk;
+    std::byte* to = wire + st.wire;
+    switch (st.code) {
+      case WireStep::kCopy:
+      case WireStep::kBool:
+      case WireStep::kEnum: std::memcpy(to, from, st.size); break;
+      case WireStep::kString: {
+        const char* p = reinterpret_cast<const std::string*>(from)->c_str();
+        std::memcpy(to, &p, sizeof p);
+        break;
+      }
+      case WireStep::kSequence: {
+        const std::size_t n = st.desc->length(from);
+        Sequence seq{0, static_cast<std::uint32_t>(n * st.desc->element->flat_count),
+                     n ? st.desc->element_at(Mut(from), 0) : nullptr, false};
+        seq.maximum = seq.length;
+        std::memcpy(to, &seq, sizeof seq);
+        break;
+      }
+      case WireStep::kStringSequence: {
+        const std::size_t n = st.desc->length(from);
         if (s.used == s.strings.size()) s.strings.emplace_back();
         std::vector<char*>& ptrs = s.strings[s.used++];
         ptrs.resize(n);
         for (std::size_t i = 0; i < n; ++i) {
-          ptrs[i] = const_cast<char*>(static_cast<const std::string*>(d.element_at(Mut(sdk), i))->c_str());
+          ptrs[i] = const_cast<char*>(static_cast<const std::string*>(st.desc->element_at(Mut(from), i))->c_str());
         }
-        seq.length = static_cast<std::uint32_t>(n);
-        seq.buffer = n ? ptrs.data() : nullptr;
-      } else {
-        seq.length = static_cast<std::uint32_t>(n * d.element->flat_count);
-        seq.buffer = n ? d.element_at(Mut(sdk), 0) : nullptr;
+        const Sequence seq{static_cast<std::uint32_t>(n), static_cast<std::uint32_t>(n), n ? ptrs.data() : nullptr,
+                           false};
+        std::memcpy(to, &seq, sizeof seq);
+        break;
       }
-      seq.maximum = seq.length;
-      std::memcpy(at, &seq, sizeof seq);
-      return;
+      case WireStep::kPayload: {
+        const void* p = st.desc->pointee(from);
+        Write(st.steps, static_cast<const char*>(p ? p : st.desc->empty_pointee()), wire, s);
+        break;
+      }
     }
-    case ValueKind::kShared: {
-      const void* p = d.pointee(sdk);
-      WriteValue(*d.element, p ? p : d.empty_pointee(), at, s);
-      return;
-    }
-    case ValueKind::kStruct: {
-      std::size_t offset = 0;
-      WriteMembers(d, sdk, at, offset, s);
-      return;
-    }
-    default: return;
   }
 }
 
-void WriteMembers(const Desc& d, const void* sdk, std::byte* wire, std::size_t& offset, WriteScratch& s) {
-  for (std::size_t i = 0; i < d.field_count; ++i) {
-    const FieldDescription& f = d.fields[i];
-    const void* field = f.get(Mut(sdk));
-    if (SplicedPayload(*f.type)) {
-      const void* p = f.type->pointee(field);
-      WriteMembers(*f.type->element, p ? p : f.type->empty_pointee(), wire, offset, s);
-      continue;
-    }
-    const WireLayout l = ValueLayout(*f.type, "");
-    offset = AlignUp(offset, l.align);
-    WriteValue(*f.type, field, wire + offset, s);
-    offset += l.size;
-  }
-}
-
-// --- reading: copy -------------------------------------------------------------------------------
-
-void ReadMembers(const Desc& d, const std::byte* wire, void* sdk, std::size_t& offset);
-
-void ReadValue(const Desc& d, const std::byte* at, void* sdk) {
-  if (d.kind == ValueKind::kBool) {
-    *static_cast<bool*>(sdk) = *reinterpret_cast<const std::uint8_t*>(at) != 0;
-    return;
-  }
-  if (IsScalar(d.kind)) {
-    std::memcpy(sdk, at, d.size);
-    return;
-  }
-  switch (d.kind) {
-    case ValueKind::kEnum: {
-      // An enumerator this build does not know (from a newer peer) reads as the safe one.
-      std::uint8_t v = *reinterpret_cast<const std::uint8_t*>(at);
-      if (v >= d.enumerator_count) v = d.unknown_as;
-      std::memcpy(sdk, &v, 1);
-      return;
-    }
-    case ValueKind::kString: {
-      const char* p = nullptr;
-      std::memcpy(&p, at, sizeof p);
-      static_cast<std::string*>(sdk)->assign(p ? p : "");
-      return;
-    }
-    case ValueKind::kArray:
-      if (d.flat_count > 0) {
-        std::memcpy(d.element_at(sdk, 0), at, d.size);
-      } else {
-        const std::size_t step = ValueLayout(*d.element, "").size;
-        for (std::size_t i = 0; i < d.count; ++i) ReadValue(*d.element, at + i * step, d.element_at(sdk, i));
+void Read(const std::vector<WireStep>& steps, char* sdk, const std::byte* wire) {
+  for (const WireStep& st : steps) {
+    char* to = sdk + st.sdk;
+    const std::byte* from = wire + st.wire;
+    switch (st.code) {
+      case WireStep::kCopy: std::memcpy(to, from, st.size); break;
+      case WireStep::kBool: *reinterpret_cast<bool*>(to) = *reinterpret_cast<const std::uint8_t*>(from) != 0; break;
+      case WireStep::kEnum: {
+        // An enumerator this build does not know (from a newer peer) reads as the safe one.
+        std::uint8_t v = *reinterpret_cast<const std::uint8_t*>(from);
+        if (v >= st.desc->enumerator_count) v = st.desc->unknown_as;
+        std::memcpy(to, &v, 1);
+        break;
       }
-      return;
-    case ValueKind::kSequence: {
-      Sequence seq;
-      std::memcpy(&seq, at, sizeof seq);
-      if (d.element->kind == ValueKind::kString) {
-        d.resize(sdk, seq.length);
+      case WireStep::kString: {
+        const char* p = nullptr;
+        std::memcpy(&p, from, sizeof p);
+        reinterpret_cast<std::string*>(to)->assign(p ? p : "");
+        break;
+      }
+      case WireStep::kSequence: {
+        Sequence seq;
+        std::memcpy(&seq, from, sizeof seq);
+        // A flat run of scalars; a trailing partial element (a malformed peer) is dropped.
+        const Desc& e = *st.desc->element;
+        const std::size_t n = seq.length / e.flat_count;
+        st.desc->resize(to, n);
+        if (n > 0) std::memcpy(st.desc->element_at(to, 0), seq.buffer, n * e.size);
+        break;
+      }
+      case WireStep::kStringSequence: {
+        Sequence seq;
+        std::memcpy(&seq, from, sizeof seq);
+        st.desc->resize(to, seq.length);
         const auto* ptrs = static_cast<char* const*>(seq.buffer);
         for (std::uint32_t i = 0; i < seq.length; ++i) {
-          static_cast<std::string*>(d.element_at(sdk, i))->assign(ptrs[i] ? ptrs[i] : "");
+          static_cast<std::string*>(st.desc->element_at(to, i))->assign(ptrs[i] ? ptrs[i] : "");
         }
-        return;
+        break;
       }
-      // A flat run of scalars; a trailing partial element (a malformed peer) is dropped.
-      const std::size_t n = seq.length / d.element->flat_count;
-      d.resize(sdk, n);
-      if (n > 0) std::memcpy(d.element_at(sdk, 0), seq.buffer, n * d.element->size);
-      return;
+      case WireStep::kPayload: Read(st.steps, static_cast<char*>(st.desc->reset(to)), wire); break;
     }
-    case ValueKind::kShared:
-      ReadValue(*d.element, at, d.reset(sdk));
-      return;
-    case ValueKind::kStruct: {
-      std::size_t offset = 0;
-      ReadMembers(d, at, sdk, offset);
-      return;
-    }
-    default: return;
-  }
-}
-
-void ReadMembers(const Desc& d, const std::byte* wire, void* sdk, std::size_t& offset) {
-  for (std::size_t i = 0; i < d.field_count; ++i) {
-    const FieldDescription& f = d.fields[i];
-    void* field = f.get(sdk);
-    if (SplicedPayload(*f.type)) {
-      ReadMembers(*f.type->element, wire, f.type->reset(field), offset);
-      continue;
-    }
-    const WireLayout l = ValueLayout(*f.type, "");
-    offset = AlignUp(offset, l.align);
-    ReadValue(*f.type, wire + offset, field);
-    offset += l.size;
   }
 }
 
@@ -250,6 +272,10 @@ WireType Make(std::string_view idl_name, const dds_topic_descriptor_t& descripto
   t.version = ops->version;
   t.descriptor = &descriptor;
   t.ops = ops;
+  void* sample = ops->create();
+  std::size_t offset = 0;
+  CompileMembers(*ops->description, sample, sample, offset, t.steps);
+  ops->destroy(sample);
   return t;
 }
 
@@ -259,13 +285,11 @@ WireLayout LayoutOf(const ValueDescription& description) { return ValueLayout(de
 
 void WireType::ToWire(const void* sdk, void* wire, WriteScratch& scratch) const {
   scratch.used = 0;
-  std::size_t offset = 0;
-  WriteMembers(*ops->description, sdk, static_cast<std::byte*>(wire), offset, scratch);
+  Write(steps, static_cast<const char*>(sdk), static_cast<std::byte*>(wire), scratch);
 }
 
 void WireType::FromWire(const void* wire, void* sdk) const {
-  std::size_t offset = 0;
-  ReadMembers(*ops->description, static_cast<const std::byte*>(wire), sdk, offset);
+  Read(steps, static_cast<char*>(sdk), static_cast<const std::byte*>(wire));
 }
 
 const std::vector<WireType>& WireTypes() {

@@ -14,6 +14,7 @@
 /// against idlc's (size and alignment) and refuses to start on a mismatch.
 
 #include <cstddef>
+#include <cstdint>
 #include <string_view>
 #include <vector>
 
@@ -30,12 +31,25 @@ struct WriteScratch {
   std::size_t used = 0;
 };
 
+/// One step of a compiled conversion (wire_types.cpp): offsets into the SDK value and the wire
+/// struct, measured once at start-up from the field list.
+struct WireStep {
+  enum Code : std::uint8_t { kCopy, kBool, kEnum, kString, kSequence, kStringSequence, kPayload };
+  Code code = kCopy;
+  std::uint32_t sdk = 0;   ///< byte offset in the SDK value (or payload)
+  std::uint32_t wire = 0;  ///< byte offset in the wire struct
+  std::uint32_t size = 0;  ///< kCopy: bytes
+  const ValueDescription* desc = nullptr;
+  std::vector<WireStep> steps;  ///< kPayload: the steps of the payload (SDK offsets in the payload)
+};
+
 /// One standard message type on the wire.
 struct WireType {
   std::string_view name;  ///< "rsoi.msg.Wrench"
   int version = 1;
   const dds_topic_descriptor_t* descriptor = nullptr;
   const TypeOps* ops = nullptr;  ///< the SDK's TypeOps of the type (with its description)
+  std::vector<WireStep> steps;   ///< the conversion, compiled from the field list
 
   /// Fills a generated struct from an SDK value. The struct borrows the value's buffers and
   /// strings: it is valid while the value is, and must never be freed with dds_sample_free.

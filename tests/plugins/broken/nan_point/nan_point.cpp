@@ -18,10 +18,10 @@ class NanPoint final : public rsoi::Component {
   NanPoint() : in_(DeclareInput<rsoi::msg::Vector3>("in")), out_(DeclareOutput<rsoi::msg::PointCloud>("cloud")) {}
 
  protected:
-  CallbackReturn OnConfigure(const rsoi::Config&) override {
+  rsoi::CallbackReturn OnConfigure(const rsoi::Config&) override {
     good_ = Grid(false);
     bad_ = Grid(true);
-    return CallbackReturn::kSuccess;
+    return rsoi::CallbackReturn::kSuccess;
   }
   rsoi::StepResult OnStep() override {
     msg_.data = in_.Read() == rsoi::ReadStatus::kStale ? bad_ : good_;
