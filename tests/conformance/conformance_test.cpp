@@ -50,7 +50,7 @@ TEST(Conformance, AWrongAbiVersionFailsToLoadAndTheRestIsSkipped) {
   const auto r = RunConformance("test_bad_abi", TestPlugins());
   EXPECT_FALSE(r.passed());
   EXPECT_EQ(Message(r, kCheckLoads), r.library + " was built for plugin ABI version 99 but this runtime has ABI "
-                                                 "version 1; rebuild the plugin against this SDK");
+                                                 "version 2; rebuild the plugin against this SDK");
   EXPECT_EQ(r.Find(kCheckLifecycle)->outcome, ConformanceCheck::Outcome::kSkip);
 }
 

@@ -45,7 +45,7 @@ TEST_F(CsvSinkTest, EveryNthSampleAndDefaultFileName) {
   ASSERT_EQ(d.Run(), framework::ExitCode::kOk);
   const std::string csv = Slurp(h_.output_dir() + "/rec.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;  // header + samples 1 and 6
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "stamp_s,seq,frame_id,x,y,z");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "stamp_s,seq,frame_id,value.x,value.y,value.z");
 }
 
 TEST_F(CsvSinkTest, AnUnwritableFileFailsAtConfigureWithThePath) {
