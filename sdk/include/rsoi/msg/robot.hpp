@@ -47,6 +47,17 @@ constexpr EnumNames<4> RsoiDescribeEnum(StateCommand::Command) {
   return {{"enable", "disable", "pause", "resume"}, static_cast<std::uint8_t>(StateCommand::Command::kDisable)};
 }
 
+/// A dense array of doubles with its shape, row-major (the last index varies fastest): a 6 x N
+/// jacobian is shape {6, N} and data[i * N + j] = J(i, j). CRTK's `jacobian` (ROS 2
+/// std_msgs/Float64MultiArray on the dVRK).
+struct Float64Array {
+  RSOI_MESSAGE_TYPE("rsoi.msg.Float64Array", 1);
+  Header header;
+  std::vector<std::uint32_t> shape;  ///< size of each dimension; the product is data.size()
+  std::vector<double> data;          ///< row-major
+  RSOI_FIELDS(Float64Array, header, shape, data);
+};
+
 constexpr std::string_view ToString(OperatingState::State s) {
   const auto i = static_cast<std::size_t>(s);
   return i < 4 ? RsoiDescribeEnum(s).names[i] : "?";
