@@ -328,6 +328,27 @@ TEST(Samples, DeterministicStampedPlausibleAndConsistent) {
   EXPECT_EQ(c.data->normals.size(), c.size());
 }
 
+// --- the type added with nothing but its struct, field list and IDL ------------------------------
+
+TEST(Float64Array, EveryDerivedUse) {
+  Float64Array j;  // a 2 x 3 jacobian
+  j.header = {2'000'000, "psm1", 9};
+  j.shape = {2, 3};
+  j.data = {1, 2, 3, 4, 5, 6};
+  EXPECT_EQ(Columns<Float64Array>(), (std::vector<std::string>{"stamp_s", "seq", "frame_id", "shape", "data"}));
+  EXPECT_EQ(Row(j), "0.002000000,9,\"psm1\",\"2 3\",\"1 2 3 4 5 6\"");
+  EXPECT_EQ(Json(j), R"({"header":{"stamp_ns":2000000,"frame_id":"psm1","seq":9},"shape":[2,3],)"
+                     R"("data":[1.0,2.0,3.0,4.0,5.0,6.0]})");
+  Float64Array k = j;
+  EXPECT_TRUE(Equal(j, k));
+  k.data[5] = kNaN;
+  EXPECT_FALSE(Equal(j, k));
+  EXPECT_EQ(FirstNonFinite(k), "Float64Array.data[5] is NaN");
+  ASSERT_TRUE(FillSample(TypeOpsOf<Float64Array>(), &k, 0, 0));
+  EXPECT_EQ(k.data.size(), 6u);
+  EXPECT_NE(StandardTypeOps("rsoi.msg.Float64Array/1"), nullptr);
+}
+
 // --- a third party's types ------------------------------------------------------------------------
 
 }  // namespace
