@@ -252,6 +252,7 @@ void BM_HandFromWireCloud(benchmark::State& state) {
   t->ToWire(&c, &wire, scratch);
   msg::PointCloud back;
   for (auto _ : state) {
+    back.data.reset();  // as the converter does: the old payload goes first (warm pages for the new)
     auto d = std::make_shared<msg::PointCloudData>();
     d->xyz.resize(wire.xyz._length / 3);
     std::memcpy(static_cast<void*>(d->xyz.data()), wire.xyz._buffer, wire.xyz._length * sizeof(float));
