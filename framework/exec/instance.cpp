@@ -28,6 +28,7 @@ void Instance::Fail(const char* where, const std::string& what) {
 }
 
 void Instance::SafeState() {
+  safe_states_.fetch_add(1, std::memory_order_relaxed);
   try {
     ComponentAccess::SafeState(*loaded_.component);
   } catch (const std::exception& e) {

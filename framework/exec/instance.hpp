@@ -3,6 +3,8 @@
 /// One running instance: the component, the library that made it, the lifecycle state machine
 /// and the exception barrier around every call into plugin code.
 
+#include <atomic>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -53,6 +55,8 @@ class Instance {
   void Step();
   /// Calls OnSafeState (contained); used on faults and by a critical stop.
   void SafeState();
+  /// How many times OnSafeState was called (the summary's "safe_states").
+  std::uint64_t safe_states() const { return safe_states_.load(std::memory_order_relaxed); }
 
  private:
   enum class Hook { kConfigure, kActivate, kStep, kDeactivate, kCleanup };
@@ -67,6 +71,7 @@ class Instance {
   InstanceStats stats_;
   TimeNs activated_at_ = 0;
   FaultHandler on_fault_;
+  std::atomic<std::uint64_t> safe_states_{0};  ///< from a group's thread on a fault, or at shutdown
 };
 
 }  // namespace rsoi::framework

@@ -319,7 +319,11 @@ void Deployment::RunGroupReal(std::size_t gi, std::int64_t t0) {
 
 void Deployment::Shutdown(TimeNs now) {
   if (critical_stop_.load()) {
-    for (auto& inst : instances_) inst->SafeState();
+    // Every instance of this process; the holes are other processes' instances (their own
+    // runtime puts them in their safe state when its inputs go stale or it stops).
+    for (auto& inst : instances_) {
+      if (inst) inst->SafeState();
+    }
   }
   for (std::size_t gi = groups_.size(); gi-- > 0;) {
     auto& members = groups_[gi].members;

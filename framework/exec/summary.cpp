@@ -72,7 +72,8 @@ json Deployment::Summary() const {
                {"rate_hz", active_s > 0 ? static_cast<double>(s.steps) / active_s : 0.0},
                {"step_ns", Percentiles(s.step_ns)},
                {"deadline_misses", s.deadline_misses},
-               {"errors", s.errors}};
+               {"errors", s.errors},
+               {"safe_states", inst.safe_states()}};
     if (!s.last_error.empty()) ij["last_error"] = s.last_error;
     instances.push_back(ij);
   }

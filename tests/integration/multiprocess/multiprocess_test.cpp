@@ -293,6 +293,24 @@ TEST(MultiProcess, OneProcessOverDdsWritesTheSameCsvAsIntra) {
   EXPECT_EQ(Connection(s, "recorder.in")["read"], 2000);
 }
 
+TEST(MultiProcess, ACriticalFaultInOneProcessPutsEveryLocalInstanceInItsSafeStateAndExitsThree) {
+  // The other process's instance is a hole in this process's list of instances: the critical stop
+  // must reach every local instance and skip the rest (it crashed with SIGSEGV here before).
+  const fs::path out = Temp("split_critical");
+  RsoiProcess robot(Args("split_critical.json", "robot", out, 47, Partition("split_critical"), 2.0),
+                    out / "robot.log");
+  EXPECT_EQ(robot.Wait(), 3) << Slurp(out / "robot.log");
+  const json s = Summary(out);
+  EXPECT_EQ(s["process"], "robot");
+  EXPECT_EQ(s["stop_reason"], "critical instance 'arm_driver' failed: OnStep: injected fault after 100 steps");
+  ASSERT_EQ(s["instances"].size(), 3u);  // the robot's three, nothing of the vision side
+  for (const json& i : s["instances"]) {
+    EXPECT_GE(i["safe_states"].get<int>(), 1) << i["id"] << " was not put in its safe state";
+  }
+  EXPECT_EQ(s["instances"][0]["state"], "error");
+  EXPECT_TRUE(fs::exists(out / "arm_position.csv"));
+}
+
 TEST(MultiProcess, RunWithoutProcessRefusesASplitManifestWithAHint) {
   const fs::path out = Temp("refuse");
   RsoiProcess all({kDir + "two_process.json", "--out", out.string(), "-q"}, out / "all.log");
