@@ -118,7 +118,16 @@ struct Manifest {
 };
 
 /// A manifest that passed all three stages, with everything the runtime needs resolved.
+/// A manifest that passed every stage. Move-only: plugin_of points into registry's nodes (a
+/// std::map, whose nodes a move keeps and a copy would not), so a copy would point into the
+/// original and dangle once it is gone.
 struct ValidatedDeployment {
+  ValidatedDeployment() = default;
+  ValidatedDeployment(const ValidatedDeployment&) = delete;
+  ValidatedDeployment& operator=(const ValidatedDeployment&) = delete;
+  ValidatedDeployment(ValidatedDeployment&&) noexcept = default;
+  ValidatedDeployment& operator=(ValidatedDeployment&&) noexcept = default;
+
   Manifest manifest;
   PluginRegistry registry;
   std::vector<const PluginInfo*> plugin_of;  ///< per instance, same order as manifest.instances

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
+#include <type_traits>
+
 #include "rsoi/msg/all.hpp"
 #include "harness.hpp"
 
@@ -26,6 +29,22 @@ class DeploymentTest : public ::testing::Test {
  private:
   testing::DeploymentHarness h_{{RSOI_TEST_PLUGIN_DIR}, testing::CurrentTestName()};
 };
+
+// plugin_of points into the registry: a copy would dangle, a move must not.
+static_assert(!std::is_copy_constructible_v<ValidatedDeployment> && !std::is_copy_assignable_v<ValidatedDeployment>);
+static_assert(std::is_nothrow_move_constructible_v<ValidatedDeployment>);
+
+TEST(ValidatedDeployment, StaysValidWhenMovedAndItsSourceIsGone) {
+  testing::DeploymentHarness h{{RSOI_TEST_PLUGIN_DIR}, testing::CurrentTestName()};
+  json m = testing::DeploymentHarness::Manifest(0.1);
+  m["instances"] = {{{"id", "a"}, {"plugin", "test_relay"}}};
+  std::optional<ValidatedDeployment> source(h.Validate(m));
+  ValidatedDeployment moved = std::move(*source);
+  source.reset();
+  ASSERT_EQ(moved.plugin_of.size(), 1u);
+  EXPECT_EQ(moved.plugin_of[0]->name, "test_relay");
+  EXPECT_EQ(moved.plugin_of[0], &moved.registry.plugins().at("test_relay"));
+}
 
 TEST_F(DeploymentTest, RunsEveryPeriodicInstanceAtItsRateInSimTime) {
   json m = Base(0.5);
