@@ -24,7 +24,7 @@ target_link_libraries(rsoi_transport_intra PUBLIC rsoi_manifest rsoi::sdk PRIVAT
 
 add_subdirectory(transport/dds)
 
-add_library(rsoi_exec STATIC exec/instance.cpp exec/deployment.cpp exec/scheduler.cpp exec/summary.cpp)
+add_library(rsoi_exec STATIC exec/instance.cpp exec/deployment.cpp exec/scheduler.cpp exec/summary.cpp exec/progress.cpp)
 target_link_libraries(rsoi_exec PUBLIC rsoi_transport_intra rsoi_transport_dds rsoi_manifest spdlog::spdlog fmt::fmt Threads::Threads
                       PRIVATE rsoi_build_flags)
 
@@ -45,7 +45,8 @@ if(RSOI_BUILD_TESTS)
     graph/test/graph_test.cpp
     transport/intra/test/channel_test.cpp
     exec/test/histogram_test.cpp
-    exec/test/deployment_test.cpp)
+    exec/test/deployment_test.cpp
+    exec/test/progress_test.cpp)
   target_link_libraries(rsoi_framework_test PRIVATE rsoi_cli rsoi_test_harness rsoi_build_flags GTest::gtest_main)
   target_compile_definitions(rsoi_framework_test PRIVATE
     RSOI_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/test_plugins"

@@ -106,6 +106,7 @@ int Run(const RunArgs& args, const CommonOptions& common, std::ostream& out, std
     ro.output_dir = args.out_dir;
     ro.duration_s = args.duration_s;
     ro.progress = !args.quiet;
+    ro.progress_line = args.progress_line;
     ro.process = args.process.value_or("");
     ro.domain_id = args.domain_id;
     ro.partition = args.partition;

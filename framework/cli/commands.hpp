@@ -7,6 +7,10 @@
 #include <string>
 #include <vector>
 
+namespace rsoi::framework {
+class ProgressLine;
+}  // namespace rsoi::framework
+
 namespace rsoi::framework::cli {
 
 struct CommonOptions {
@@ -24,6 +28,7 @@ struct RunArgs {
   std::optional<int> domain_id;
   std::optional<std::string> partition;
   bool quiet = false;
+  ProgressLine* progress_line = nullptr;  ///< set: progress redrawn in place on it (a terminal)
 };
 
 int Run(const RunArgs& args, const CommonOptions& common, std::ostream& out, std::ostream& err);

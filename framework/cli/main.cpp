@@ -1,11 +1,15 @@
 // rsoi: validate, run, inspect and draw RSOI deployments.
+#include <unistd.h>
+
 #include <iostream>
+#include <memory>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include "cli/commands.hpp"
+#include "exec/progress.hpp"
 #include "rsoi/abi.hpp"
 
 int main(int argc, char** argv) {
@@ -74,8 +78,16 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   for (const auto& p : plugin_path) common.plugin_path.emplace_back(p);
   common.default_plugin_path = !no_default_path;
-  spdlog::set_pattern("[%^%l%$] %v");
-  spdlog::set_default_logger(spdlog::stderr_color_mt("rsoi"));
+  // On a terminal `rsoi run` redraws its progress in place; log messages go above that line.
+  std::unique_ptr<rsoi::framework::ProgressLine> progress_line;
+  auto stderr_sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  spdlog::sink_ptr sink = stderr_sink;
+  if (*run_cmd && !run.quiet && !common.json && rsoi::framework::ShouldRedrawInPlace(STDERR_FILENO)) {
+    progress_line = std::make_unique<rsoi::framework::ProgressLine>(std::cerr);
+    sink = std::make_shared<rsoi::framework::ProgressAwareSink>(stderr_sink, *progress_line);
+    run.progress_line = progress_line.get();
+  }
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>("rsoi", sink));
   spdlog::set_pattern("[%^%l%$] %v");
   if (common.json || run.quiet) spdlog::set_level(spdlog::level::warn);
 

@@ -24,10 +24,15 @@
 
 namespace rsoi::framework {
 
+class ProgressLine;
+
 struct RunOptions {
   std::string output_dir;             ///< "" -> manifest outputs.dir -> "out/<name>"
   std::optional<double> duration_s;   ///< overrides the manifest
   bool progress = true;               ///< print progress on stderr for long runs
+  /// Where progress goes when set (a terminal: one line redrawn in place); else one log line per
+  /// report. Not owned; outlives the run.
+  ProgressLine* progress_line = nullptr;
   bool write_summary = true;          ///< write <output_dir>/summary.json
   /// Run only the instances of this process ("" : all; refused when the manifest names several).
   std::string process;

@@ -12,8 +12,9 @@
 
 #include <spdlog/spdlog.h>
 
-#include "exec/deployment.hpp"
 #include "common/text.hpp"
+#include "exec/deployment.hpp"
+#include "exec/progress.hpp"
 #include "exec/runtime_component.hpp"
 
 namespace rsoi::framework {
@@ -207,12 +208,11 @@ void Deployment::Progress(TimeNs now, bool force) {
   if (!force && wall - last_progress_wall_ns_ < 2 * kNsPerSecond) return;
   if (!force && wall - start_wall_ns_ < 2 * kNsPerSecond) return;
   last_progress_wall_ns_ = wall;
-  const double elapsed = static_cast<double>(wall - start_wall_ns_) * 1e-9;
-  if (end_ns_ > 0) {
-    spdlog::info("t = {:.2f} / {:.2f} s ({:.0f} %, {:.1f}x real time)", ToSeconds(now), ToSeconds(end_ns_),
-                 100.0 * static_cast<double>(now) / static_cast<double>(end_ns_), ToSeconds(now) / std::max(elapsed, 1e-9));
+  const std::string text = ProgressText(now, end_ns_, static_cast<double>(wall - start_wall_ns_) * 1e-9);
+  if (options_.progress_line != nullptr) {
+    options_.progress_line->Show(text);
   } else {
-    spdlog::info("t = {:.2f} s", ToSeconds(now));
+    spdlog::info("{}", text);
   }
 }
 
@@ -335,6 +335,14 @@ ExitCode Deployment::Run() {
     exit_code_ = ExitCode::kSetup;
   } else {
     RunLoop();
+    // A line redrawn in place ends showing where the run stopped, not its last report.
+    if (options_.progress_line != nullptr && options_.progress_line->shown()) {
+      if (end_ns_ == 0 || ran_ns_ >= end_ns_) {
+        options_.progress_line->Show(
+            ProgressText(ran_ns_, end_ns_, static_cast<double>(WallNs() - start_wall_ns_) * 1e-9));
+      }
+      options_.progress_line->Finish();
+    }
     Shutdown(ran_ns_);
     if (critical_stop_.load()) {
       exit_code_ = ExitCode::kCriticalFault;
