@@ -65,11 +65,19 @@ endif()
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/sdk/cmake)
 include(RsoiPlugin)
 
-# Data files components find by relative path (FindDataFile): share/rsoi in the build tree and
-# after install, the same layout as plugins.
-add_custom_target(rsoi_data ALL COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/manifests/phantoms
-                  ${PROJECT_BINARY_DIR}/share/rsoi/phantoms)
+# Data files components find by relative path (FindDataFile), and the example manifests `rsoi run
+# NAME` finds by name: share/rsoi in the build tree and after install, the same layout as plugins.
+# tests/integration/installed checks that every manifests/*.json is listed here.
+set(RSOI_EXAMPLE_MANIFESTS hello palpation palpation_trials rsoi_two_computers teleoperation virtual_fixture)
+list(TRANSFORM RSOI_EXAMPLE_MANIFESTS PREPEND ${PROJECT_SOURCE_DIR}/manifests/ OUTPUT_VARIABLE example_manifests)
+list(TRANSFORM example_manifests APPEND .json)
+add_custom_target(rsoi_data ALL
+                  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/manifests/phantoms
+                          ${PROJECT_BINARY_DIR}/share/rsoi/phantoms
+                  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/rsoi/manifests
+                  COMMAND ${CMAKE_COMMAND} -E copy ${example_manifests} ${PROJECT_BINARY_DIR}/share/rsoi/manifests)
 install(DIRECTORY manifests/phantoms DESTINATION ${CMAKE_INSTALL_DATADIR}/rsoi)
+install(FILES ${example_manifests} DESTINATION ${CMAKE_INSTALL_DATADIR}/rsoi/manifests)
 
 add_subdirectory(sdk)
 add_subdirectory(framework)

@@ -18,4 +18,8 @@ if(RSOI_BUILD_TESTS AND NOT RSOI_SANITIZE)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk_consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR}/sdk_consumer_work)
   set_tests_properties(SdkConsumer.InstalledPackageBuildsAndPassesConformance PROPERTIES TIMEOUT 900)
+  add_test(NAME Installed.EveryExampleManifestRunsByNameFromTheInstall
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/installed/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR}/installed_work)
+  set_tests_properties(Installed.EveryExampleManifestRunsByNameFromTheInstall PROPERTIES TIMEOUT 600)
 endif()

@@ -1,5 +1,6 @@
 #include "cli/commands.hpp"
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -64,11 +65,45 @@ extern "C" void OnSignal(int) {
 
 }  // namespace
 
+std::optional<std::string> ResolveManifest(const std::string& arg, const std::vector<fs::path>& dirs,
+                                           std::ostream& err) {
+  std::error_code ec;
+  if (fs::is_regular_file(arg, ec) || arg.find('/') != std::string::npos) return arg;
+  const std::string name = fs::path(arg).extension() == ".json" ? fs::path(arg).stem().string() : arg;
+  std::vector<std::string> names;
+  std::string searched;
+  for (const auto& dir : dirs) {
+    const fs::path candidate = dir / (name + ".json");
+    if (fs::is_regular_file(candidate, ec)) return candidate.string();
+    searched += (searched.empty() ? "" : ", ") + dir.string();
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+      if (it->path().extension() == ".json" && it->is_regular_file(ec)) names.push_back(it->path().stem().string());
+    }
+  }
+  std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
+  err << arg << ": no such file, and no manifest of that name" << DidYouMean(name, names) << "; "
+      << (names.empty() ? std::string("none found") : "manifests by name: " + QuotedList(names, 50)) << " (searched "
+      << searched << ")\n";
+  return std::nullopt;
+}
+
+std::optional<std::string> ResolveManifest(const std::string& arg, std::ostream& err) {
+  return ResolveManifest(arg, ManifestSearchPath(), err);
+}
+
 int Validate(const std::vector<std::string>& manifests, const CommonOptions& common, std::ostream& out,
              std::ostream& err) {
   json results = json::array();
   bool all_ok = true;
-  for (const auto& file : manifests) {
+  for (const auto& arg : manifests) {
+    const auto resolved = ResolveManifest(arg, err);
+    if (!resolved) {
+      all_ok = false;
+      if (common.json) results.push_back({{"manifest", arg}, {"valid", false}, {"errors", json::array()}});
+      continue;
+    }
+    const std::string& file = *resolved;
     Diagnostics d;
     ValidationOptions opts;
     opts.plugin_path = common.plugin_path;
@@ -95,7 +130,9 @@ int Run(const RunArgs& args, const CommonOptions& common, std::ostream& out, std
   opts.search_default_paths = common.default_plugin_path;
   opts.mode = args.mode;
   opts.duration_s = args.duration_s;
-  auto v = ValidateManifest(args.manifest, opts, d);
+  const auto manifest = ResolveManifest(args.manifest, err);
+  if (!manifest) return static_cast<int>(ExitCode::kSetup);
+  auto v = ValidateManifest(*manifest, opts, d);
   if (!v) {
     Print(d, err);
     return static_cast<int>(ExitCode::kSetup);
@@ -243,7 +280,9 @@ int Graph(const std::string& manifest, const std::string& svg_path, const Common
   opts.plugin_path = common.plugin_path;
   opts.search_default_paths = common.default_plugin_path;
   opts.duration_s = 1.0;  // a graph needs no duration
-  auto v = ValidateManifest(manifest, opts, d);
+  const auto file = ResolveManifest(manifest, err);
+  if (!file) return 1;
+  auto v = ValidateManifest(*file, opts, d);
   if (!v) {
     Print(d, err);
     return 1;

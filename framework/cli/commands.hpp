@@ -31,6 +31,15 @@ struct RunArgs {
   ProgressLine* progress_line = nullptr;  ///< set: progress redrawn in place on it (a terminal)
 };
 
+/// A manifest argument as typed: an existing file, else a bare name ("palpation" or
+/// "palpation.json", no directory) looked up as NAME.json in `dirs` (ManifestSearchPath() by
+/// default), first match wins. When neither, returns nothing and writes to `err` the nearest
+/// name and every name found. A path with a directory that does not exist is returned as it
+/// is, for the manifest reader to report.
+std::optional<std::string> ResolveManifest(const std::string& arg, const std::vector<std::filesystem::path>& dirs,
+                                           std::ostream& err);
+std::optional<std::string> ResolveManifest(const std::string& arg, std::ostream& err);
+
 int Run(const RunArgs& args, const CommonOptions& common, std::ostream& out, std::ostream& err);
 int Validate(const std::vector<std::string>& manifests, const CommonOptions& common, std::ostream& out,
              std::ostream& err);

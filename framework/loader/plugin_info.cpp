@@ -189,6 +189,15 @@ std::vector<std::string> DataSearchPath(const fs::path& first) {
   return dirs;
 }
 
+std::vector<fs::path> ManifestSearchPath() {
+  std::vector<std::string> roots;
+  AppendColonSeparated(std::getenv("RSOI_DATA_PATH"), roots);
+  std::vector<fs::path> dirs{"manifests"};
+  for (const auto& r : roots) dirs.push_back(fs::path(r) / "manifests");
+  dirs.push_back((ExecutableDirectory() / ".." / "share" / "rsoi" / "manifests").lexically_normal());
+  return dirs;
+}
+
 std::vector<fs::path> PluginSearchPath(const std::vector<fs::path>& extra) {
   std::vector<fs::path> dirs = extra;
   std::vector<std::string> env;

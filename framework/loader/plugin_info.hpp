@@ -84,6 +84,11 @@ std::vector<std::filesystem::path> PluginSearchPath(const std::vector<std::files
 /// working directory, RSOI_DATA_PATH (colon-separated), <dir of the binary>/../share/rsoi.
 std::vector<std::string> DataSearchPath(const std::filesystem::path& first);
 
+/// Where `rsoi run NAME` looks for NAME.json: manifests/ under the working directory (the source
+/// tree, run from its root), under each RSOI_DATA_PATH entry, and <dir of the binary>/../share/rsoi
+/// (the build tree and the install both have the example manifests there).
+std::vector<std::filesystem::path> ManifestSearchPath();
+
 /// The directory holding the running executable.
 std::filesystem::path ExecutableDirectory();
 

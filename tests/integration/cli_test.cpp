@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -200,6 +201,36 @@ TEST(Cli, UnknownArgumentsAndMissingFilesFail) {
   const std::string err = Temp("missing_err").string();
   EXPECT_EQ(Rsoi("validate manifests/nope.json", err).code, 1);
   EXPECT_EQ(Slurp(err), "manifests/nope.json: no such file\n");
+}
+
+TEST(Cli, ABareManifestNameRunsTheExampleManifest) {
+  const std::string err = Temp("by_name_err").string();
+  const Result v = Rsoi("validate hello palpation", err);
+  EXPECT_EQ(v.code, 0) << Slurp(err);
+  EXPECT_EQ(v.out.substr(0, v.out.find('\n')), "manifests/hello.json: valid (4 instances, 2 connections)");
+  EXPECT_NE(v.out.find("manifests/palpation.json: valid ("), std::string::npos) << v.out;
+  const fs::path out = Temp("by_name");
+  ASSERT_EQ(Rsoi("run hello -q --duration 0.1 --out " + out.string()).code, 0);
+  EXPECT_TRUE(fs::exists(out / "signal.csv"));
+}
+
+TEST(Cli, AnUnknownManifestNameFailsNamingTheNearestExample) {
+  // Every example manifest is found by name: in manifests/ here and in the build tree's share/rsoi.
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator("manifests")) {
+    if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "\"" : ", \"") + n + "\"";
+  const fs::path share =
+      (fs::path(RSOI_BINARY).parent_path() / ".." / "share" / "rsoi" / "manifests").lexically_normal();
+  const std::string err = Temp("unknown_name_err").string();
+  EXPECT_EQ(Rsoi("run palpaton -q", err).code, 1);
+  EXPECT_EQ(Slurp(err),
+            "palpaton: no such file, and no manifest of that name (did you mean \"palpation\"?); "
+            "manifests by name: " +
+                list + " (searched manifests, " + share.string() + ")\n");
 }
 
 }  // namespace
