@@ -5,7 +5,10 @@ project(rsoi VERSION 0.1.0 LANGUAGES C CXX)
 option(RSOI_WERROR "Treat compiler warnings as errors" OFF)
 set(RSOI_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined | thread | empty")
 option(RSOI_BUILD_TESTS "Build unit, integration and manifest tests" ON)
-option(RSOI_BUILD_BENCHMARKS "Build Google Benchmark programs under tests/bench" ON)
+# Timing programs are run by hand, not by ctest: off by default so a newcomer's first build does
+# not compile them; CI (.ci/run) builds them so they keep compiling.
+option(RSOI_BUILD_BENCHMARKS "Build Google Benchmark programs under tests/bench" OFF)
+option(RSOI_PRECOMPILE_HEADERS "Precompile the heavy third-party headers once per build (cmake/RsoiPrecompiledHeaders.cmake)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -92,4 +95,10 @@ add_subdirectory(libraries/stiffness_map)  # the stiffness map and its HSL overl
 add_subdirectory(plugins)
 if(RSOI_BUILD_TESTS OR RSOI_BUILD_BENCHMARKS)
   add_subdirectory(tests)
+endif()
+
+if(RSOI_PRECOMPILE_HEADERS)
+  list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+  include(RsoiPrecompiledHeaders)
+  rsoi_precompile_headers()
 endif()

@@ -53,6 +53,8 @@ rsoi_ccache() {
   command -v ccache >/dev/null || return 0
   rsoi_launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
   export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
+  # Sources compiled with a precompiled header are cached only with these (cmake/RsoiPrecompiledHeaders.cmake).
+  export CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
 }
 
 # Configures build/ (Ninja, RelWithDebInfo, warnings as errors, ccache when present); extra

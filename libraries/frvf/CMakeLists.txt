@@ -15,6 +15,8 @@ target_compile_definitions(rsoi_frvf PRIVATE ${PCL_DEFINITIONS})
 # file's Eigen allocation the same as PCL's (malloc is 16-byte aligned under ASan too).
 if(RSOI_SANITIZE MATCHES "address")
   target_compile_definitions(rsoi_frvf PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  # The shared precompiled Eigen was compiled without that macro, so it cannot be used here.
+  set_property(TARGET rsoi_frvf PROPERTY RSOI_NO_PCH ON)
 endif()
 # PCL's header templates instantiated here have function-local statics; GCC makes them
 # STB_GNU_UNIQUE symbols, which keep a plugin mapped after dlclose (the conformance suite's
