@@ -172,6 +172,7 @@ class Deployment final : public rsoi::detail::RuntimeServices {
   TimeNs ran_ns_ = 0;
   std::int64_t last_progress_wall_ns_ = 0;
   std::int64_t start_wall_ns_ = 0;
+  std::int64_t loop_start_wall_ns_ = 0;  ///< after configure and activate: the ETA's reference
   bool realtime_scheduling_ = true;
   std::string realtime_note_;
 };

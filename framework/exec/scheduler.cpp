@@ -208,7 +208,9 @@ void Deployment::Progress(TimeNs now, bool force) {
   if (!force && wall - last_progress_wall_ns_ < 2 * kNsPerSecond) return;
   if (!force && wall - start_wall_ns_ < 2 * kNsPerSecond) return;
   last_progress_wall_ns_ = wall;
-  const std::string text = ProgressText(now, end_ns_, static_cast<double>(wall - start_wall_ns_) * 1e-9);
+  // Speed and ETA from the first tick on: configuring and activating (files, renderers) is not
+  // the pace of the rest.
+  const std::string text = ProgressText(now, end_ns_, static_cast<double>(wall - loop_start_wall_ns_) * 1e-9);
   if (options_.progress_line != nullptr) {
     options_.progress_line->Show(text);
   } else {
@@ -334,12 +336,13 @@ ExitCode Deployment::Run() {
     Shutdown(0);
     exit_code_ = ExitCode::kSetup;
   } else {
+    loop_start_wall_ns_ = WallNs();
     RunLoop();
     // A line redrawn in place ends showing where the run stopped, not its last report.
     if (options_.progress_line != nullptr && options_.progress_line->shown()) {
       if (end_ns_ == 0 || ran_ns_ >= end_ns_) {
         options_.progress_line->Show(
-            ProgressText(ran_ns_, end_ns_, static_cast<double>(WallNs() - start_wall_ns_) * 1e-9));
+            ProgressText(ran_ns_, end_ns_, static_cast<double>(WallNs() - loop_start_wall_ns_) * 1e-9));
       }
       options_.progress_line->Finish();
     }
