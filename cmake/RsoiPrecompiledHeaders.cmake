@@ -61,6 +61,14 @@ function(rsoi_links_any target out)
   endforeach()
 endfunction()
 
+# Through a PCH, GCC 12 reports the bogus -Warray-bounds and -Wstringop-overflow inside
+# std::string's operator+ that it keeps quiet otherwise (reproduced with a PCH of <string> alone
+# on `std::string("...") + "/" + name`; the same family as the -Wrestrict one rsoi_build_flags
+# turns off). With -Werror that fails these tests, which build paths that way; they compile
+# without a PCH. A new test failing so under a PCH only belongs here too.
+set(rsoi_pch_gcc12_string_warnings rsoi_phantom_test rsoi_tissue_models_test rsoi_stereo_test rsoi_frvf_study_test
+    rsoi_conformance_test)
+
 function(rsoi_precompile_headers)
   target_compile_options(rsoi_build_flags INTERFACE -Winvalid-pch)
   rsoi_pch_host(rsoi_pch_pic LIBRARY)
@@ -77,7 +85,7 @@ function(rsoi_precompile_headers)
     get_target_property(opt_out ${t} RSOI_NO_PCH)
     # The project's own C++ targets are the ones with its warning flags (not generated C code).
     rsoi_links_any(${t} own rsoi_build_flags)
-    if(opt_out OR NOT own OR t MATCHES "^rsoi_pch_")
+    if(opt_out OR NOT own OR t MATCHES "^rsoi_pch_" OR t IN_LIST rsoi_pch_gcc12_string_warnings)
       continue()
     endif()
     # OpenCV directly, or through the two libraries that export it.
