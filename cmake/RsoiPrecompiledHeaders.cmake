@@ -9,7 +9,7 @@
 #   rsoi_pch_opencv  the same plus OpenCV core and imgproc, for PIC targets that use OpenCV
 #   rsoi_pch_test    test executables (-fPIE): the PIC set plus GoogleTest
 #
-# Measured on the 2-core machine: a plugin source 5.3 -> 4.2 s of CPU, a test source 8.0 -> 5.9 s;
+# Measured (user + sys CPU, 2-core VM): a plugin source 6.1 -> 5.3 s, a test source 8.6 -> 6.9 s;
 # each host costs about 10 s once. nlohmann-json is left out: GCC loads a PCH whole, and with
 # json in it (170 MB instead of 130) the sources that do not use json lost what those that do
 # gained. PCL is used by three sources only, so it is not precompiled either.
