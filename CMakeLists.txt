@@ -5,7 +5,10 @@ project(rsoi VERSION 0.1.0 LANGUAGES C CXX)
 option(RSOI_WERROR "Treat compiler warnings as errors" OFF)
 set(RSOI_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined | thread | empty")
 option(RSOI_BUILD_TESTS "Build unit, integration and manifest tests" ON)
-option(RSOI_BUILD_BENCHMARKS "Build Google Benchmark programs under tests/bench" ON)
+# Timing programs are run by hand, not by ctest: off by default so a newcomer's first build does
+# not compile them; CI (.ci/run) builds them so they keep compiling.
+option(RSOI_BUILD_BENCHMARKS "Build Google Benchmark programs under tests/bench" OFF)
+option(RSOI_PRECOMPILE_HEADERS "Precompile the heavy third-party headers once per build (cmake/RsoiPrecompiledHeaders.cmake)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -65,11 +68,19 @@ endif()
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/sdk/cmake)
 include(RsoiPlugin)
 
-# Data files components find by relative path (FindDataFile): share/rsoi in the build tree and
-# after install, the same layout as plugins.
-add_custom_target(rsoi_data ALL COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/manifests/phantoms
-                  ${PROJECT_BINARY_DIR}/share/rsoi/phantoms)
+# Data files components find by relative path (FindDataFile), and the example manifests `rsoi run
+# NAME` finds by name: share/rsoi in the build tree and after install, the same layout as plugins.
+# tests/integration/installed checks that every manifests/*.json is listed here.
+set(RSOI_EXAMPLE_MANIFESTS hello palpation palpation_trials rsoi_two_computers teleoperation virtual_fixture)
+list(TRANSFORM RSOI_EXAMPLE_MANIFESTS PREPEND ${PROJECT_SOURCE_DIR}/manifests/ OUTPUT_VARIABLE example_manifests)
+list(TRANSFORM example_manifests APPEND .json)
+add_custom_target(rsoi_data ALL
+                  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/manifests/phantoms
+                          ${PROJECT_BINARY_DIR}/share/rsoi/phantoms
+                  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/rsoi/manifests
+                  COMMAND ${CMAKE_COMMAND} -E copy ${example_manifests} ${PROJECT_BINARY_DIR}/share/rsoi/manifests)
 install(DIRECTORY manifests/phantoms DESTINATION ${CMAKE_INSTALL_DATADIR}/rsoi)
+install(FILES ${example_manifests} DESTINATION ${CMAKE_INSTALL_DATADIR}/rsoi/manifests)
 
 add_subdirectory(sdk)
 add_subdirectory(framework)
@@ -84,4 +95,10 @@ add_subdirectory(libraries/stiffness_map)  # the stiffness map and its HSL overl
 add_subdirectory(plugins)
 if(RSOI_BUILD_TESTS OR RSOI_BUILD_BENCHMARKS)
   add_subdirectory(tests)
+endif()
+
+if(RSOI_PRECOMPILE_HEADERS)
+  list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+  include(RsoiPrecompiledHeaders)
+  rsoi_precompile_headers()
 endif()
