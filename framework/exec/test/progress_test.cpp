@@ -6,7 +6,9 @@
 #include <pty.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <sstream>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <spdlog/sinks/ostream_sink.h>
