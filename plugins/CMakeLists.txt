@@ -48,7 +48,7 @@ add_subdirectory(overlay/stiffness_map)
 add_subdirectory(sink/image_writer)
 add_subdirectory(sink/lump_evaluation)
 
-# rsoi_runtime: what a user runs, without the tests: the rsoi binary, every plugin above, the
+# rsoi_programs: what a user runs, without the tests: the rsoi binary, every plugin above, the
 # tools and the data (scripts/demo builds only this; scripts/test builds the rest).
 function(rsoi_plugin_targets dir out)
   get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
@@ -67,5 +67,5 @@ function(rsoi_plugin_targets dir out)
   set(${out} ${found} PARENT_SCOPE)
 endfunction()
 rsoi_plugin_targets(${CMAKE_CURRENT_SOURCE_DIR} rsoi_plugins)
-add_custom_target(rsoi_runtime)
-add_dependencies(rsoi_runtime rsoi rsoi-tissue-validate rsoi-stereo-calibrate rsoi_data ${rsoi_plugins})
+add_custom_target(rsoi_programs)
+add_dependencies(rsoi_programs rsoi rsoi-tissue-validate rsoi-stereo-calibrate rsoi_data ${rsoi_plugins})

@@ -7,8 +7,8 @@
 #include <iostream>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include "common/text.hpp"
 #include "exec/deployment.hpp"
@@ -38,7 +38,8 @@ json ToJson(const Diagnostics& d) {
 json PortsJson(const std::vector<PortInfo>& ports) {
   json a = json::array();
   for (const auto& p : ports) {
-    json pj = {{"name", p.name}, {"direction", ToString(p.direction)}, {"type", p.type}, {"units", p.units}, {"doc", p.doc}};
+    json pj = {
+        {"name", p.name}, {"direction", ToString(p.direction)}, {"type", p.type}, {"units", p.units}, {"doc", p.doc}};
     if (p.direction == PortDirection::kInput) pj["required"] = p.required;
     a.push_back(pj);
   }
@@ -47,9 +48,12 @@ json PortsJson(const std::vector<PortInfo>& ports) {
 
 std::string TriggerText(const TriggerSpec& t) {
   switch (t.kind) {
-    case TriggerSpec::Kind::kPeriodic: return fmt::format("{} Hz", t.rate_hz);
-    case TriggerSpec::Kind::kOnInput: return "on input " + t.port;
-    case TriggerSpec::Kind::kNone: break;
+    case TriggerSpec::Kind::kPeriodic:
+      return fmt::format("{} Hz", t.rate_hz);
+    case TriggerSpec::Kind::kOnInput:
+      return "on input " + t.port;
+    case TriggerSpec::Kind::kNone:
+      break;
   }
   return "none (set in the manifest)";
 }
@@ -173,8 +177,12 @@ int Plugins(const CommonOptions& common, std::ostream& out, std::ostream& err) {
   if (common.json) {
     json a = json::array();
     for (const auto& [name, p] : reg.plugins()) {
-      a.push_back({{"name", p.name}, {"version", p.version}, {"kind", p.kind}, {"description", p.description},
-                   {"plugin_json", p.manifest_path.string()}, {"ports", PortsJson(p.ports)}});
+      a.push_back({{"name", p.name},
+                   {"version", p.version},
+                   {"kind", p.kind},
+                   {"description", p.description},
+                   {"plugin_json", p.manifest_path.string()},
+                   {"ports", PortsJson(p.ports)}});
     }
     json searched = json::array();
     for (const auto& s : reg.searched()) searched.push_back(s.string());
@@ -217,10 +225,18 @@ int Inspect(const std::string& plugin, bool load, const CommonOptions& common, s
     }
   }
   if (common.json) {
-    out << json{{"name", p->name}, {"version", p->version}, {"kind", p->kind}, {"description", p->description},
-                {"plugin_json", p->manifest_path.string()}, {"library", p->library_path.string()},
-                {"realtime", p->realtime}, {"trigger", TriggerText(p->trigger)}, {"ports", PortsJson(p->ports)},
-                {"config_schema", p->config_schema}, {"example_config", p->example_config}, {"load", load_status},
+    out << json{{"name", p->name},
+                {"version", p->version},
+                {"kind", p->kind},
+                {"description", p->description},
+                {"plugin_json", p->manifest_path.string()},
+                {"library", p->library_path.string()},
+                {"realtime", p->realtime},
+                {"trigger", TriggerText(p->trigger)},
+                {"ports", PortsJson(p->ports)},
+                {"config_schema", p->config_schema},
+                {"example_config", p->example_config},
+                {"load", load_status},
                 {"load_ok", load_ok}}
                .dump(2)
         << "\n";
@@ -238,8 +254,8 @@ int Inspect(const std::string& plugin, bool load, const CommonOptions& common, s
   if (p->config_schema.contains("properties")) {
     out << "  config:\n";
     for (const auto& [key, s] : p->config_schema["properties"].items()) {
-      out << fmt::format("    {:<18} {:<10} {}{}\n", key, s.value("type", json("")).dump(),
-                         s.value("description", ""), s.contains("default") ? " [default " + s["default"].dump() + "]" : "");
+      out << fmt::format("    {:<18} {:<10} {}{}\n", key, s.value("type", json("")).dump(), s.value("description", ""),
+                         s.contains("default") ? " [default " + s["default"].dump() + "]" : "");
     }
   }
   out << "  load: " << load_status << "\n";

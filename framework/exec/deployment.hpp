@@ -27,13 +27,13 @@ namespace rsoi::framework {
 class ProgressLine;
 
 struct RunOptions {
-  std::string output_dir;             ///< "" -> manifest outputs.dir -> "out/<name>"
-  std::optional<double> duration_s;   ///< overrides the manifest
-  bool progress = true;               ///< print progress on stderr for long runs
+  std::string output_dir;            ///< "" -> manifest outputs.dir -> "out/<name>"
+  std::optional<double> duration_s;  ///< overrides the manifest
+  bool progress = true;              ///< print progress on stderr for long runs
   /// Where progress goes when set (a terminal: one line redrawn in place); else one log line per
   /// report. Not owned; outlives the run.
   ProgressLine* progress_line = nullptr;
-  bool write_summary = true;          ///< write <output_dir>/summary.json
+  bool write_summary = true;  ///< write <output_dir>/summary.json
   /// Run only the instances of this process ("" : all; refused when the manifest names several).
   std::string process;
   std::optional<int> domain_id;          ///< overrides the manifest's domain_id
@@ -73,7 +73,7 @@ class Deployment final : public rsoi::detail::RuntimeServices {
  private:
   struct Member {
     Instance* instance;
-    std::size_t index;                ///< in the manifest's instances
+    std::size_t index;                       ///< in the manifest's instances
     IntraChannel* trigger = nullptr;         ///< on_input: runs only when this has unread samples
     RemoteReader* remote_trigger = nullptr;  ///< on_input of an input fed from another process
     bool Triggered() const {
@@ -83,14 +83,14 @@ class Deployment final : public rsoi::detail::RuntimeServices {
   struct RateGroup {
     double rate_hz = 0;
     TimeNs period_ns = 0;
-    std::int64_t tick = 0;     ///< index of the next tick
-    TimeNs release = 0;        ///< its release time
-    TimeNs now = 0;            ///< time of the current tick, seen by the members
-    std::vector<Member> members;          ///< in topological order
-    std::vector<IntraChannel*> delayed;   ///< delayed channels written by members
+    std::int64_t tick = 0;               ///< index of the next tick
+    TimeNs release = 0;                  ///< its release time
+    TimeNs now = 0;                      ///< time of the current tick, seen by the members
+    std::vector<Member> members;         ///< in topological order
+    std::vector<IntraChannel*> delayed;  ///< delayed channels written by members
     std::uint64_t ticks = 0;
     std::uint64_t deadline_misses = 0;
-    LatencyHistogram wake_latency_ns;     ///< real clock: tick start minus its release time
+    LatencyHistogram wake_latency_ns;  ///< real clock: tick start minus its release time
     TimeNs Release() const { return release; }
     /// Moves to the next tick. Release times are rounded from the exact rate, so no drift
     /// accumulates (k / 30 Hz lands on whole milliseconds where k * 33333333 ns would not).
@@ -140,18 +140,18 @@ class Deployment final : public rsoi::detail::RuntimeServices {
   RunOptions options_;
   std::string output_dir_;
   std::vector<std::string> data_dirs_;
-  TimeNs end_ns_ = 0;  ///< 0: until stopped
+  TimeNs end_ns_ = 0;                                      ///< 0: until stopped
   std::vector<std::shared_ptr<PluginLibrary>> libraries_;  // outlive channels and components
   std::vector<std::unique_ptr<Instance>> instances_;
   std::unique_ptr<RuntimeComponent> runtime_;
-  std::unique_ptr<RemoteTransport> transport_;           // before every remote end, destroyed after them
+  std::unique_ptr<RemoteTransport> transport_;  // before every remote end, destroyed after them
   std::vector<std::unique_ptr<RemoteWriter>> remote_writers_;
   std::map<std::string, RemoteWriter*> writer_by_port_topic_;  // "inst.port@topic"
   std::vector<std::unique_ptr<RemoteReader>> remote_readers_;
-  std::vector<RemoteWriter*> remote_writer_of_;           // per connection (nullptr: none here)
-  std::vector<RemoteReader*> remote_reader_of_;           // per connection (nullptr: none here)
+  std::vector<RemoteWriter*> remote_writer_of_;  // per connection (nullptr: none here)
+  std::vector<RemoteReader*> remote_reader_of_;  // per connection (nullptr: none here)
   std::unique_ptr<ModeBus> mode_bus_;
-  std::vector<std::string> processes_;                    // every process of the manifest
+  std::vector<std::string> processes_;  // every process of the manifest
   std::vector<PendingMode> pending_modes_;
   std::uint64_t mode_requests_ = 0;
   std::uint64_t mode_acks_ = 0;

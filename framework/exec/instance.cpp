@@ -20,9 +20,9 @@ void Instance::Fail(const char* where, const std::string& what) {
   ComponentAccess::SetState(*loaded_.component, state_);
   const bool running = std::string_view(where) == "OnStep";
   spdlog::error("instance '{}' ({}) failed in {}: {}; it is now in state error{}", id_, plugin_name_, where, what,
-                critical_   ? "; it is critical: stopping the deployment"
+                critical_ ? "; it is critical: stopping the deployment"
                 : running ? "; the rest keeps running"
-                            : "");
+                          : "");
   SafeState();
   if (on_fault_) on_fault_(*this);
 }
@@ -126,4 +126,3 @@ void Instance::Step() {
 }
 
 }  // namespace rsoi::framework
-

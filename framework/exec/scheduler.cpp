@@ -148,8 +148,8 @@ void Deployment::ExchangeModes(TimeNs now) {
       if (!r.message.empty()) ack.message += (ack.message.empty() ? "" : "; ") + proc + ": " + r.message;
     }
     if (!missing.empty()) {
-      ack.message += (ack.message.empty() ? "" : "; ") + std::string("no report from process(es) ") + QuotedList(missing) +
-                     " within 2 s";
+      ack.message += (ack.message.empty() ? "" : "; ") + std::string("no report from process(es) ") +
+                     QuotedList(missing) + " within 2 s";
       spdlog::warn("mode change to '{}': no report from {}", ack.mode, QuotedList(missing));
     }
     runtime_->mode_ack.Write(ack);
@@ -195,8 +195,8 @@ msg::ModeAck Deployment::ApplyMode(const std::string& mode, std::uint64_t reques
       }
     }
     mode_ = mode;
-    spdlog::info("mode {} -> {} at t={:.3f} s: {} activated, {} deactivated{}", ack.previous_mode, mode,
-                 ToSeconds(now), ack.activated.size(), ack.deactivated.size(), ack.success ? "" : "; " + ack.message);
+    spdlog::info("mode {} -> {} at t={:.3f} s: {} activated, {} deactivated{}", ack.previous_mode, mode, ToSeconds(now),
+                 ack.activated.size(), ack.deactivated.size(), ack.success ? "" : "; " + ack.message);
   }
   mode_changes_.push_back({now, ack});
   return ack;

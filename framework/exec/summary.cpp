@@ -13,9 +13,8 @@ using nlohmann::json;
 
 namespace {
 json Percentiles(const LatencyHistogram& h) {
-  return {{"count", h.count()}, {"p50", h.Quantile(0.50)}, {"p99", h.Quantile(0.99)},
-          {"p999", h.Quantile(0.999)}, {"max", h.max()},
-          {"mean", h.mean()}};
+  return {{"count", h.count()},        {"p50", h.Quantile(0.50)}, {"p99", h.Quantile(0.99)},
+          {"p999", h.Quantile(0.999)}, {"max", h.max()},          {"mean", h.mean()}};
 }
 std::string Us(std::uint64_t ns) { return fmt::format("{:.2f}", static_cast<double>(ns) * 1e-3); }
 }  // namespace
@@ -32,14 +31,20 @@ json Deployment::Summary() const {
   j["exit_code"] = static_cast<int>(exit_code_);
   j["stop_reason"] = stop_reason_;
   j["output_dir"] = output_dir_;
-  if (m.clock == ClockKind::kReal) j["realtime_scheduling"] = {{"enabled", realtime_scheduling_}, {"note", realtime_note_}};
+  if (m.clock == ClockKind::kReal)
+    j["realtime_scheduling"] = {{"enabled", realtime_scheduling_}, {"note", realtime_note_}};
   if (m.modes.present) {
     j["mode"] = mode_;
     json changes = json::array();
     for (const auto& r : mode_changes_) {
-      changes.push_back({{"at_s", ToSeconds(r.at)}, {"from", r.ack.previous_mode}, {"to", r.ack.mode},
-                         {"request_id", r.ack.request_id}, {"success", r.ack.success}, {"message", r.ack.message},
-                         {"activated", r.ack.activated}, {"deactivated", r.ack.deactivated}});
+      changes.push_back({{"at_s", ToSeconds(r.at)},
+                         {"from", r.ack.previous_mode},
+                         {"to", r.ack.mode},
+                         {"request_id", r.ack.request_id},
+                         {"success", r.ack.success},
+                         {"message", r.ack.message},
+                         {"activated", r.ack.activated},
+                         {"deactivated", r.ack.deactivated}});
     }
     j["mode_changes"] = changes;
   }
@@ -47,7 +52,8 @@ json Deployment::Summary() const {
   for (const auto& g : groups_) {
     json members = json::array();
     for (const auto& member : g.members) members.push_back(member.instance->id());
-    json gj = {{"rate_hz", g.rate_hz}, {"ticks", g.ticks}, {"deadline_misses", g.deadline_misses}, {"members", members}};
+    json gj = {
+        {"rate_hz", g.rate_hz}, {"ticks", g.ticks}, {"deadline_misses", g.deadline_misses}, {"members", members}};
     if (m.clock == ClockKind::kReal) gj["wake_latency_ns"] = Percentiles(g.wake_latency_ns);
     groups.push_back(gj);
   }
@@ -89,7 +95,9 @@ json Deployment::Summary() const {
                  {"to", decl.to.ToString()},
                  {"transport", "dds"},
                  {"topic", decl.topic},
-                 {"end", remote_writer_of_[c] && remote_reader_of_[c] ? "both" : remote_writer_of_[c] ? "writer" : "reader"},
+                 {"end", remote_writer_of_[c] && remote_reader_of_[c] ? "both"
+                         : remote_writer_of_[c]                       ? "writer"
+                                                                      : "reader"},
                  {"policy", decl.policy == Policy::kQueue ? "queue" : "latest"},
                  {"depth", decl.depth},
                  {"delay", 0},
@@ -130,15 +138,17 @@ std::string Deployment::SummaryText() const {
   o << fmt::format("{} ({}): {} after {:.3f} s {} time, {:.3f} s wall\n", j["name"].get<std::string>(),
                    j["manifest"].get<std::string>(), j["stop_reason"].get<std::string>(), j["runtime_s"].get<double>(),
                    j["clock"].get<std::string>(), j["wall_s"].get<double>());
-  if (j.contains("mode")) o << fmt::format("mode: {} ({} change(s))\n", j["mode"].get<std::string>(), j["mode_changes"].size());
+  if (j.contains("mode"))
+    o << fmt::format("mode: {} ({} change(s))\n", j["mode"].get<std::string>(), j["mode_changes"].size());
   o << fmt::format("{:<20} {:<18} {:<12} {:>10} {:>10} {:>9} {:>9} {:>9} {:>7} {:>6}\n", "instance", "plugin", "state",
                    "rate Hz", "steps", "p50 us", "p99 us", "max us", "misses", "errors");
   for (const auto& i : j["instances"]) {
-    o << fmt::format("{:<20} {:<18} {:<12} {:>10.1f} {:>10} {:>9} {:>9} {:>9} {:>7} {:>6}\n", i["id"].get<std::string>(),
-                     i["plugin"].get<std::string>(), i["state"].get<std::string>(), i["rate_hz"].get<double>(),
-                     i["steps"].get<std::uint64_t>(), Us(i["step_ns"]["p50"].get<std::uint64_t>()),
-                     Us(i["step_ns"]["p99"].get<std::uint64_t>()), Us(i["step_ns"]["max"].get<std::uint64_t>()),
-                     i["deadline_misses"].get<std::uint64_t>(), i["errors"].get<std::uint64_t>());
+    o << fmt::format("{:<20} {:<18} {:<12} {:>10.1f} {:>10} {:>9} {:>9} {:>9} {:>7} {:>6}\n",
+                     i["id"].get<std::string>(), i["plugin"].get<std::string>(), i["state"].get<std::string>(),
+                     i["rate_hz"].get<double>(), i["steps"].get<std::uint64_t>(),
+                     Us(i["step_ns"]["p50"].get<std::uint64_t>()), Us(i["step_ns"]["p99"].get<std::uint64_t>()),
+                     Us(i["step_ns"]["max"].get<std::uint64_t>()), i["deadline_misses"].get<std::uint64_t>(),
+                     i["errors"].get<std::uint64_t>());
     if (i.contains("last_error")) o << "    last error: " << i["last_error"].get<std::string>() << "\n";
   }
   if (!j["connections"].empty()) {
@@ -148,8 +158,9 @@ std::string Deployment::SummaryText() const {
       const std::string via = c.contains("topic") ? " [dds " + c["end"].get<std::string>() + "]" : "";
       o << fmt::format("{:<44} {:>10} {:>10} {:>8} {:>11} {:>6}\n",
                        c["from"].get<std::string>() + " -> " + c["to"].get<std::string>() + via,
-                       c["samples"].get<std::uint64_t>(), c["read"].get<std::uint64_t>(), c["drops"].get<std::uint64_t>(),
-                       c["overwritten"].get<std::uint64_t>(), c["stale_events"].get<std::uint64_t>());
+                       c["samples"].get<std::uint64_t>(), c["read"].get<std::uint64_t>(),
+                       c["drops"].get<std::uint64_t>(), c["overwritten"].get<std::uint64_t>(),
+                       c["stale_events"].get<std::uint64_t>());
     }
   }
   return o.str();

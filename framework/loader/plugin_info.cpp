@@ -133,9 +133,9 @@ PluginRegistry PluginRegistry::Discover(const std::vector<fs::path>& directories
         continue;
       }
       if (const PluginInfo* prior = reg.Find(info->name)) {
-        reg.problems_.push_back(Warning(path.string(), "",
-                                        "plugin " + Quote(info->name) + " is shadowed by " +
-                                            prior->manifest_path.string() + ", found first"));
+        reg.problems_.push_back(Warning(
+            path.string(), "",
+            "plugin " + Quote(info->name) + " is shadowed by " + prior->manifest_path.string() + ", found first"));
         continue;
       }
       reg.Add(std::move(*info));

@@ -100,8 +100,8 @@ struct Manifest {
   ClockKind clock = ClockKind::kSim;
   std::optional<double> duration_s;
   std::uint64_t seed = 0;
-  int domain_id = 0;      ///< DDS domain of the dds connections
-  std::string partition;  ///< DDS partition; "rsoi.<name>" unless given
+  int domain_id = 0;                               ///< DDS domain of the dds connections
+  std::string partition;                           ///< DDS partition; "rsoi.<name>" unless given
   std::vector<std::filesystem::path> plugin_path;  ///< resolved against the manifest's directory
   std::vector<InstanceDecl> instances;
   std::vector<ConnectionDecl> connections;
@@ -145,8 +145,8 @@ struct ValidationOptions {
 };
 
 /// Runs the three stages. Returns nullopt (and errors in `out`) if any stage fails.
-std::optional<ValidatedDeployment> ValidateManifest(const std::filesystem::path& path,
-                                                    const ValidationOptions& options, Diagnostics& out);
+std::optional<ValidatedDeployment> ValidateManifest(const std::filesystem::path& path, const ValidationOptions& options,
+                                                    Diagnostics& out);
 
 /// The built-in description of the runtime's own ports.
 const PluginInfo& RuntimePluginInfo();

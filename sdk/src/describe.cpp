@@ -30,36 +30,71 @@ S Load(const void* p) {
 /// A scalar as double (for text and samples).
 double ScalarValue(ValueKind k, const void* p) {
   switch (k) {
-    case ValueKind::kBool: return *static_cast<const bool*>(p) ? 1.0 : 0.0;
-    case ValueKind::kInt8: return Load<std::int8_t>(p);
-    case ValueKind::kUInt8: return Load<std::uint8_t>(p);
-    case ValueKind::kInt16: return Load<std::int16_t>(p);
-    case ValueKind::kUInt16: return Load<std::uint16_t>(p);
-    case ValueKind::kInt32: return Load<std::int32_t>(p);
-    case ValueKind::kUInt32: return Load<std::uint32_t>(p);
-    case ValueKind::kInt64: return static_cast<double>(Load<std::int64_t>(p));
-    case ValueKind::kUInt64: return static_cast<double>(Load<std::uint64_t>(p));
-    case ValueKind::kFloat32: return Load<float>(p);
-    case ValueKind::kFloat64: return Load<double>(p);
-    default: return 0.0;
+    case ValueKind::kBool:
+      return *static_cast<const bool*>(p) ? 1.0 : 0.0;
+    case ValueKind::kInt8:
+      return Load<std::int8_t>(p);
+    case ValueKind::kUInt8:
+      return Load<std::uint8_t>(p);
+    case ValueKind::kInt16:
+      return Load<std::int16_t>(p);
+    case ValueKind::kUInt16:
+      return Load<std::uint16_t>(p);
+    case ValueKind::kInt32:
+      return Load<std::int32_t>(p);
+    case ValueKind::kUInt32:
+      return Load<std::uint32_t>(p);
+    case ValueKind::kInt64:
+      return static_cast<double>(Load<std::int64_t>(p));
+    case ValueKind::kUInt64:
+      return static_cast<double>(Load<std::uint64_t>(p));
+    case ValueKind::kFloat32:
+      return Load<float>(p);
+    case ValueKind::kFloat64:
+      return Load<double>(p);
+    default:
+      return 0.0;
   }
 }
 
 void AppendScalar(std::string& out, ValueKind k, const void* p) {
   char buf[32];
   switch (k) {
-    case ValueKind::kBool: out += *static_cast<const bool*>(p) ? '1' : '0'; return;
-    case ValueKind::kInt8: out += std::to_string(Load<std::int8_t>(p)); return;
-    case ValueKind::kUInt8: out += std::to_string(Load<std::uint8_t>(p)); return;
-    case ValueKind::kInt16: out += std::to_string(Load<std::int16_t>(p)); return;
-    case ValueKind::kUInt16: out += std::to_string(Load<std::uint16_t>(p)); return;
-    case ValueKind::kInt32: out += std::to_string(Load<std::int32_t>(p)); return;
-    case ValueKind::kUInt32: out += std::to_string(Load<std::uint32_t>(p)); return;
-    case ValueKind::kInt64: out += std::to_string(Load<std::int64_t>(p)); return;
-    case ValueKind::kUInt64: out += std::to_string(Load<std::uint64_t>(p)); return;
-    case ValueKind::kFloat32: std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(Load<float>(p))); break;
-    case ValueKind::kFloat64: std::snprintf(buf, sizeof buf, "%.9g", Load<double>(p)); break;
-    default: return;
+    case ValueKind::kBool:
+      out += *static_cast<const bool*>(p) ? '1' : '0';
+      return;
+    case ValueKind::kInt8:
+      out += std::to_string(Load<std::int8_t>(p));
+      return;
+    case ValueKind::kUInt8:
+      out += std::to_string(Load<std::uint8_t>(p));
+      return;
+    case ValueKind::kInt16:
+      out += std::to_string(Load<std::int16_t>(p));
+      return;
+    case ValueKind::kUInt16:
+      out += std::to_string(Load<std::uint16_t>(p));
+      return;
+    case ValueKind::kInt32:
+      out += std::to_string(Load<std::int32_t>(p));
+      return;
+    case ValueKind::kUInt32:
+      out += std::to_string(Load<std::uint32_t>(p));
+      return;
+    case ValueKind::kInt64:
+      out += std::to_string(Load<std::int64_t>(p));
+      return;
+    case ValueKind::kUInt64:
+      out += std::to_string(Load<std::uint64_t>(p));
+      return;
+    case ValueKind::kFloat32:
+      std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(Load<float>(p)));
+      break;
+    case ValueKind::kFloat64:
+      std::snprintf(buf, sizeof buf, "%.9g", Load<double>(p));
+      break;
+    default:
+      return;
   }
   out += buf;
 }
@@ -99,8 +134,14 @@ void AppendFlat(std::string& out, const Desc& d, const void* value) {
     if (!out.empty()) out += ' ';
   };
   switch (d.kind) {
-    case ValueKind::kString: sep(); out += *static_cast<const std::string*>(value); return;
-    case ValueKind::kEnum: sep(); out += EnumName(d, value); return;
+    case ValueKind::kString:
+      sep();
+      out += *static_cast<const std::string*>(value);
+      return;
+    case ValueKind::kEnum:
+      sep();
+      out += EnumName(d, value);
+      return;
     case ValueKind::kArray:
       for (std::size_t i = 0; i < d.count; ++i) AppendFlat(out, *d.element, d.element_at(Mut(value), i));
       return;
@@ -117,7 +158,10 @@ void AppendFlat(std::string& out, const Desc& d, const void* value) {
         AppendFlat(out, *d.fields[i].type, d.fields[i].get(Mut(value)));
       }
       return;
-    default: sep(); AppendScalar(out, d.kind, value); return;
+    default:
+      sep();
+      AppendScalar(out, d.kind, value);
+      return;
   }
 }
 
@@ -165,7 +209,9 @@ void WalkCsv(const Desc& d, const void* value, const std::string& path, bool in_
       }
       return;
     }
-    default: visit.Scalar(path, d, value); return;
+    default:
+      visit.Scalar(path, d, value);
+      return;
   }
 }
 
@@ -249,21 +295,31 @@ std::string Base64(const std::uint8_t* p, std::size_t n) {
 
 Json ToJson(const Desc& d, const void* v, const JsonOptions& o, bool in_payload) {
   switch (d.kind) {
-    case ValueKind::kBool: return *static_cast<const bool*>(v);
-    case ValueKind::kInt8: return Load<std::int8_t>(v);
-    case ValueKind::kUInt8: return Load<std::uint8_t>(v);
-    case ValueKind::kInt16: return Load<std::int16_t>(v);
-    case ValueKind::kUInt16: return Load<std::uint16_t>(v);
-    case ValueKind::kInt32: return Load<std::int32_t>(v);
-    case ValueKind::kUInt32: return Load<std::uint32_t>(v);
-    case ValueKind::kInt64: return Load<std::int64_t>(v);
-    case ValueKind::kUInt64: return Load<std::uint64_t>(v);
+    case ValueKind::kBool:
+      return *static_cast<const bool*>(v);
+    case ValueKind::kInt8:
+      return Load<std::int8_t>(v);
+    case ValueKind::kUInt8:
+      return Load<std::uint8_t>(v);
+    case ValueKind::kInt16:
+      return Load<std::int16_t>(v);
+    case ValueKind::kUInt16:
+      return Load<std::uint16_t>(v);
+    case ValueKind::kInt32:
+      return Load<std::int32_t>(v);
+    case ValueKind::kUInt32:
+      return Load<std::uint32_t>(v);
+    case ValueKind::kInt64:
+      return Load<std::int64_t>(v);
+    case ValueKind::kUInt64:
+      return Load<std::uint64_t>(v);
     case ValueKind::kFloat32:
     case ValueKind::kFloat64: {
       const double x = ScalarValue(d.kind, v);
       return std::isfinite(x) ? Json(x) : Json(nullptr);
     }
-    case ValueKind::kString: return *static_cast<const std::string*>(v);
+    case ValueKind::kString:
+      return *static_cast<const std::string*>(v);
     case ValueKind::kEnum: {
       const std::string_view name = EnumName(d, v);
       return name.empty() ? Json(Load<std::uint8_t>(v)) : Json(std::string(name));
@@ -329,16 +385,19 @@ std::string Describe(double x) { return std::isnan(x) ? "NaN" : (x > 0 ? "inf" :
 bool HasFloats(const Desc& d) {
   switch (d.kind) {
     case ValueKind::kFloat32:
-    case ValueKind::kFloat64: return true;
+    case ValueKind::kFloat64:
+      return true;
     case ValueKind::kArray:
     case ValueKind::kSequence:
-    case ValueKind::kShared: return HasFloats(*d.element);
+    case ValueKind::kShared:
+      return HasFloats(*d.element);
     case ValueKind::kStruct:
       for (std::size_t i = 0; i < d.field_count; ++i) {
         if (HasFloats(*d.fields[i].type)) return true;
       }
       return false;
-    default: return false;
+    default:
+      return false;
   }
 }
 
@@ -382,7 +441,8 @@ bool FindNonFinite(const Desc& d, const void* v, const std::string& path, std::s
         if (FindNonFinite(*d.fields[i].type, d.fields[i].get(Mut(v)), Join(path, d.fields[i].name), found)) return true;
       }
       return false;
-    default: return false;
+    default:
+      return false;
   }
 }
 
@@ -390,9 +450,12 @@ bool FindNonFinite(const Desc& d, const void* v, const std::string& path, std::s
 
 bool EqualValues(const Desc& d, const void* a, const void* b) {
   switch (d.kind) {
-    case ValueKind::kFloat32: return Load<float>(a) == Load<float>(b);
-    case ValueKind::kFloat64: return Load<double>(a) == Load<double>(b);
-    case ValueKind::kString: return *static_cast<const std::string*>(a) == *static_cast<const std::string*>(b);
+    case ValueKind::kFloat32:
+      return Load<float>(a) == Load<float>(b);
+    case ValueKind::kFloat64:
+      return Load<double>(a) == Load<double>(b);
+    case ValueKind::kString:
+      return *static_cast<const std::string*>(a) == *static_cast<const std::string*>(b);
     case ValueKind::kArray:
       for (std::size_t i = 0; i < d.count; ++i) {
         if (!EqualValues(*d.element, d.element_at(Mut(a), i), d.element_at(Mut(b), i))) return false;
@@ -434,15 +497,17 @@ bool EqualValues(const Desc& d, const void* a, const void* b) {
         if (!EqualValues(*f.type, f.get(Mut(a)), f.get(Mut(b)))) return false;
       }
       return true;
-    case ValueKind::kBool: return *static_cast<const bool*>(a) == *static_cast<const bool*>(b);
-    default: return std::memcmp(a, b, d.size) == 0;  // integers and enums
+    case ValueKind::kBool:
+      return *static_cast<const bool*>(a) == *static_cast<const bool*>(b);
+    default:
+      return std::memcmp(a, b, d.size) == 0;  // integers and enums
   }
 }
 
 // --- samples -------------------------------------------------------------------------------------
 
-constexpr std::size_t kSampleSequence = 6;    ///< elements of every sequence of a message
-constexpr std::size_t kSamplePayload = 256;   ///< elements of every sequence of a shared payload
+constexpr std::size_t kSampleSequence = 6;   ///< elements of every sequence of a message
+constexpr std::size_t kSamplePayload = 256;  ///< elements of every sequence of a shared payload
 
 struct Sampler {
   std::uint64_t k;
@@ -461,23 +526,53 @@ struct Sampler {
 
   void Fill(const Desc& d, void* v, std::string_view name, std::size_t length) {
     switch (d.kind) {
-      case ValueKind::kBool: *static_cast<bool*>(v) = ((k / 100) + leaf++) % 2 == 1; return;
-      case ValueKind::kInt8: Store<std::int8_t>(v, 2); ++leaf; return;
-      case ValueKind::kUInt8: Store<std::uint8_t>(v, static_cast<std::uint8_t>(64 + leaf++ % 128)); return;
-      case ValueKind::kInt16: Store<std::int16_t>(v, 4); ++leaf; return;
-      case ValueKind::kUInt16: Store<std::uint16_t>(v, 4); ++leaf; return;
-      case ValueKind::kInt32: Store<std::int32_t>(v, static_cast<std::int32_t>(leaf++ % 64)); return;
-      case ValueKind::kUInt32: Store<std::uint32_t>(v, 4); ++leaf; return;
-      case ValueKind::kInt64: Store<std::int64_t>(v, 4); ++leaf; return;
-      case ValueKind::kUInt64: Store<std::uint64_t>(v, k + 1); ++leaf; return;
-      case ValueKind::kFloat32: Store<float>(v, static_cast<float>(Wave())); return;
-      case ValueKind::kFloat64: Store<double>(v, Wave()); return;
+      case ValueKind::kBool:
+        *static_cast<bool*>(v) = ((k / 100) + leaf++) % 2 == 1;
+        return;
+      case ValueKind::kInt8:
+        Store<std::int8_t>(v, 2);
+        ++leaf;
+        return;
+      case ValueKind::kUInt8:
+        Store<std::uint8_t>(v, static_cast<std::uint8_t>(64 + leaf++ % 128));
+        return;
+      case ValueKind::kInt16:
+        Store<std::int16_t>(v, 4);
+        ++leaf;
+        return;
+      case ValueKind::kUInt16:
+        Store<std::uint16_t>(v, 4);
+        ++leaf;
+        return;
+      case ValueKind::kInt32:
+        Store<std::int32_t>(v, static_cast<std::int32_t>(leaf++ % 64));
+        return;
+      case ValueKind::kUInt32:
+        Store<std::uint32_t>(v, 4);
+        ++leaf;
+        return;
+      case ValueKind::kInt64:
+        Store<std::int64_t>(v, 4);
+        ++leaf;
+        return;
+      case ValueKind::kUInt64:
+        Store<std::uint64_t>(v, k + 1);
+        ++leaf;
+        return;
+      case ValueKind::kFloat32:
+        Store<float>(v, static_cast<float>(Wave()));
+        return;
+      case ValueKind::kFloat64:
+        Store<double>(v, Wave());
+        return;
       case ValueKind::kString: {
         auto& s = *static_cast<std::string*>(v);
         if (s != name) s.assign(name);
         return;
       }
-      case ValueKind::kEnum: Store<std::uint8_t>(v, d.enumerator_count > 1 ? 1 : 0); return;
+      case ValueKind::kEnum:
+        Store<std::uint8_t>(v, d.enumerator_count > 1 ? 1 : 0);
+        return;
       case ValueKind::kArray:
         if (d.unit_quaternion) {
           const double half = 0.5 * 0.2 * std::sin(static_cast<double>(k) / 50.0);  // about z

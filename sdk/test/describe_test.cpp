@@ -55,8 +55,8 @@ void ExpectListsEveryMember(const TypeOps& ops) {
     const FieldDescription& f = d.fields[i];
     const auto offset = static_cast<std::size_t>(static_cast<const char*>(f.get(v)) - base);
     EXPECT_GE(offset, end) << ops.name << "." << f.name << " overlaps the field before it or is out of order";
-    EXPECT_LT(offset - end, std::max<std::size_t>(f.type->align, 1)) << ops.name << ": a member before " << f.name
-                                                                     << " is not in the field list";
+    EXPECT_LT(offset - end, std::max<std::size_t>(f.type->align, 1))
+        << ops.name << ": a member before " << f.name << " is not in the field list";
     end = offset + f.type->size;
   }
   EXPECT_LT(d.size - end, d.align) << ops.name << ": a member after the last listed field is not in the field list";
@@ -112,9 +112,9 @@ TEST(Csv, WrenchColumnsAndRow) {
 }
 
 TEST(Csv, QuaternionsAreXyzwLikeEigenAndTheWire) {
-  EXPECT_EQ(Columns<Pose>(), (std::vector<std::string>{"stamp_s", "seq", "frame_id", "position.x", "position.y",
-                                                       "position.z", "orientation.x", "orientation.y",
-                                                       "orientation.z", "orientation.w"}));
+  EXPECT_EQ(Columns<Pose>(),
+            (std::vector<std::string>{"stamp_s", "seq", "frame_id", "position.x", "position.y", "position.z",
+                                      "orientation.x", "orientation.y", "orientation.z", "orientation.w"}));
   Pose p;
   p.orientation = Eigen::Quaterniond(0.5, 0.1, 0.2, 0.3);  // w x y z
   EXPECT_TRUE(Row(p).ends_with(",0.1,0.2,0.3,0.5"));
@@ -127,8 +127,8 @@ TEST(Csv, SequencesAreOneJoinedCellAndPayloadsTheirSizes) {
   e.parameters = {500, 2.5};
   EXPECT_EQ(Row(e), "0.000000000,0,\"\",\"hunt_crossley\",\"k b\",\"500 2.5\",0,0,0,0,0,0,0,0");
   EXPECT_EQ(Columns<PointCloud>(),
-            (std::vector<std::string>{"stamp_s", "seq", "frame_id", "data.xyz.size", "data.normals.size", "data.rgb.size",
-                                      "data.row.size", "data.col.size"}));
+            (std::vector<std::string>{"stamp_s", "seq", "frame_id", "data.xyz.size", "data.normals.size",
+                                      "data.rgb.size", "data.row.size", "data.col.size"}));
   PointCloud c;
   EXPECT_EQ(Row(c), "0.000000000,0,\"\",0,0,0,0,0") << "an empty payload has zero sizes";
   auto d = std::make_shared<PointCloudData>();
@@ -159,7 +159,8 @@ TEST(Csv, EveryStandardTypeHasAsManyCellsAsColumns) {
     std::string row;
     ASSERT_TRUE(AppendCsvRow(ops, v, row));
     // No cell of a sample contains a comma.
-    EXPECT_EQ(static_cast<std::size_t>(std::count(row.begin(), row.end(), ',')) + 1, cols.size()) << ops.name << ": " << row;
+    EXPECT_EQ(static_cast<std::size_t>(std::count(row.begin(), row.end(), ',')) + 1, cols.size())
+        << ops.name << ": " << row;
     ops.destroy(v);
   });
 }
@@ -199,7 +200,8 @@ TEST(Json, FieldOrderVectorsAsObjectsEnumsByName) {
                      R"("torque":{"x":0.0,"y":0.0,"z":0.0}})");
   OperatingState s;
   s.state = OperatingState::State::kEnabled;
-  EXPECT_EQ(Json(s), R"({"header":{"stamp_ns":0,"frame_id":"","seq":0},"state":"ENABLED","is_homed":false,"is_busy":false})");
+  EXPECT_EQ(Json(s),
+            R"({"header":{"stamp_ns":0,"frame_id":"","seq":0},"state":"ENABLED","is_homed":false,"is_busy":false})");
 }
 
 TEST(Json, PayloadsAreSizesUnlessAsked) {
@@ -404,7 +406,8 @@ TEST(ThirdParty, OwnTypesGetEveryDerivedUse) {
   my_lab::Legacy l;
   l.label = "probe";
   l.xy = {1, 2};
-  EXPECT_EQ(Columns<my_lab::Legacy>(), (std::vector<std::string>{"stamp_s", "seq", "frame_id", "xy.x", "xy.y", "label"}));
+  EXPECT_EQ(Columns<my_lab::Legacy>(),
+            (std::vector<std::string>{"stamp_s", "seq", "frame_id", "xy.x", "xy.y", "label"}));
   EXPECT_EQ(Row(l), "0.000000000,0,\"\",1,2,\"probe\"");
   EXPECT_STREQ(TypeOpsOf<my_lab::Legacy>().description->name, "Legacy");
 }

@@ -49,8 +49,9 @@ TEST(Conformance, WellBehavedTestPluginsConform) {
 TEST(Conformance, AWrongAbiVersionFailsToLoadAndTheRestIsSkipped) {
   const auto r = RunConformance("test_bad_abi", TestPlugins());
   EXPECT_FALSE(r.passed());
-  EXPECT_EQ(Message(r, kCheckLoads), r.library + " was built for plugin ABI version 99 but this runtime has ABI "
-                                                 "version 2; rebuild the plugin against this SDK");
+  EXPECT_EQ(Message(r, kCheckLoads), r.library +
+                                         " was built for plugin ABI version 99 but this runtime has ABI "
+                                         "version 2; rebuild the plugin against this SDK");
   EXPECT_EQ(r.Find(kCheckLifecycle)->outcome, ConformanceCheck::Outcome::kSkip);
 }
 
@@ -76,16 +77,18 @@ TEST(Conformance, AnAllocatingRealtimeStepFails) {
   if (r.Find(kCheckNoAllocation)->outcome == ConformanceCheck::Outcome::kSkip) {
     GTEST_SKIP() << Message(r, kCheckNoAllocation);  // e.g. under AddressSanitizer
   }
-  EXPECT_EQ(Message(r, kCheckNoAllocation),
-            "OnStep allocated 400 time(s) in 200 steps after 3 warm-up steps, but plugin.json declares \"realtime\": true");
+  EXPECT_EQ(
+      Message(r, kCheckNoAllocation),
+      "OnStep allocated 400 time(s) in 200 steps after 3 warm-up steps, but plugin.json declares \"realtime\": true");
   EXPECT_TRUE(PassesCheck(r, kCheckLifecycle)) << "it is otherwise well behaved";
 }
 
 TEST(Conformance, StateSharedBetweenInstancesFails) {
   const auto r = RunConformance("test_global_state", TestPlugins());
   const std::string m = Message(r, kCheckInstances);
-  EXPECT_TRUE(m.starts_with("instance dut0 wrote other values when a second instance ran beside it (port \"out\", "
-                            "sample 1: "))
+  EXPECT_TRUE(
+      m.starts_with("instance dut0 wrote other values when a second instance ran beside it (port \"out\", "
+                    "sample 1: "))
       << m;
   EXPECT_TRUE(m.ends_with("the instances share state (a static or global variable?)")) << m;
 }
@@ -121,8 +124,9 @@ TEST(Conformance, ARobotThatMovesOnAStaleCommandFails) {
 
 TEST(Conformance, AnUnknownPluginNameSaysWhereItLooked) {
   const auto r = RunConformance("test_rellay", TestPlugins());
-  EXPECT_EQ(Message(r, kCheckLoads),
-            std::string("no plugin named \"test_rellay\" (did you mean \"test_relay\"?) under ") + RSOI_TEST_PLUGIN_DIR);
+  EXPECT_EQ(
+      Message(r, kCheckLoads),
+      std::string("no plugin named \"test_rellay\" (did you mean \"test_relay\"?) under ") + RSOI_TEST_PLUGIN_DIR);
 }
 
 TEST(Conformance, ReportsAsJson) {

@@ -94,8 +94,8 @@ TEST(Cli, EveryShippedManifestValidates) {
 }
 
 TEST(Cli, ValidateJsonReportsPointerAndMessage) {
-  const Result r = Rsoi("validate --json --no-default-plugin-path " + kTestPlugins +
-                        " tests/manifests/bad/unknown_port_typo.json");
+  const Result r =
+      Rsoi("validate --json --no-default-plugin-path " + kTestPlugins + " tests/manifests/bad/unknown_port_typo.json");
   EXPECT_EQ(r.code, 1);
   const json j = json::parse(r.out);
   ASSERT_EQ(j.size(), 1u);
@@ -106,7 +106,8 @@ TEST(Cli, ValidateJsonReportsPointerAndMessage) {
 
 TEST(Cli, ACriticalFaultExitsThreeAndStillWritesTheSummary) {
   const fs::path out = Temp("critical");
-  const Result r = Rsoi("run tests/integration/manifests/critical_fault.json -q " + kTestPlugins + " --out " + out.string());
+  const Result r =
+      Rsoi("run tests/integration/manifests/critical_fault.json -q " + kTestPlugins + " --out " + out.string());
   EXPECT_EQ(r.code, 3);
   const json summary = json::parse(Slurp(out / "summary.json"));
   EXPECT_EQ(summary["stop_reason"], "critical instance 'arm_driver' failed: OnStep: injected fault after 20 steps");
@@ -121,8 +122,8 @@ TEST(Cli, SigintEndsARealClockRunCleanlyWithASummary) {
   if (pid == 0) {
     const std::string plugins = RSOI_TEST_PLUGIN_DIR;
     const std::string out_dir = out.string();
-    execl(RSOI_BINARY, RSOI_BINARY, "run", "tests/integration/manifests/real_until_stopped.json", "-q",
-          "--plugin-path", plugins.c_str(), "--out", out_dir.c_str(), static_cast<char*>(nullptr));
+    execl(RSOI_BINARY, RSOI_BINARY, "run", "tests/integration/manifests/real_until_stopped.json", "-q", "--plugin-path",
+          plugins.c_str(), "--out", out_dir.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   // Wait until it is running (the output directory appears at start-up), then interrupt it.
@@ -151,16 +152,19 @@ TEST(Cli, ModeFlagChoosesTheStartModeAndTheScheduleSwitchesIt) {
   EXPECT_EQ(s["instances"][2]["steps"], 500) << "the shared arm runs on untouched";
 
   const fs::path b = Temp("modes_b");
-  ASSERT_EQ(Rsoi("run tests/integration/manifests/modes.json -q --mode palpation " + kTestPlugins + " --out " +
-                 b.string()).code, 0);
+  ASSERT_EQ(
+      Rsoi("run tests/integration/manifests/modes.json -q --mode palpation " + kTestPlugins + " --out " + b.string())
+          .code,
+      0);
   s = json::parse(Slurp(b / "summary.json"));
   EXPECT_EQ(s["instances"][0]["steps"], 0) << "started in palpation, teleop_command never ran";
   EXPECT_EQ(s["instances"][1]["steps"], 500);
 
   const std::string err = Temp("modes_err").string();
   EXPECT_EQ(Rsoi("run tests/integration/manifests/modes.json -q --mode palpaton " + kTestPlugins, err).code, 1);
-  EXPECT_EQ(Slurp(err), "tests/integration/manifests/modes.json: --mode: unknown mode \"palpaton\" (did you mean "
-                        "\"palpation\"?); modes: \"palpation\", \"teleoperation\"\n");
+  EXPECT_EQ(Slurp(err),
+            "tests/integration/manifests/modes.json: --mode: unknown mode \"palpaton\" (did you mean "
+            "\"palpation\"?); modes: \"palpation\", \"teleoperation\"\n");
 }
 
 TEST(Cli, GraphPrintsDotAndWritesSvg) {

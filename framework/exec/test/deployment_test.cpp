@@ -7,8 +7,8 @@
 #include <optional>
 #include <type_traits>
 
-#include "rsoi/msg/all.hpp"
 #include "harness.hpp"
+#include "rsoi/msg/all.hpp"
 
 namespace rsoi::framework {
 namespace {
@@ -150,7 +150,8 @@ TEST_F(DeploymentTest, AStaleInputMakesTheRobotHoldAndIsCounted) {
   json m = Base(0.1);
   m["instances"] = {{{"id", "cmd"}, {"plugin", "test_relay"}}, {{"id", "robot"}, {"plugin", "test_follower"}}};
   m["connections"] = {{{"from", "cmd.out"}, {"to", "robot.target"}, {"max_age", 0.005}}};
-  m["modes"] = {{"initial", "on"}, {"sets", {{"on", {"cmd"}}, {"off", json::array()}}},
+  m["modes"] = {{"initial", "on"},
+                {"sets", {{"on", {"cmd"}}, {"off", json::array()}}},
                 {"schedule", {{{"at", 0.05}, {"mode", "off"}}}}};
   auto& d = Create(m);
   IntraChannel& status = Tap(d, "robot", "status");
@@ -209,7 +210,8 @@ TEST_F(DeploymentTest, OnInputInstancesRunWhenTheirInputHasNewData) {
 
 TEST_F(DeploymentTest, SimRunsAreBitForBitRepeatable) {
   json m = Base(0.2);
-  m["instances"] = {{{"id", "a"}, {"plugin", "test_relay"}}, {{"id", "b"}, {"plugin", "test_relay"}, {"trigger", {{"rate_hz", 333}}}}};
+  m["instances"] = {{{"id", "a"}, {"plugin", "test_relay"}},
+                    {{"id", "b"}, {"plugin", "test_relay"}, {"trigger", {{"rate_hz", 333}}}}};
   m["connections"] = {{{"from", "a.out"}, {"to", "b.in"}}};
   std::vector<msg::Vector3> first;
   for (int run = 0; run < 2; ++run) {
@@ -262,7 +264,8 @@ TEST_F(DeploymentTest, RealClockRunsEachRateGroupOnItsOwnThreadAndChangesModes) 
                     {{"id", "slow"}, {"plugin", "test_relay"}, {"trigger", {{"rate_hz", 50}}}},
                     {{"id", "robot"}, {"plugin", "test_follower"}}};
   m["connections"] = {{{"from", "slow.out"}, {"to", "robot.target"}, {"max_age", 0.1}}};
-  m["modes"] = {{"initial", "a"}, {"sets", {{"a", {"slow"}}, {"b", json::array()}}},
+  m["modes"] = {{"initial", "a"},
+                {"sets", {{"a", {"slow"}}, {"b", json::array()}}},
                 {"schedule", {{{"at", 0.1}, {"mode", "b"}}}}};
   auto& d = Create(m);
   ASSERT_EQ(d.Run(), ExitCode::kOk);

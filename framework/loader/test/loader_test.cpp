@@ -40,8 +40,9 @@ TEST(PluginRegistry, ReportsABrokenPluginJsonAsAProblemAndKeepsGoing) {
   ASSERT_EQ(reg.problems().size(), 2u);
   EXPECT_EQ(reg.problems()[0].ToString(),
             (dir / "plugin.json").string() + ": /name: warning: expected a lower-case identifier, got \"Broken\"");
-  EXPECT_EQ(reg.problems()[1].ToString(), (dir / "plugin.json").string() +
-                                              ": /version: warning: expected a version \"MAJOR.MINOR.PATCH\", got \"1\"");
+  EXPECT_EQ(
+      reg.problems()[1].ToString(),
+      (dir / "plugin.json").string() + ": /version: warning: expected a version \"MAJOR.MINOR.PATCH\", got \"1\"");
   EXPECT_NE(reg.Find("test_relay"), nullptr);
 }
 
@@ -96,9 +97,10 @@ TEST(PluginLibrary, RefusesAMissingLibraryAndANonPlugin) {
     (void)PluginLibrary::LoadFile(sdk);
     FAIL();
   } catch (const LoadError& e) {
-    EXPECT_EQ(std::string(e.what()), sdk.string() +
-                                         " is not an RSOI plugin: it exports no "
-                                         "rsoi_plugin_abi_version/rsoi_plugin_descriptor (use RSOI_PLUGIN once in its sources)");
+    EXPECT_EQ(std::string(e.what()),
+              sdk.string() +
+                  " is not an RSOI plugin: it exports no "
+                  "rsoi_plugin_abi_version/rsoi_plugin_descriptor (use RSOI_PLUGIN once in its sources)");
   }
 }
 
@@ -119,10 +121,11 @@ TEST(ComparePorts, NamesEveryDifference) {
                                     {"b", PortDirection::kOutput, "rsoi.msg.Pose/1", "", "", false}};
   std::vector<PortInfo> declared = {{"a", PortDirection::kInput, "rsoi.msg.Wrench/1", "", "", false},
                                     {"c", PortDirection::kOutput, "rsoi.msg.Pose/1", "", "", false}};
-  EXPECT_EQ(ComparePorts(compiled, declared),
-            (std::vector<std::string>{"port \"a\" is required in the library but optional in plugin.json",
-                                      "port \"b\" (output, rsoi.msg.Pose/1) is compiled in but missing from plugin.json",
-                                      "port \"c\" is in plugin.json but the library does not declare it"}));
+  EXPECT_EQ(
+      ComparePorts(compiled, declared),
+      (std::vector<std::string>{"port \"a\" is required in the library but optional in plugin.json",
+                                "port \"b\" (output, rsoi.msg.Pose/1) is compiled in but missing from plugin.json",
+                                "port \"c\" is in plugin.json but the library does not declare it"}));
 }
 
 }  // namespace

@@ -34,11 +34,12 @@ struct Qos {
 };
 
 void Apply(const QosEnd& e, std::size_t history, Qos& qos) {
-  dds_qset_reliability(qos.q, e.reliability == Reliability::kReliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
+  dds_qset_reliability(qos.q,
+                       e.reliability == Reliability::kReliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
                        DDS_MSECS(100));
   dds_qset_history(qos.q, DDS_HISTORY_KEEP_LAST, static_cast<std::int32_t>(history));
-  dds_qset_durability(qos.q, e.durability == Durability::kTransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL
-                                                                          : DDS_DURABILITY_VOLATILE);
+  dds_qset_durability(
+      qos.q, e.durability == Durability::kTransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   if (e.deadline_s > 0) dds_qset_deadline(qos.q, Duration(e.deadline_s));
   if (e.liveliness_lease_s > 0) dds_qset_liveliness(qos.q, DDS_LIVELINESS_AUTOMATIC, Duration(e.liveliness_lease_s));
 }
@@ -46,7 +47,8 @@ void Apply(const QosEnd& e, std::size_t history, Qos& qos) {
 /// Aligned storage for one generated struct.
 class WireSample {
  public:
-  explicit WireSample(const WireType& t) : storage_((t.descriptor->m_size + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t)) {}
+  explicit WireSample(const WireType& t)
+      : storage_((t.descriptor->m_size + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t)) {}
   void* get() { return storage_.data(); }
 
  private:
@@ -188,8 +190,10 @@ class DdsModeBus final : public ModeBus {
  public:
   DdsModeBus(std::unique_ptr<RemoteWriter> request_w, std::unique_ptr<RemoteReader> request_r,
              std::unique_ptr<RemoteWriter> report_w, std::unique_ptr<RemoteReader> report_r)
-      : request_w_(std::move(request_w)), request_r_(std::move(request_r)),
-        report_w_(std::move(report_w)), report_r_(std::move(report_r)) {
+      : request_w_(std::move(request_w)),
+        request_r_(std::move(request_r)),
+        report_w_(std::move(report_w)),
+        report_r_(std::move(report_r)) {
     request_r_->SetClock(&zero_);
     report_r_->SetClock(&zero_);
   }
@@ -227,7 +231,8 @@ class DdsTransport final : public RemoteTransport {
     if (publisher_ < 0 || subscriber_ < 0) {
       const dds_return_t rc = publisher_ < 0 ? publisher_ : subscriber_;
       dds_delete(participant_);
-      throw std::runtime_error("cannot create the DDS publisher/subscriber of partition '" + partition + "': " + Reason(rc));
+      throw std::runtime_error("cannot create the DDS publisher/subscriber of partition '" + partition +
+                               "': " + Reason(rc));
     }
   }
   ~DdsTransport() override { dds_delete(participant_); }
@@ -266,8 +271,9 @@ class DdsTransport final : public RemoteTransport {
     reports.history = 64;
     const std::string cmd(msg::ModeCommand::kTypeName);
     const std::string ack(msg::ModeAck::kTypeName);
-    return std::make_unique<DdsModeBus>(CreateWriter(kRequests, cmd, 1, requests), CreateReader(kRequests, cmd, 1, requests),
-                                        CreateWriter(kReports, ack, 1, reports), CreateReader(kReports, ack, 1, reports));
+    return std::make_unique<DdsModeBus>(
+        CreateWriter(kRequests, cmd, 1, requests), CreateReader(kRequests, cmd, 1, requests),
+        CreateWriter(kReports, ack, 1, reports), CreateReader(kReports, ack, 1, reports));
   }
 
  private:

@@ -54,8 +54,10 @@ void MembersLayout(const Desc& d, std::size_t& offset, std::size_t& align, const
 WireLayout ValueLayout(const Desc& d, const std::string& path) {
   if (IsScalar(d.kind)) return {d.size, d.size};
   switch (d.kind) {
-    case ValueKind::kEnum: return {1, 1};
-    case ValueKind::kString: return {sizeof(char*), alignof(char*)};
+    case ValueKind::kEnum:
+      return {1, 1};
+    case ValueKind::kString:
+      return {sizeof(char*), alignof(char*)};
     case ValueKind::kArray: {
       const WireLayout e = ValueLayout(*d.element, path + "[]");
       return {e.size * d.count, e.align};
@@ -74,7 +76,8 @@ WireLayout ValueLayout(const Desc& d, const std::string& path) {
       MembersLayout(d, offset, align, path);
       return {AlignUp(offset, align), align};
     }
-    default: break;
+    default:
+      break;
   }
   throw std::invalid_argument(path + ": no wire form");
 }
@@ -90,7 +93,8 @@ std::ptrdiff_t OffsetIn(const void* p, const void* origin) {
   return static_cast<const char*>(p) - static_cast<const char*>(origin);
 }
 
-void CompileValue(const Desc& d, const void* value, const void* origin, std::size_t wire_at, std::vector<WireStep>& steps);
+void CompileValue(const Desc& d, const void* value, const void* origin, std::size_t wire_at,
+                  std::vector<WireStep>& steps);
 
 /// The members of struct `d` (a live value at `value`), the first at wire offset `offset`.
 void CompileMembers(const Desc& d, const void* value, const void* origin, std::size_t& offset,
@@ -123,8 +127,12 @@ void AddCopy(WireStep::Code code, std::ptrdiff_t sdk, std::size_t wire, std::siz
       return;
     }
   }
-  steps.push_back({code, static_cast<std::uint32_t>(sdk), static_cast<std::uint32_t>(wire),
-                   static_cast<std::uint32_t>(size), d, {}});
+  steps.push_back({code,
+                   static_cast<std::uint32_t>(sdk),
+                   static_cast<std::uint32_t>(wire),
+                   static_cast<std::uint32_t>(size),
+                   d,
+                   {}});
 }
 
 void CompileValue(const Desc& d, const void* value, const void* origin, std::size_t wire_at,
@@ -133,8 +141,10 @@ void CompileValue(const Desc& d, const void* value, const void* origin, std::siz
   if (d.kind == ValueKind::kBool) return AddCopy(WireStep::kBool, at, wire_at, 1, &d, steps);
   if (IsScalar(d.kind)) return AddCopy(WireStep::kCopy, at, wire_at, d.size, &d, steps);
   switch (d.kind) {
-    case ValueKind::kEnum: return AddCopy(WireStep::kEnum, at, wire_at, 1, &d, steps);
-    case ValueKind::kString: return AddCopy(WireStep::kString, at, wire_at, 0, &d, steps);
+    case ValueKind::kEnum:
+      return AddCopy(WireStep::kEnum, at, wire_at, 1, &d, steps);
+    case ValueKind::kString:
+      return AddCopy(WireStep::kString, at, wire_at, 0, &d, steps);
     case ValueKind::kArray:
       if (d.flat_count > 0 && d.element->kind != ValueKind::kBool) {
         return AddCopy(WireStep::kCopy, OffsetIn(d.element_at(Mut(value), 0), origin), wire_at, d.size, &d, steps);
@@ -161,7 +171,8 @@ void CompileValue(const Desc& d, const void* value, const void* origin, std::siz
       CompileMembers(d, value, origin, offset, steps);
       return;
     }
-    default: return;
+    default:
+      return;
   }
 }
 
@@ -172,7 +183,9 @@ void Write(const std::vector<WireStep>& steps, const char* sdk, std::byte* wire,
     switch (st.code) {
       case WireStep::kCopy:
       case WireStep::kBool:
-      case WireStep::kEnum: std::memcpy(to, from, st.size); break;
+      case WireStep::kEnum:
+        std::memcpy(to, from, st.size);
+        break;
       case WireStep::kString: {
         const char* p = reinterpret_cast<const std::string*>(from)->c_str();
         std::memcpy(to, &p, sizeof p);
@@ -213,8 +226,12 @@ void Read(const std::vector<WireStep>& steps, char* sdk, const std::byte* wire) 
     char* to = sdk + st.sdk;
     const std::byte* from = wire + st.wire;
     switch (st.code) {
-      case WireStep::kCopy: std::memcpy(to, from, st.size); break;
-      case WireStep::kBool: *reinterpret_cast<bool*>(to) = *reinterpret_cast<const std::uint8_t*>(from) != 0; break;
+      case WireStep::kCopy:
+        std::memcpy(to, from, st.size);
+        break;
+      case WireStep::kBool:
+        *reinterpret_cast<bool*>(to) = *reinterpret_cast<const std::uint8_t*>(from) != 0;
+        break;
       case WireStep::kEnum: {
         // An enumerator this build does not know (from a newer peer) reads as the safe one.
         std::uint8_t v = *reinterpret_cast<const std::uint8_t*>(from);
@@ -248,7 +265,9 @@ void Read(const std::vector<WireStep>& steps, char* sdk, const std::byte* wire) 
         }
         break;
       }
-      case WireStep::kPayload: Read(st.steps, static_cast<char*>(st.desc->reset(to)), wire); break;
+      case WireStep::kPayload:
+        Read(st.steps, static_cast<char*>(st.desc->reset(to)), wire);
+        break;
     }
   }
 }

@@ -137,7 +137,7 @@ CutResult CutRecording(const std::filesystem::path& dir, const CutOptions& optio
   const Stamped force(dir / options.force_file, "stamp_s,seq,frame_id,force.x,force.y,force.z,...");
   const Stamped contact(dir / options.contact_file,
                         "stamp_s,seq,frame_id,in_contact,location.x,location.y,location.z,normal_force");
-  auto xyz = [](const Stamped& s, const std::string& field, std::size_t (&out)[3]) {
+  auto xyz = [](const Stamped& s, const std::string& field, std::size_t(&out)[3]) {
     const std::string expected = field + ".x," + field + ".y," + field + ".z";
     for (int i = 0; i < 3; ++i) out[i] = s.csv.Require(field + "." + "xyz"[i], expected);
   };

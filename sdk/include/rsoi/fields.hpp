@@ -136,11 +136,17 @@ struct EnumNames {
 namespace detail {
 
 template <class T>
-concept HasMemberFields = requires { T::RsoiVisitFields([]<auto>(const char*) {}); };
+concept HasMemberFields = requires {
+  T::RsoiVisitFields([]<auto>(const char*){});
+};
 template <class T>
-concept HasFreeFields = requires { RsoiVisitFields(static_cast<T*>(nullptr), []<auto>(const char*) {}); };
+concept HasFreeFields = requires {
+  RsoiVisitFields(static_cast<T*>(nullptr), []<auto>(const char*){});
+};
 template <class E>
-concept DescribedEnum = std::is_enum_v<E> && requires { RsoiDescribeEnum(E{}); };
+concept DescribedEnum = std::is_enum_v<E> && requires {
+  RsoiDescribeEnum(E{});
+};
 
 template <class T>
 struct IsStdVector : std::false_type {};
@@ -179,10 +185,9 @@ constexpr void VisitFieldPointers(Visitor&& visitor) {
 
 /// Calls visitor(name, field) for every field of `message` (const or not), in order.
 template <class T, class Visitor>
-  requires Described<std::remove_const_t<T>>
+requires Described<std::remove_const_t<T>>
 constexpr void ForEachField(T& message, Visitor&& visitor) {
-  VisitFieldPointers<std::remove_const_t<T>>(
-      [&]<auto kMember>(const char* name) { visitor(name, message.*kMember); });
+  VisitFieldPointers<std::remove_const_t<T>>([&]<auto kMember>(const char* name) { visitor(name, message.*kMember); });
 }
 
 /// Number of fields of T.
@@ -200,33 +205,56 @@ namespace detail {
 
 template <class S>
 constexpr ValueKind ScalarKind() {
-  if constexpr (std::is_same_v<S, bool>) return ValueKind::kBool;
-  else if constexpr (std::is_same_v<S, std::int8_t>) return ValueKind::kInt8;
-  else if constexpr (std::is_same_v<S, std::uint8_t>) return ValueKind::kUInt8;
-  else if constexpr (std::is_same_v<S, std::int16_t>) return ValueKind::kInt16;
-  else if constexpr (std::is_same_v<S, std::uint16_t>) return ValueKind::kUInt16;
-  else if constexpr (std::is_same_v<S, std::int32_t>) return ValueKind::kInt32;
-  else if constexpr (std::is_same_v<S, std::uint32_t>) return ValueKind::kUInt32;
-  else if constexpr (std::is_same_v<S, std::int64_t>) return ValueKind::kInt64;
-  else if constexpr (std::is_same_v<S, std::uint64_t>) return ValueKind::kUInt64;
-  else if constexpr (std::is_same_v<S, float>) return ValueKind::kFloat32;
-  else if constexpr (std::is_same_v<S, double>) return ValueKind::kFloat64;
-  else static_assert(sizeof(S) == 0, "not a describable scalar (use a fixed-width integer type)");
+  if constexpr (std::is_same_v<S, bool>)
+    return ValueKind::kBool;
+  else if constexpr (std::is_same_v<S, std::int8_t>)
+    return ValueKind::kInt8;
+  else if constexpr (std::is_same_v<S, std::uint8_t>)
+    return ValueKind::kUInt8;
+  else if constexpr (std::is_same_v<S, std::int16_t>)
+    return ValueKind::kInt16;
+  else if constexpr (std::is_same_v<S, std::uint16_t>)
+    return ValueKind::kUInt16;
+  else if constexpr (std::is_same_v<S, std::int32_t>)
+    return ValueKind::kInt32;
+  else if constexpr (std::is_same_v<S, std::uint32_t>)
+    return ValueKind::kUInt32;
+  else if constexpr (std::is_same_v<S, std::int64_t>)
+    return ValueKind::kInt64;
+  else if constexpr (std::is_same_v<S, std::uint64_t>)
+    return ValueKind::kUInt64;
+  else if constexpr (std::is_same_v<S, float>)
+    return ValueKind::kFloat32;
+  else if constexpr (std::is_same_v<S, double>)
+    return ValueKind::kFloat64;
+  else
+    static_assert(sizeof(S) == 0, "not a describable scalar (use a fixed-width integer type)");
 }
 
 template <class S>
 constexpr const char* ScalarName() {
-  if constexpr (std::is_same_v<S, bool>) return "bool";
-  else if constexpr (std::is_same_v<S, std::int8_t>) return "int8";
-  else if constexpr (std::is_same_v<S, std::uint8_t>) return "uint8";
-  else if constexpr (std::is_same_v<S, std::int16_t>) return "int16";
-  else if constexpr (std::is_same_v<S, std::uint16_t>) return "uint16";
-  else if constexpr (std::is_same_v<S, std::int32_t>) return "int32";
-  else if constexpr (std::is_same_v<S, std::uint32_t>) return "uint32";
-  else if constexpr (std::is_same_v<S, std::int64_t>) return "int64";
-  else if constexpr (std::is_same_v<S, std::uint64_t>) return "uint64";
-  else if constexpr (std::is_same_v<S, float>) return "float32";
-  else return "float64";
+  if constexpr (std::is_same_v<S, bool>)
+    return "bool";
+  else if constexpr (std::is_same_v<S, std::int8_t>)
+    return "int8";
+  else if constexpr (std::is_same_v<S, std::uint8_t>)
+    return "uint8";
+  else if constexpr (std::is_same_v<S, std::int16_t>)
+    return "int16";
+  else if constexpr (std::is_same_v<S, std::uint16_t>)
+    return "uint16";
+  else if constexpr (std::is_same_v<S, std::int32_t>)
+    return "int32";
+  else if constexpr (std::is_same_v<S, std::uint32_t>)
+    return "uint32";
+  else if constexpr (std::is_same_v<S, std::int64_t>)
+    return "int64";
+  else if constexpr (std::is_same_v<S, std::uint64_t>)
+    return "uint64";
+  else if constexpr (std::is_same_v<S, float>)
+    return "float32";
+  else
+    return "float64";
 }
 
 inline constexpr const char* kXyzw[] = {"x", "y", "z", "w"};
@@ -235,8 +263,7 @@ inline void SetFlat(ValueDescription& d) {
   if (IsScalar(d.kind)) {
     d.flat_kind = d.kind;
     d.flat_count = 1;
-  } else if (d.kind == ValueKind::kArray && d.element->flat_count == 1 &&
-             d.size == d.count * d.element->size) {
+  } else if (d.kind == ValueKind::kArray && d.element->flat_count == 1 && d.size == d.count * d.element->size) {
     d.flat_kind = d.element->kind;
     d.flat_count = d.count;
   }
@@ -355,10 +382,14 @@ const ValueDescription& DescriptionOf() {
 // --- the field-list macros --------------------------------------------------------------------
 
 #define RSOI_DETAIL_PARENS ()
-#define RSOI_DETAIL_EXPAND(...) RSOI_DETAIL_EXPAND4(RSOI_DETAIL_EXPAND4(RSOI_DETAIL_EXPAND4(RSOI_DETAIL_EXPAND4(__VA_ARGS__))))
-#define RSOI_DETAIL_EXPAND4(...) RSOI_DETAIL_EXPAND3(RSOI_DETAIL_EXPAND3(RSOI_DETAIL_EXPAND3(RSOI_DETAIL_EXPAND3(__VA_ARGS__))))
-#define RSOI_DETAIL_EXPAND3(...) RSOI_DETAIL_EXPAND2(RSOI_DETAIL_EXPAND2(RSOI_DETAIL_EXPAND2(RSOI_DETAIL_EXPAND2(__VA_ARGS__))))
-#define RSOI_DETAIL_EXPAND2(...) RSOI_DETAIL_EXPAND1(RSOI_DETAIL_EXPAND1(RSOI_DETAIL_EXPAND1(RSOI_DETAIL_EXPAND1(__VA_ARGS__))))
+#define RSOI_DETAIL_EXPAND(...) \
+  RSOI_DETAIL_EXPAND4(RSOI_DETAIL_EXPAND4(RSOI_DETAIL_EXPAND4(RSOI_DETAIL_EXPAND4(__VA_ARGS__))))
+#define RSOI_DETAIL_EXPAND4(...) \
+  RSOI_DETAIL_EXPAND3(RSOI_DETAIL_EXPAND3(RSOI_DETAIL_EXPAND3(RSOI_DETAIL_EXPAND3(__VA_ARGS__))))
+#define RSOI_DETAIL_EXPAND3(...) \
+  RSOI_DETAIL_EXPAND2(RSOI_DETAIL_EXPAND2(RSOI_DETAIL_EXPAND2(RSOI_DETAIL_EXPAND2(__VA_ARGS__))))
+#define RSOI_DETAIL_EXPAND2(...) \
+  RSOI_DETAIL_EXPAND1(RSOI_DETAIL_EXPAND1(RSOI_DETAIL_EXPAND1(RSOI_DETAIL_EXPAND1(__VA_ARGS__))))
 #define RSOI_DETAIL_EXPAND1(...) __VA_ARGS__
 #define RSOI_DETAIL_FOR_EACH(macro, ...) __VA_OPT__(RSOI_DETAIL_EXPAND(RSOI_DETAIL_FOR_EACH_HELPER(macro, __VA_ARGS__)))
 #define RSOI_DETAIL_FOR_EACH_HELPER(macro, a1, ...) \
@@ -369,22 +400,22 @@ const ValueDescription& DescriptionOf() {
 /// The field list of a struct, written inside it after its members: RSOI_FIELDS(Wrench, header,
 /// force, torque). Every member that matters must be listed, in declaration order (the DDS wire
 /// layout follows this order); a test in the SDK checks the standard types list all of theirs.
-#define RSOI_FIELDS(Type, ...)                                                  \
-  static constexpr const char* RsoiStructName() { return #Type; }              \
-  template <class RsoiVisitor>                                                  \
-  static constexpr void RsoiVisitFields(RsoiVisitor&& rsoi_visitor) {           \
-    using RsoiSelf = Type;                                                      \
-    RSOI_DETAIL_FOR_EACH(RSOI_DETAIL_FIELD, __VA_ARGS__)                        \
-  }                                                                             \
+#define RSOI_FIELDS(Type, ...)                                        \
+  static constexpr const char* RsoiStructName() { return #Type; }     \
+  template <class RsoiVisitor>                                        \
+  static constexpr void RsoiVisitFields(RsoiVisitor&& rsoi_visitor) { \
+    using RsoiSelf = Type;                                            \
+    RSOI_DETAIL_FOR_EACH(RSOI_DETAIL_FIELD, __VA_ARGS__)              \
+  }                                                                   \
   static_assert(true)
 
 /// The field list of a struct you cannot edit, at namespace scope in the struct's namespace.
 /// (RsoiStructName is then the name as written here.)
-#define RSOI_DESCRIBE_FIELDS(Type, ...)                                                            \
-  constexpr const char* RsoiStructName(Type*) { return #Type; }                                    \
-  template <class RsoiVisitor>                                                                     \
-  constexpr void RsoiVisitFields(Type*, RsoiVisitor&& rsoi_visitor) {                              \
-    using RsoiSelf = Type;                                                                         \
-    RSOI_DETAIL_FOR_EACH(RSOI_DETAIL_FIELD, __VA_ARGS__)                                           \
-  }                                                                                                \
+#define RSOI_DESCRIBE_FIELDS(Type, ...)                               \
+  constexpr const char* RsoiStructName(Type*) { return #Type; }       \
+  template <class RsoiVisitor>                                        \
+  constexpr void RsoiVisitFields(Type*, RsoiVisitor&& rsoi_visitor) { \
+    using RsoiSelf = Type;                                            \
+    RSOI_DETAIL_FOR_EACH(RSOI_DETAIL_FIELD, __VA_ARGS__)              \
+  }                                                                   \
   static_assert(true)

@@ -4,8 +4,8 @@
 
 #include <memory>
 
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include "common/text.hpp"
 #include "loader/library.hpp"
@@ -54,11 +54,13 @@ std::string ConformanceReport::ToJson() const {
   json checks_json = json::array();
   for (const auto& c : checks) {
     checks_json.push_back({{"name", c.name},
-                           {"outcome", c.outcome == Outcome::kPass ? "pass" : c.outcome == Outcome::kFail ? "fail" : "skip"},
+                           {"outcome", c.outcome == Outcome::kPass   ? "pass"
+                                       : c.outcome == Outcome::kFail ? "fail"
+                                                                     : "skip"},
                            {"message", c.message}});
   }
-  return json{{"target", target}, {"plugin", plugin}, {"plugin_json", plugin_json}, {"library", library},
-              {"passed", passed()}, {"checks", checks_json}}
+  return json{{"target", target},   {"plugin", plugin},   {"plugin_json", plugin_json},
+              {"library", library}, {"passed", passed()}, {"checks", checks_json}}
       .dump(2);
 }
 
@@ -89,8 +91,8 @@ fs::path Resolve(Context& ctx, std::string& problem) {
   const fs::path p(target);
   if (p.extension() == ".json") return p;
   if (p.extension() == ".so" || fs::is_regular_file(p)) return p.parent_path() / "plugin.json";
-  const auto dirs = ctx.options.search_default_paths ? framework::PluginSearchPath(ctx.options.plugin_path)
-                                                     : ctx.options.plugin_path;
+  const auto dirs =
+      ctx.options.search_default_paths ? framework::PluginSearchPath(ctx.options.plugin_path) : ctx.options.plugin_path;
   const auto registry = framework::PluginRegistry::Discover(dirs);
   if (const PluginInfo* found = registry.Find(target)) return found->manifest_path;
   std::string searched;
@@ -212,7 +214,8 @@ void CheckConfigSchema(Context& ctx) {
     detail::Rig rig(info, ctx.library, 1, true);
     const auto level = spdlog::get_level();
     spdlog::set_level(spdlog::level::off);  // the failure below is the expected outcome
-    const bool configured = rig.instance(0).Configure(Config::Parse(broken->first.dump(), "<broken config>", "/config"));
+    const bool configured =
+        rig.instance(0).Configure(Config::Parse(broken->first.dump(), "<broken config>", "/config"));
     spdlog::set_level(level);
     ctx.Add(kCheckConfigSchema, Outcome::kPass,
             "example accepted; broken config (" + broken->second + ") refused: " + d.front().message +
@@ -243,7 +246,8 @@ void CheckLifecycle(Context& ctx) {
     if (!phase(round == 0 ? "activate" : "re-activate", dut.Activate(rig.now()))) break;
     for (int i = 0; i < n && dut.state() == LifecycleState::kActive; ++i) rig.Step(true);
     if (!phase((std::string("stepping ") + std::to_string(n) + " times after " + which + "activation").c_str(),
-               dut.state() == LifecycleState::kActive && dut.stats().steps == static_cast<std::uint64_t>((round + 1) * n))) {
+               dut.state() == LifecycleState::kActive &&
+                   dut.stats().steps == static_cast<std::uint64_t>((round + 1) * n))) {
       break;
     }
     if (!phase("deactivate", dut.Deactivate(rig.now()))) break;
@@ -260,8 +264,9 @@ void CheckLifecycle(Context& ctx) {
   if (dut.stats().errors == 0) {
     ctx.Add(kCheckNoEscape, Outcome::kPass, "no hook threw or returned kError");
   } else {
-    ctx.Add(kCheckNoEscape, Outcome::kFail, "after " + std::to_string(dut.stats().steps) + " step(s): " +
-                                                dut.stats().last_error + " (the runtime contained it)");
+    ctx.Add(kCheckNoEscape, Outcome::kFail,
+            "after " + std::to_string(dut.stats().steps) + " step(s): " + dut.stats().last_error +
+                " (the runtime contained it)");
   }
 }
 
@@ -464,8 +469,9 @@ void CheckUnloads(Context& ctx) {
   }
   ::dlclose(handle);
   ctx.Add(kCheckUnloads, Outcome::kFail,
-          path + " stays loaded after its last instance and handle were released (a thread still running, a "
-                 "unique symbol, or a static it registered elsewhere keeps it mapped)");
+          path +
+              " stays loaded after its last instance and handle were released (a thread still running, a "
+              "unique symbol, or a static it registered elsewhere keeps it mapped)");
 }
 
 }  // namespace

@@ -96,8 +96,8 @@ Rig::Rig(const framework::PluginInfo& info, std::shared_ptr<framework::PluginLib
       // A standard type, or the plugin's own type when it has a field list (its samples are
       // generated from that list like the standard ones').
       const TypeOps* declared = rsoi::detail::PortAccess::DeclaredType(*port);
-      const TypeOps* type = spec.type_name == kAnyTypeName ? StandardType("rsoi.msg.Wrench/1")
-                                                           : StandardType(spec.FullType());
+      const TypeOps* type =
+          spec.type_name == kAnyTypeName ? StandardType("rsoi.msg.Wrench/1") : StandardType(spec.FullType());
       if (type == nullptr && declared != nullptr && declared->description != nullptr) type = declared;
       if (type == nullptr) {
         if (i == 0) unfed_.push_back(spec.name + " (" + spec.FullType() + ")");
@@ -105,8 +105,7 @@ Rig::Rig(const framework::PluginInfo& info, std::shared_ptr<framework::PluginLib
       }
       Feed feed{type, std::make_unique<framework::IntraChannel>(*type, framework::Policy::kLatest, 1, false),
                 type->create()};
-      rsoi::detail::PortAccess::BindReader(*dynamic_cast<InputPortBase*>(port.get()), feed.channel.get(),
-                                           5 * period_);
+      rsoi::detail::PortAccess::BindReader(*dynamic_cast<InputPortBase*>(port.get()), feed.channel.get(), 5 * period_);
       feeds_.push_back(std::move(feed));
     }
     instances_.push_back(std::make_unique<framework::Instance>(decl, info, std::move(loaded)));

@@ -77,8 +77,18 @@ class RsoiProcess {
 
 std::vector<std::string> Args(const std::string& manifest, const std::string& process, const fs::path& out, int domain,
                               const std::string& partition, double duration) {
-  return {kDir + manifest, "--process", process, "--out", out.string(), "--domain-id", std::to_string(domain),
-          "--partition", partition, "--duration", std::to_string(duration), "-q"};
+  return {kDir + manifest,
+          "--process",
+          process,
+          "--out",
+          out.string(),
+          "--domain-id",
+          std::to_string(domain),
+          "--partition",
+          partition,
+          "--duration",
+          std::to_string(duration),
+          "-q"};
 }
 
 json Summary(const fs::path& out) {
@@ -201,7 +211,8 @@ TEST(MultiProcess, DifferentPartitionsOrDomainsNeverSeeEachOther) {
   const std::string part = Partition("isolation");
   // Same domain, other partition; and same partition, other domain.
   RsoiProcess robot_a(Args("two_process.json", "robot", out / "robot_a", 43, part + ".a", 2.0), out / "robot_a.log");
-  RsoiProcess vision_a(Args("two_process.json", "vision", out / "vision_a", 43, part + ".b", 2.0), out / "vision_a.log");
+  RsoiProcess vision_a(Args("two_process.json", "vision", out / "vision_a", 43, part + ".b", 2.0),
+                       out / "vision_a.log");
   RsoiProcess robot_b(Args("two_process.json", "robot", out / "robot_b", 44, part, 2.0), out / "robot_b.log");
   RsoiProcess vision_b(Args("two_process.json", "vision", out / "vision_b", 45, part, 2.0), out / "vision_b.log");
   for (auto* p : {&robot_a, &vision_a, &robot_b, &vision_b}) {
@@ -254,9 +265,18 @@ TEST(MultiProcess, TheTwoComputersManifestRunsAsTwoProcesses) {
   const fs::path out = Temp("two_computers");
   const std::string part = Partition("two_computers");
   auto args = [&](const std::string& process) {
-    return std::vector<std::string>{"manifests/rsoi_two_computers.json", "--process", process, "--out",
-                                    (out / process).string(), "--domain-id", "49", "--partition", part,
-                                    "--duration", "8", "-q"};
+    return std::vector<std::string>{"manifests/rsoi_two_computers.json",
+                                    "--process",
+                                    process,
+                                    "--out",
+                                    (out / process).string(),
+                                    "--domain-id",
+                                    "49",
+                                    "--partition",
+                                    part,
+                                    "--duration",
+                                    "8",
+                                    "-q"};
   };
   RsoiProcess robot(args("robot"), out / "robot.log");
   RsoiProcess vision(args("vision"), out / "vision.log");
@@ -297,8 +317,7 @@ TEST(MultiProcess, ACriticalFaultInOneProcessPutsEveryLocalInstanceInItsSafeStat
   // The other process's instance is a hole in this process's list of instances: the critical stop
   // must reach every local instance and skip the rest (it crashed with SIGSEGV here before).
   const fs::path out = Temp("split_critical");
-  RsoiProcess robot(Args("split_critical.json", "robot", out, 47, Partition("split_critical"), 2.0),
-                    out / "robot.log");
+  RsoiProcess robot(Args("split_critical.json", "robot", out, 47, Partition("split_critical"), 2.0), out / "robot.log");
   EXPECT_EQ(robot.Wait(), 3) << Slurp(out / "robot.log");
   const json s = Summary(out);
   EXPECT_EQ(s["process"], "robot");
@@ -315,9 +334,9 @@ TEST(MultiProcess, RunWithoutProcessRefusesASplitManifestWithAHint) {
   const fs::path out = Temp("refuse");
   RsoiProcess all({kDir + "two_process.json", "--out", out.string(), "-q"}, out / "all.log");
   EXPECT_EQ(all.Wait(), 1);
-  EXPECT_NE(Slurp(out / "all.log").find("start one rsoi per process: rsoi run " + kDir +
-                                        "two_process.json --process vision; rsoi run " + kDir +
-                                        "two_process.json --process robot"),
+  EXPECT_NE(Slurp(out / "all.log")
+                .find("start one rsoi per process: rsoi run " + kDir + "two_process.json --process vision; rsoi run " +
+                      kDir + "two_process.json --process robot"),
             std::string::npos)
       << Slurp(out / "all.log");
 }
@@ -326,8 +345,9 @@ TEST(MultiProcess, AnUnknownProcessNameIsRefusedWithTheNearestOne) {
   const fs::path out = Temp("unknown_process");
   RsoiProcess p({kDir + "two_process.json", "--process", "robto", "--out", out.string(), "-q"}, out / "p.log");
   EXPECT_EQ(p.Wait(), 1);
-  EXPECT_EQ(Slurp(out / "p.log"), kDir + "two_process.json: --process \"robto\" names no process of this manifest "
-                                          "(did you mean \"robot\"?) (processes: \"vision\", \"robot\")\n");
+  EXPECT_EQ(Slurp(out / "p.log"), kDir +
+                                      "two_process.json: --process \"robto\" names no process of this manifest "
+                                      "(did you mean \"robot\"?) (processes: \"vision\", \"robot\")\n");
 }
 
 TEST(MultiProcess, SplitDeploymentsOnTheSimClockAreRefused) {
@@ -346,7 +366,8 @@ TEST(MultiProcess, SplitDeploymentsOnTheSimClockAreRefused) {
 
 TEST(MultiProcess, SigtermStopsAProcessCleanlyWithItsSummary) {
   const fs::path out = Temp("sigterm");
-  RsoiProcess robot(Args("two_process.json", "robot", out / "robot", 47, Partition("sigterm"), 30.0), out / "robot.log");
+  RsoiProcess robot(Args("two_process.json", "robot", out / "robot", 47, Partition("sigterm"), 30.0),
+                    out / "robot.log");
   Sleep(1.0);
   robot.Signal(SIGTERM);
   EXPECT_EQ(robot.Wait(), 0);

@@ -4,8 +4,8 @@
 // give byte-identical CSV; and the simulation runs at least 20x faster than real time.
 #include <sys/wait.h>
 
-#include <algorithm>
 #include <unistd.h>
+#include <algorithm>
 
 #include <array>
 #include <cmath>
@@ -51,8 +51,8 @@ class Teleoperation : public ::testing::Test {
     // One run serves every test; the determinism test makes the second itself.
     for (int k = 0; k < 1; ++k) {
       // One directory per process: ctest runs each test of this suite as its own process, in parallel.
-      dirs_[k] = fs::path(::testing::TempDir()) /
-                 ("rsoi_teleoperation_" + std::to_string(getpid()) + "_" + std::to_string(k));
+      dirs_[k] =
+          fs::path(::testing::TempDir()) / ("rsoi_teleoperation_" + std::to_string(getpid()) + "_" + std::to_string(k));
       fs::remove_all(dirs_[k]);
       summary_[k] = RunRsoi("run manifests/teleoperation.json --json --out " + dirs_[k].string(), &codes_[k]);
     }
@@ -95,7 +95,8 @@ TEST_F(Teleoperation, SlaveTracksMasterInFreeSpace) {
     const auto s = slave.RowAt(t);
     ASSERT_GE(s, 0);
     xm.push_back({master.At(r, "position.x"), master.At(r, "position.y"), master.At(r, "position.z")});
-    xs.push_back({slave.At(static_cast<std::size_t>(s), "position.x"), slave.At(static_cast<std::size_t>(s), "position.y"),
+    xs.push_back({slave.At(static_cast<std::size_t>(s), "position.x"),
+                  slave.At(static_cast<std::size_t>(s), "position.y"),
                   slave.At(static_cast<std::size_t>(s), "position.z")});
   }
   auto rms = [&](std::size_t lag) {
@@ -124,9 +125,10 @@ TEST_F(Teleoperation, SlaveTracksMasterInFreeSpace) {
     }
   }
   const double tau = num / den;
-  std::printf("free-space tracking: RMS error %.3f mm, max %.3f mm, lag %.2f ms (best whole-tick shift %zu ms, "
-              "residual RMS after removing the lag %.3f mm; master travel up to %.1f mm)\n",
-              rms(0) * 1e3, max_error * 1e3, tau * 1e3, lag, rms(lag) * 1e3, travel * 1e3);
+  std::printf(
+      "free-space tracking: RMS error %.3f mm, max %.3f mm, lag %.2f ms (best whole-tick shift %zu ms, "
+      "residual RMS after removing the lag %.3f mm; master travel up to %.1f mm)\n",
+      rms(0) * 1e3, max_error * 1e3, tau * 1e3, lag, rms(lag) * 1e3, travel * 1e3);
   EXPECT_LT(tau, 5e-3) << "lag under 5 ms";
   EXPECT_GT(travel, 0.01) << "the master really moved";
   EXPECT_LT(rms(0), 0.5e-3) << "RMS tracking error under 0.5 mm";

@@ -10,7 +10,9 @@
 
 namespace rsoi::framework::dds::testing {
 
-inline msg::Header Head(std::uint64_t seq) { return {1'234'567'890'123 + static_cast<TimeNs>(seq), "frame_" + std::to_string(seq), seq}; }
+inline msg::Header Head(std::uint64_t seq) {
+  return {1'234'567'890'123 + static_cast<TimeNs>(seq), "frame_" + std::to_string(seq), seq};
+}
 
 /// A distinctive value of T: hand-written below for the wave-1 types (an oracle independent of
 /// the field lists), the SDK's generated sample otherwise.
@@ -22,31 +24,45 @@ T Sample() {
 }
 
 template <>
-inline msg::Vector3 Sample() { return {Head(1), {1.5, -2.25, 3e-9}}; }
+inline msg::Vector3 Sample() {
+  return {Head(1), {1.5, -2.25, 3e-9}};
+}
 template <>
 inline msg::Pose Sample() {
   return {Head(2), {0.1, 0.2, -0.3}, Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()))};
 }
 template <>
-inline msg::Twist Sample() { return {Head(3), {1, 2, 3}, {-4, -5, -6}}; }
+inline msg::Twist Sample() {
+  return {Head(3), {1, 2, 3}, {-4, -5, -6}};
+}
 template <>
-inline msg::Wrench Sample() { return {Head(4), {0.5, -1.5, 2.5}, {1e-3, -2e-3, 3e-3}}; }
+inline msg::Wrench Sample() {
+  return {Head(4), {0.5, -1.5, 2.5}, {1e-3, -2e-3, 3e-3}};
+}
 template <>
 inline msg::Transform Sample() {
   return {Head(5), "tool_tip", {0.01, 0.02, 0.03}, Eigen::Quaterniond(0.5, 0.5, -0.5, 0.5)};
 }
 template <>
-inline msg::JointState Sample() { return {Head(6), {"j1", "j2", "j3"}, {0.1, 0.2, 0.3}, {1, 2, 3}, {-1, -2, -3}}; }
+inline msg::JointState Sample() {
+  return {Head(6), {"j1", "j2", "j3"}, {0.1, 0.2, 0.3}, {1, 2, 3}, {-1, -2, -3}};
+}
 template <>
-inline msg::OperatingState Sample() { return {Head(7), msg::OperatingState::State::kPaused, true, true}; }
+inline msg::OperatingState Sample() {
+  return {Head(7), msg::OperatingState::State::kPaused, true, true};
+}
 template <>
-inline msg::StateCommand Sample() { return {Head(8), msg::StateCommand::Command::kResume}; }
+inline msg::StateCommand Sample() {
+  return {Head(8), msg::StateCommand::Command::kResume};
+}
 template <>
-inline msg::ContactEvent Sample() { return {Head(9), true, {0.01, -0.02, 0.05}, 1.75}; }
+inline msg::ContactEvent Sample() {
+  return {Head(9), true, {0.01, -0.02, 0.05}, 1.75};
+}
 template <>
 inline msg::TissueEstimate Sample() {
-  return {Head(10), "hunt_crossley", {"k", "b", "n", "a0"}, {120.0, 3.5, 1.4, -0.2}, 120.0, 0.85, true, 0.012,
-          true, {0.03, 0.04, 0.0}};
+  return {Head(10), "hunt_crossley",  {"k", "b", "n", "a0"}, {120.0, 3.5, 1.4, -0.2}, 120.0, 0.85, true, 0.012,
+          true,     {0.03, 0.04, 0.0}};
 }
 inline msg::Image MakeImage(std::uint32_t w, std::uint32_t h, std::uint8_t seed) {
   msg::Image im;
@@ -61,9 +77,13 @@ inline msg::Image MakeImage(std::uint32_t w, std::uint32_t h, std::uint8_t seed)
   return im;
 }
 template <>
-inline msg::Image Sample() { return MakeImage(64, 48, 7); }
+inline msg::Image Sample() {
+  return MakeImage(64, 48, 7);
+}
 template <>
-inline msg::StereoImage Sample() { return {Head(12), MakeImage(32, 24, 1), MakeImage(32, 24, 2)}; }
+inline msg::StereoImage Sample() {
+  return {Head(12), MakeImage(32, 24, 1), MakeImage(32, 24, 2)};
+}
 template <>
 inline msg::CameraInfo Sample() {
   msg::CameraInfo c;
@@ -95,11 +115,17 @@ inline msg::PointCloud MakeCloud(std::size_t n, bool extras) {
   return c;
 }
 template <>
-inline msg::PointCloud Sample() { return MakeCloud(1000, true); }
+inline msg::PointCloud Sample() {
+  return MakeCloud(1000, true);
+}
 template <>
-inline msg::Polygon2D Sample() { return {Head(15), {{1, 2}, {3, 4}, {5, -6}}}; }
+inline msg::Polygon2D Sample() {
+  return {Head(15), {{1, 2}, {3, 4}, {5, -6}}};
+}
 template <>
-inline msg::ModeCommand Sample() { return {Head(16), "palpation", 42}; }
+inline msg::ModeCommand Sample() {
+  return {Head(16), "palpation", 42};
+}
 template <>
 inline msg::ModeAck Sample() {
   return {Head(17), 42, "palpation", "teleoperation", true, "ok", {"estimator", "overlay"}, {"fixture"}};

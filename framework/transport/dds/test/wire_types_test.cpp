@@ -19,7 +19,8 @@ template <class T>
 T ThroughWire(const T& value) {
   const WireType* type = FindWireType(T::kTypeName, T::kTypeVersion);
   EXPECT_NE(type, nullptr) << T::kTypeName;
-  std::vector<std::max_align_t> wire((type->descriptor->m_size + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t));
+  std::vector<std::max_align_t> wire((type->descriptor->m_size + sizeof(std::max_align_t) - 1) /
+                                     sizeof(std::max_align_t));
   WriteScratch scratch;
   type->ToWire(&value, wire.data(), scratch);
   T back;

@@ -25,8 +25,9 @@ class CsvSink final : public rsoi::Component {
     if (type == nullptr) throw std::runtime_error("input \"in\" is not connected");
     std::vector<std::string> columns;
     if (!rsoi::msg::CsvColumns(*type, columns)) {
-      throw std::runtime_error(std::string("csv_sink records message types with a field list (RSOI_FIELDS); \"in\" carries ") +
-                               rsoi::FullTypeName(type->name, type->version) + ", which has none");
+      throw std::runtime_error(
+          std::string("csv_sink records message types with a field list (RSOI_FIELDS); \"in\" carries ") +
+          rsoi::FullTypeName(type->name, type->version) + ", which has none");
     }
     path_ = OutputPath(name);
     file_ = std::fopen(path_.c_str(), "w");

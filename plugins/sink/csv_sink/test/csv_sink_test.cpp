@@ -24,8 +24,9 @@ class CsvSinkTest : public ::testing::Test {
 
 TEST_F(CsvSinkTest, RecordsEveryQueuedSampleWithTheTypesColumns) {
   json m = testing::DeploymentHarness::Manifest(0.003);
-  m["instances"] = {{{"id", "s"}, {"plugin", "signal_source"}, {"config", {{"shape", "ramp"}, {"amplitude", {1000, 0, 0}}}}},
-                    {{"id", "rec"}, {"plugin", "csv_sink"}, {"config", {{"file", "w.csv"}}}}};
+  m["instances"] = {
+      {{"id", "s"}, {"plugin", "signal_source"}, {"config", {{"shape", "ramp"}, {"amplitude", {1000, 0, 0}}}}},
+      {{"id", "rec"}, {"plugin", "csv_sink"}, {"config", {{"file", "w.csv"}}}}};
   m["connections"] = {{{"from", "s.wrench"}, {"to", "rec.in"}, {"policy", "queue"}, {"depth", 4}}};
   auto& d = h_.Create(m);
   ASSERT_EQ(d.Run(), framework::ExitCode::kOk);

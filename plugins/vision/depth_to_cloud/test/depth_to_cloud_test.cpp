@@ -87,7 +87,8 @@ TEST_F(DepthToCloudTest, EveryPointIsItsPixelBackProjectedWithItsColour) {
     EXPECT_FLOAT_EQ(pts.xyz[i].z(), static_cast<float>(z));
     EXPECT_NEAR(pts.xyz[i].x(), z * (c - cx) / fx, 1e-6);
     EXPECT_NEAR(pts.xyz[i].y(), z * (r - cy) / fy, 1e-6);
-    const std::uint8_t* p = left.data->data() + static_cast<std::size_t>(r) * left.stride + 3u * static_cast<std::size_t>(c);
+    const std::uint8_t* p =
+        left.data->data() + static_cast<std::size_t>(r) * left.stride + 3u * static_cast<std::size_t>(c);
     EXPECT_EQ(pts.rgb[i], (std::array<std::uint8_t, 3>{p[0], p[1], p[2]}));
   }
 }

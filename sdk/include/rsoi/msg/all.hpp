@@ -14,8 +14,8 @@ template <class... T>
 struct TypeList {};
 
 /// Every standard message type. A new one is added here, beside its struct and field list.
-using StandardTypeList = TypeList<Vector3, Pose, Twist, Wrench, Transform, JointState, OperatingState, StateCommand,
-                                  ContactEvent, TissueEstimate, PointCloud, Image, StereoImage, CameraInfo, Polygon2D,
-                                  ModeCommand, ModeAck, Float64Array>;
+using StandardTypeList =
+    TypeList<Vector3, Pose, Twist, Wrench, Transform, JointState, OperatingState, StateCommand, ContactEvent,
+             TissueEstimate, PointCloud, Image, StereoImage, CameraInfo, Polygon2D, ModeCommand, ModeAck, Float64Array>;
 
 }  // namespace rsoi::msg

@@ -22,6 +22,6 @@ struct Header {
 }  // namespace rsoi::msg
 
 /// Declares the registered name and version of a message struct.
-#define RSOI_MESSAGE_TYPE(name_literal, version_int)              \
+#define RSOI_MESSAGE_TYPE(name_literal, version_int)          \
   static constexpr std::string_view kTypeName = name_literal; \
   static constexpr int kTypeVersion = version_int

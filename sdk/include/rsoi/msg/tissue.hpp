@@ -28,7 +28,7 @@ struct TissueEstimate {
   double stiffness = 0.0;                    ///< N/m (or model-specific SI unit)
   double stiffness_index = 0.0;              ///< K = k x_c^n (N)
   bool converged = false;
-  double residual = 0.0;                     ///< |f - f_hat| (N)
+  double residual = 0.0;  ///< |f - f_hat| (N)
   bool in_contact = false;
   Eigen::Vector3d contact_location = Eigen::Vector3d::Zero();  ///< palpated point (m)
   RSOI_FIELDS(TissueEstimate, header, model, parameter_names, parameters, stiffness, stiffness_index, converged,

@@ -41,21 +41,21 @@ struct CameraInfo {
   std::uint32_t width = 0;
   std::uint32_t height = 0;
   std::string distortion_model = "plumb_bob";
-  std::vector<double> d;                    ///< distortion coefficients
-  std::array<double, 9> k{};                ///< intrinsics
+  std::vector<double> d;                               ///< distortion coefficients
+  std::array<double, 9> k{};                           ///< intrinsics
   std::array<double, 9> r{1, 0, 0, 0, 1, 0, 0, 0, 1};  ///< rectification
-  std::array<double, 12> p{};               ///< projection
-  double baseline_m = 0.0;                  ///< stereo baseline (m), 0 for a single camera
+  std::array<double, 12> p{};                          ///< projection
+  double baseline_m = 0.0;                             ///< stereo baseline (m), 0 for a single camera
   RSOI_FIELDS(CameraInfo, header, width, height, distortion_model, d, k, r, p, baseline_m);
 };
 
 /// Points of a cloud, struct-of-arrays; optional arrays are empty or of size().
 struct PointCloudData {
-  std::vector<Eigen::Vector3f> xyz;      ///< m
-  std::vector<Eigen::Vector3f> normals;  ///< unit, optional
+  std::vector<Eigen::Vector3f> xyz;              ///< m
+  std::vector<Eigen::Vector3f> normals;          ///< unit, optional
   std::vector<std::array<std::uint8_t, 3>> rgb;  ///< optional
-  std::vector<std::int32_t> row;         ///< source image row, optional
-  std::vector<std::int32_t> col;         ///< source image column, optional
+  std::vector<std::int32_t> row;                 ///< source image row, optional
+  std::vector<std::int32_t> col;                 ///< source image column, optional
   std::size_t size() const { return xyz.size(); }
   RSOI_FIELDS(PointCloudData, xyz, normals, rgb, row, col);
 };

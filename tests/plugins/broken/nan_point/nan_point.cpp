@@ -8,7 +8,8 @@
 namespace {
 std::shared_ptr<const rsoi::msg::PointCloudData> Grid(bool with_nan) {
   auto d = std::make_shared<rsoi::msg::PointCloudData>();
-  for (int i = 0; i < 100; ++i) d->xyz.emplace_back(0.001f * static_cast<float>(i % 10), 0.001f * static_cast<float>(i / 10), 0.1f);
+  for (int i = 0; i < 100; ++i)
+    d->xyz.emplace_back(0.001f * static_cast<float>(i % 10), 0.001f * static_cast<float>(i / 10), 0.1f);
   if (with_nan) d->xyz[42].z() = std::numeric_limits<float>::quiet_NaN();
   return d;
 }
