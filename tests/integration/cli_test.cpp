@@ -45,7 +45,7 @@ std::string Slurp(const fs::path& p) {
 }
 
 fs::path Temp(const std::string& name) {
-  const fs::path p = fs::path(::testing::TempDir()) / ("rsoi_cli_" + name);
+  const fs::path p = fs::path(::testing::TempDir()) / ("rsoi_cli_" + std::to_string(getpid()) + "_" + name);
   fs::remove_all(p);
   return p;
 }

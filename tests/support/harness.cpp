@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 namespace rsoi::testing {
 
@@ -15,7 +16,7 @@ std::string CurrentTestName() {
 }
 
 DeploymentHarness::DeploymentHarness(std::vector<fs::path> plugin_dirs, std::string name)
-    : plugin_dirs_(std::move(plugin_dirs)), dir_(fs::path(::testing::TempDir()) / ("rsoi_" + name)) {
+    : plugin_dirs_(std::move(plugin_dirs)), dir_(fs::path(::testing::TempDir()) / ("rsoi_" + std::to_string(getpid()) + "_" + name)) {
   fs::remove_all(dir_);
   fs::create_directories(dir_);
   output_dir_ = (dir_ / "out").string();

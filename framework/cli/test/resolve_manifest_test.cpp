@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "cli/commands.hpp"
 
@@ -16,7 +17,8 @@ namespace fs = std::filesystem;
 class ResolveManifestTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    root_ = fs::path(::testing::TempDir()) / "rsoi_resolve_manifest";
+    root_ = fs::path(::testing::TempDir()) / ("rsoi_resolve_manifest_" + std::to_string(getpid()) + "_" +
+                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(root_);
     for (const char* f : {"source/palpation.json", "source/hello.json", "share/palpation.json",
                           "share/virtual_fixture.json", "share/notes.txt"}) {
@@ -24,6 +26,7 @@ class ResolveManifestTest : public ::testing::Test {
       std::ofstream(root_ / f) << "{}";
     }
   }
+  void TearDown() override { fs::remove_all(root_); }
   std::vector<fs::path> Dirs() const { return {root_ / "source", root_ / "absent", root_ / "share"}; }
   fs::path root_;
 };

@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "loader/plugin_info.hpp"
 #include "rsoi/abi.hpp"
@@ -31,7 +32,7 @@ TEST(PluginRegistry, DiscoversEveryPluginJsonUnderThePath) {
 }
 
 TEST(PluginRegistry, ReportsABrokenPluginJsonAsAProblemAndKeepsGoing) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "rsoi_broken_plugins" / "p";
+  const fs::path dir = fs::path(::testing::TempDir()) / ("rsoi_broken_plugins_" + std::to_string(getpid())) / "p";
   fs::create_directories(dir);
   std::ofstream(dir / "plugin.json") << R"({"name": "Broken", "version": "1", "kind": "x", "library": "l.so",
                                           "description": "", "ports": []})";

@@ -29,7 +29,7 @@ using rsoi::testing::CsvTable;
 const std::string kDir = "tests/integration/multiprocess/";
 
 fs::path Temp(const std::string& name) {
-  const fs::path p = fs::path(::testing::TempDir()) / ("rsoi_mp_" + name);
+  const fs::path p = fs::path(::testing::TempDir()) / ("rsoi_mp_" + std::to_string(getpid()) + "_" + name);
   fs::remove_all(p);
   fs::create_directories(p);
   return p;

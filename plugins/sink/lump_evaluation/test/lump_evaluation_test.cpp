@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <rsoi/phantom/phantom.hpp>
+#include <unistd.h>
 
 #include "harness.hpp"
 #include "rsoi/msg/all.hpp"
@@ -103,7 +104,7 @@ TEST_F(LumpEvaluationTest, AMapOfTheWrongPlaceScoresBadly) {
   const Eigen::Vector3d origin(0, 0, 0);
   json moved = json::parse(std::ifstream(std::string(RSOI_PHANTOM_DIR) + "/slab.json"));
   moved["lump"]["center_m"] = {0.025, 0.075};
-  const std::string file = ::testing::TempDir() + "/lump_evaluation_slab_moved.json";
+  const std::string file = ::testing::TempDir() + "/lump_evaluation_slab_moved_" + std::to_string(getpid()) + ".json";
   std::ofstream(file) << moved.dump(2);
   const json m = RunGrid("slab.json", origin, 0.005, {{"phantom", file}});
   ASSERT_TRUE(m.is_object());
