@@ -236,10 +236,11 @@ TEST_F(McapTest, EveryPrefixReadsAsTruncated) {
   WriteFile(path, messages, Options(Compression::kZstd, 600));
   const auto bytes = Slurp(path);
   const std::string cut = Path("cut.mcap");
-  std::uint64_t last = 0;
+  std::uint64_t last = messages.size();
   std::set<std::uint64_t> counts;
-  for (std::size_t n = 0; n < bytes.size(); ++n) {
-    Spit(cut, bytes, n);
+  Spit(cut, bytes, bytes.size());
+  for (std::size_t n = bytes.size() - 1; n + 1 > 0; --n) {  // shortened in place, byte by byte: fast
+    fs::resize_file(cut, n);
     FileInfo info;
     std::vector<Message> got;
     ASSERT_NO_THROW(got = ReadAll(cut, &info)) << n;
@@ -247,15 +248,16 @@ TEST_F(McapTest, EveryPrefixReadsAsTruncated) {
     EXPECT_FALSE(info.truncation_note.empty()) << n;
     EXPECT_EQ(info.file_size, n);
     ASSERT_EQ(got.size(), info.message_count) << n;
-    ASSERT_GE(info.message_count, last) << n;
+    ASSERT_LE(info.message_count, last) << n;
     last = info.message_count;
     counts.insert(last);
     // The complete chunks' messages are the first ones written.
     ExpectSame(Sorted({messages.begin(), messages.begin() + static_cast<std::ptrdiff_t>(last)}), got);
     ASSERT_NO_THROW(ReadInfo(cut)) << n;
   }
-  EXPECT_EQ(last, messages.size());
-  EXPECT_GT(counts.size(), 5u);  // the count grew chunk by chunk
+  EXPECT_EQ(last, 0u);
+  EXPECT_EQ(*counts.rbegin(), messages.size());  // with the footer cut off, every message
+  EXPECT_GT(counts.size(), 5u);                  // then fewer, chunk by chunk
 }
 
 TEST_F(McapTest, FlippedByteInAChunkIsACrcError) {
@@ -307,6 +309,38 @@ TEST_F(McapTest, FlippedByteInACompressedChunkIsAnError) {
       }
     }
     EXPECT_GT(errors, 10 * unchanged) << rsoi::mcap::ToString(c);
+  }
+}
+
+// Hostile input: every byte of a file flipped in turn (each bit pattern 0xFF), then read in full.
+// Each read must succeed or throw rsoi::mcap::Error: nothing else (no bad_alloc, no crash).
+TEST_F(McapTest, EveryFlippedByteReadsOrThrowsError) {
+  for (const auto c : {Compression::kNone, Compression::kZstd, Compression::kLz4}) {
+    const std::string path = Path("good.mcap");
+    WriteFile(path, MakeMessages(12), Options(c, 300));
+    const auto bytes = Slurp(path);
+    const std::string bad = Path("bad.mcap");
+    Spit(bad, bytes, bytes.size());
+    std::fstream patch(bad, std::ios::in | std::ios::out | std::ios::binary);  // patched in place: fast
+    int errors = 0;
+    for (std::size_t at = 0; at < bytes.size(); ++at) {
+      const auto put = [&](std::size_t i, std::uint8_t v) {
+        patch.seekp(static_cast<std::streamoff>(i));
+        patch.put(static_cast<char>(v));
+        patch.flush();
+      };
+      if (at > 0) put(at - 1, bytes[at - 1]);
+      put(at, static_cast<std::uint8_t>(bytes[at] ^ 0xFF));
+      try {
+        ReadInfo(bad);
+        ReadAll(bad);
+      } catch (const Error&) {
+        ++errors;
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << rsoi::mcap::ToString(c) << " byte " << at << ": not an rsoi::mcap::Error: " << e.what();
+      }
+    }
+    EXPECT_GT(errors, 0);
   }
 }
 
