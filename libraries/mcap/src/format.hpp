@@ -32,10 +32,10 @@ enum Op : std::uint8_t {
   kOpDataEnd = 0x0F,
 };
 
-inline constexpr std::size_t kRecordHeaderSize = 9;                     // opcode u8, length u64
-inline constexpr std::size_t kFooterContentSize = 8 + 8 + 4;            // two u64 and a u32
+inline constexpr std::size_t kRecordHeaderSize = 9;                                       // opcode u8, length u64
+inline constexpr std::size_t kFooterContentSize = 8 + 8 + 4;                              // two u64 and a u32
 inline constexpr std::size_t kFooterRecordSize = kRecordHeaderSize + kFooterContentSize;  // 29
-inline constexpr std::size_t kMessageFixedSize = 2 + 4 + 8 + 8;          // before the data
+inline constexpr std::size_t kMessageFixedSize = 2 + 4 + 8 + 8;                           // before the data
 
 const char* OpName(std::uint8_t op);
 
@@ -94,9 +94,7 @@ inline void EndRecord(std::vector<std::uint8_t>& b, std::size_t length_at) {
   SetU64(b, length_at, b.size() - length_at - 8);
 }
 
-inline std::uint16_t GetU16(const std::uint8_t* p) {
-  return static_cast<std::uint16_t>(p[0] | (p[1] << 8));
-}
+inline std::uint16_t GetU16(const std::uint8_t* p) { return static_cast<std::uint16_t>(p[0] | (p[1] << 8)); }
 inline std::uint32_t GetU32(const std::uint8_t* p) {
   std::uint32_t v = 0;
   for (int i = 3; i >= 0; --i) v = (v << 8) | p[i];

@@ -21,22 +21,38 @@ namespace rsoi::mcap {
 namespace detail {
 const char* OpName(std::uint8_t op) {
   switch (op) {
-    case kOpHeader: return "Header";
-    case kOpFooter: return "Footer";
-    case kOpSchema: return "Schema";
-    case kOpChannel: return "Channel";
-    case kOpMessage: return "Message";
-    case kOpChunk: return "Chunk";
-    case kOpMessageIndex: return "MessageIndex";
-    case kOpChunkIndex: return "ChunkIndex";
-    case kOpAttachment: return "Attachment";
-    case kOpAttachmentIndex: return "AttachmentIndex";
-    case kOpStatistics: return "Statistics";
-    case kOpMetadata: return "Metadata";
-    case kOpMetadataIndex: return "MetadataIndex";
-    case kOpSummaryOffset: return "SummaryOffset";
-    case kOpDataEnd: return "DataEnd";
-    default: return "unknown";
+    case kOpHeader:
+      return "Header";
+    case kOpFooter:
+      return "Footer";
+    case kOpSchema:
+      return "Schema";
+    case kOpChannel:
+      return "Channel";
+    case kOpMessage:
+      return "Message";
+    case kOpChunk:
+      return "Chunk";
+    case kOpMessageIndex:
+      return "MessageIndex";
+    case kOpChunkIndex:
+      return "ChunkIndex";
+    case kOpAttachment:
+      return "Attachment";
+    case kOpAttachmentIndex:
+      return "AttachmentIndex";
+    case kOpStatistics:
+      return "Statistics";
+    case kOpMetadata:
+      return "Metadata";
+    case kOpMetadataIndex:
+      return "MetadataIndex";
+    case kOpSummaryOffset:
+      return "SummaryOffset";
+    case kOpDataEnd:
+      return "DataEnd";
+    default:
+      return "unknown";
   }
 }
 }  // namespace detail
@@ -110,8 +126,8 @@ struct Cursor {
   }
   void Need(std::uint64_t k, const char* field) const {
     if (n - pos < k) {
-      Bad(std::string(field) + " needs " + std::to_string(k) + " bytes at offset " + std::to_string(pos) +
-          " of its " + std::to_string(n) + "-byte content");
+      Bad(std::string(field) + " needs " + std::to_string(k) + " bytes at offset " + std::to_string(pos) + " of its " +
+          std::to_string(n) + "-byte content");
     }
   }
   std::uint8_t U8(const char* f) {
@@ -312,8 +328,8 @@ class Parser {
     }
     // A valid footer: Footer record then Magic at the very end.
     const std::uint64_t tail = kFooterRecordSize + sizeof kMagic;
-    if (size >= sizeof kMagic + tail && std::memcmp(d + size - 8, kMagic, 8) == 0 &&
-        d[size - tail] == kOpFooter && GetU64(d + size - tail + 1) == kFooterContentSize) {
+    if (size >= sizeof kMagic + tail && std::memcmp(d + size - 8, kMagic, 8) == 0 && d[size - tail] == kOpFooter &&
+        GetU64(d + size - tail + 1) == kFooterContentSize) {
       const std::uint64_t footer_at = size - tail;
       const std::uint64_t summary_start = GetU64(d + footer_at + 9);
       const std::uint64_t summary_offset_start = GetU64(d + footer_at + 17);
@@ -365,8 +381,8 @@ class Parser {
     }
     const std::uint64_t len = GetU64(d + pos + 1);
     if (len > limit - pos - kRecordHeaderSize) {
-      throw Error(path_ + ": " + OpName(got) + " record at byte " + std::to_string(pos) + " claims " + std::to_string(len) +
-                  " bytes, past the end of " +
+      throw Error(path_ + ": " + OpName(got) + " record at byte " + std::to_string(pos) + " claims " +
+                  std::to_string(len) + " bytes, past the end of " +
                   (limit == file_.size() ? "the file (" + std::to_string(limit) + " bytes)"
                                          : "its section (byte " + std::to_string(limit) + ")"));
     }
@@ -437,7 +453,8 @@ class Parser {
     }
     if (summary_offset_start != 0 && (summary_offset_start < summary_start || summary_offset_start > footer_at)) {
       throw Error(path_ + ": the footer's summary_offset_start " + std::to_string(summary_offset_start) +
-                  " is outside the summary (" + std::to_string(summary_start) + " to " + std::to_string(footer_at) + ")");
+                  " is outside the summary (" + std::to_string(summary_start) + " to " + std::to_string(footer_at) +
+                  ")");
     }
     if (summary_crc != 0) {
       const std::uint32_t crc = Crc32(0, d + summary_start, footer_at + 9 + 16 - summary_start);
@@ -488,7 +505,8 @@ class Parser {
           c.U64("message_index_length");
           const std::string compression = c.Str("compression");
           cat.info.compressions.insert(compression.empty() ? "none" : compression);
-          if (b.offset >= summary_start) c.Bad("chunk_start_offset " + std::to_string(b.offset) + " is not in the data section");
+          if (b.offset >= summary_start)
+            c.Bad("chunk_start_offset " + std::to_string(b.offset) + " is not in the data section");
           cat.blocks.push_back(b);
           break;
         }
@@ -534,9 +552,10 @@ class Parser {
         break;
       }
       if (limit - pos < kRecordHeaderSize) {
-        if (!truncated) throw Error(path_ + ": the data section ends inside a record header at byte " + std::to_string(pos));
-        note = path_ + ": the file ends " + std::to_string(limit - pos) + " bytes into the header of the record at byte " +
-               std::to_string(pos);
+        if (!truncated)
+          throw Error(path_ + ": the data section ends inside a record header at byte " + std::to_string(pos));
+        note = path_ + ": the file ends " + std::to_string(limit - pos) +
+               " bytes into the header of the record at byte " + std::to_string(pos);
         break;
       }
       const std::uint8_t op = d[pos];

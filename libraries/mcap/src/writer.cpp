@@ -83,7 +83,7 @@ struct Writer::Impl {
   std::uint64_t message_count = 0, start = std::numeric_limits<std::uint64_t>::max(), end = 0;
 
   // The open chunk.
-  std::vector<std::uint8_t> chunk;  // uncompressed records
+  std::vector<std::uint8_t> chunk;            // uncompressed records
   std::vector<std::uint16_t> chunk_channels;  // channels with messages in it, first-use order
   std::uint64_t chunk_start = std::numeric_limits<std::uint64_t>::max(), chunk_end = 0;
   std::vector<std::uint8_t> compressed, head, indexes, record;
@@ -122,7 +122,8 @@ struct Writer::Impl {
 
   void CheckOpen(const char* what) const {
     if (fd >= 0) return;
-    if (failed) throw Error("rsoi::mcap::Writer::" + std::string(what) + ": the writer failed earlier (" + failure + ")");
+    if (failed)
+      throw Error("rsoi::mcap::Writer::" + std::string(what) + ": the writer failed earlier (" + failure + ")");
     throw Error("rsoi::mcap::Writer::" + std::string(what) + ": no file open");
   }
 
@@ -154,7 +155,8 @@ struct Writer::Impl {
       if (zstd == nullptr) zstd = ZSTD_createCCtx();
       if (zstd == nullptr) Fail("ZSTD_createCCtx failed");
       compressed.resize(ZSTD_compressBound(chunk.size()));
-      const std::size_t n = ZSTD_compressCCtx(zstd, compressed.data(), compressed.size(), chunk.data(), chunk.size(), 3);
+      const std::size_t n =
+          ZSTD_compressCCtx(zstd, compressed.data(), compressed.size(), chunk.data(), chunk.size(), 3);
       if (ZSTD_isError(n)) Fail(std::string("zstd compression failed: ") + ZSTD_getErrorName(n));
       body = compressed.data();
       body_size = n;
@@ -195,8 +197,8 @@ struct Writer::Impl {
     const std::uint64_t chunk_length = head.size() + body_size;
 
     // One MessageIndex per channel in the chunk, entries in log_time order (ties by offset).
-    ChunkIndexRec ci{chunk_start, chunk_end, chunk_offset, chunk_length, {}, 0, options.compression, body_size,
-                     uncompressed_size};
+    ChunkIndexRec ci{chunk_start, chunk_end,           chunk_offset, chunk_length,     {},
+                     0,           options.compression, body_size,    uncompressed_size};
     indexes.clear();
     for (const std::uint16_t id : chunk_channels) {
       auto& idx = channels[id - 1u].index;

@@ -78,8 +78,8 @@ std::vector<Written> MakeMessages(int n) {
   std::vector<Written> out;
   for (int i = 0; i < n; ++i) {
     const auto ch = static_cast<std::uint16_t>(1 + i % 3);
-    const std::uint64_t t = 1'000'000'000ull + static_cast<std::uint64_t>((i * 7919) % 97) * 1000ull +
-                            (ch == 2 ? 0u : 500u);
+    const std::uint64_t t =
+        1'000'000'000ull + static_cast<std::uint64_t>((i * 7919) % 97) * 1000ull + (ch == 2 ? 0u : 500u);
     std::vector<std::uint8_t> data(static_cast<std::size_t>(5 + (i * 13) % 40));
     for (std::size_t k = 0; k < data.size(); ++k) data[k] = static_cast<std::uint8_t>(i + k);
     out.push_back({ch, static_cast<std::uint32_t>(i), t, t + 7, std::move(data)});
@@ -446,9 +446,10 @@ TEST(McapWriter, DevFullThrowsAndStaysSafe) {
     w->Write(1, 0, 0, 0, &b, 1);
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(),
-                 "rsoi::mcap::Writer::Write: the writer failed earlier (/dev/full: write failed at byte 0: No space left "
-                 "on device)");
+    EXPECT_STREQ(
+        e.what(),
+        "rsoi::mcap::Writer::Write: the writer failed earlier (/dev/full: write failed at byte 0: No space left "
+        "on device)");
   }
   w.reset();
 }

@@ -72,8 +72,8 @@ class Writer {
                            const std::map<std::string, std::string>& metadata = {});
   // Times in ns; they may go backwards, across channels or within one. No allocation per message
   // once the chunk buffers have grown.
-  void Write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time_ns,
-             std::uint64_t publish_time_ns, const std::uint8_t* data, std::size_t size);
+  void Write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
+             const std::uint8_t* data, std::size_t size);
   // A Metadata record in the data section (written at once, outside any chunk).
   void AddMetadata(std::string_view name, const std::map<std::string, std::string>& metadata);
   // Writes the open chunk, DataEnd, the summary, Footer and Magic, then closes the file. Does
