@@ -9,6 +9,7 @@ rsoi_packages=(
   cyclonedds-dev cyclonedds-tools
   libopencv-dev opencv-doc libpcl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  liblz4-dev libzstd-dev zlib1g-dev
   graphviz
 )
 
@@ -28,6 +29,35 @@ rsoi_install_packages() {
   export DEBIAN_FRONTEND=noninteractive
   "${sudo_cmd[@]}" apt-get update -qq
   "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+# The Node packages of the independent interop checkers (tests/interop/node, run by ctest with
+# RSOI_NODE_MODULES=build/node/node_modules): `npm ci` into build/node/ from the committed lockfile,
+# run again only when package.json or package-lock.json changed since the last successful install
+# (copies kept in build/node/.installed/). Needs node and npm (Node 20) and the npm registry;
+# without them it says so and goes on (only those tests need the packages, and they fail).
+rsoi_install_npm() {
+  local src=tests/interop/node dst=build/node
+  if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+    echo "$rsoi_script: node or npm not found: skipping the Node packages of $src (Node 20 needed)"
+    return
+  fi
+  if [ -d "$dst/node_modules" ] && cmp -s "$src/package.json" "$dst/.installed/package.json" &&
+    cmp -s "$src/package-lock.json" "$dst/.installed/package-lock.json"; then
+    echo "$rsoi_script: all Node packages present ($dst/node_modules)"
+    return
+  fi
+  echo "$rsoi_script: installing the Node packages of $src into $dst (npm ci)"
+  mkdir -p "$dst"
+  rm -rf "$dst/.installed"
+  cp "$src/package.json" "$src/package-lock.json" "$dst/"
+  # A failure (no network) does not stop the build or the demo: only the checkers need these.
+  if ! (cd "$dst" && npm ci --no-audit --no-fund --loglevel=error >/dev/null); then
+    echo "$rsoi_script: npm ci failed in $dst: the tests that run tests/interop/node will fail"
+    return 0
+  fi
+  mkdir -p "$dst/.installed"
+  cp "$src/package.json" "$src/package-lock.json" "$dst/.installed/"
 }
 
 # Parallel compile jobs: one per core, but no more than available memory allows — the heaviest
@@ -70,6 +100,7 @@ rsoi_configured() { [ -f build/build.ninja ]; }
 # scripts/demo do on a fresh clone.
 rsoi_ensure_configured() {
   rsoi_install_packages
+  rsoi_install_npm
   rsoi_configured || rsoi_configure
 }
 
