@@ -3,17 +3,43 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <new>
 #include <string>
 #include <vector>
 
 #include "rsoi/mcap/mcap.hpp"
+
+namespace {
+
+// Counts the operator new calls while counting is on (WriteAllocatesPerChunkNotPerMessage).
+std::atomic<bool> g_count_allocations{false};
+std::atomic<long> g_allocations{0};
+
+}  // namespace
+
+[[gnu::noinline]] void* operator new(std::size_t size) {
+  if (g_count_allocations.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+// Not inlined: GCC would see free() of a new-ed pointer and warn (-Wmismatched-new-delete).
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// The nothrow forms too (std::stable_sort's buffer), or they would pair the sanitizer's new with this delete.
+[[gnu::noinline]] void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  if (g_count_allocations.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(size == 0 ? 1 : size);
+}
+[[gnu::noinline]] void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 namespace {
 
@@ -517,6 +543,33 @@ TEST_F(McapTest, EqualTimesKeepFileOrderAcrossChunks) {
   for (std::uint32_t i = 0; i < 40; ++i)
     if (i % 3 != 0) want.push_back(i);
   EXPECT_EQ(seq, want);
+}
+
+TEST_F(McapTest, WriteAllocatesPerChunkNotPerMessage) {
+  for (const auto c : {Compression::kNone, Compression::kLz4, Compression::kZstd}) {
+    Writer w;
+    w.Open(Path("alloc.mcap"), Options(c, 4096));
+    const auto a = w.AddChannel(0, "/a", "x", {});
+    const auto b = w.AddChannel(0, "/b", "x", {});
+    std::uint8_t data[20] = {};
+    std::uint64_t t = 0;
+    for (int i = 0; i < 1000; ++i) {  // warm up
+      t += 10;
+      w.Write(i % 2 ? a : b, 0, t, t, data, sizeof data);
+    }
+    const std::uint64_t before = w.bytes_written();
+    g_allocations = 0;
+    g_count_allocations = true;
+    for (int i = 0; i < 10000; ++i) {  // times going backwards: the message indexes get sorted
+      t -= 3;
+      w.Write(i % 2 ? a : b, 0, t, t, data, sizeof data);
+    }
+    g_count_allocations = false;
+    const std::uint64_t chunks = (w.bytes_written() - before) / 1000 + 1;  // a generous bound on chunks written
+    EXPECT_LT(g_allocations.load(), 10000 / 20) << rsoi::mcap::ToString(c);
+    EXPECT_LT(g_allocations.load(), static_cast<long>(4 * chunks + 20)) << rsoi::mcap::ToString(c);
+    w.Close();
+  }
 }
 
 }  // namespace
