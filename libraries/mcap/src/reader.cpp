@@ -437,7 +437,9 @@ class Parser {
     cat.info.library = c.Str("library");
   }
   static void CountMessage(Catalog& cat, const MessageRef& m, bool& any) {
-    cat.channels[m.channel_id].message_count++;
+    ChannelInfo& ch = cat.channels[m.channel_id];  // a message before (or without) its Channel record
+    ch.id = m.channel_id;
+    ch.message_count++;
     cat.info.message_count++;
     cat.info.start_time = any ? std::min(cat.info.start_time, m.log_time) : m.log_time;
     cat.info.end_time = any ? std::max(cat.info.end_time, m.log_time) : m.log_time;
