@@ -84,6 +84,7 @@ install(FILES ${example_manifests} DESTINATION ${CMAKE_INSTALL_DATADIR}/rsoi/man
 
 add_subdirectory(sdk)
 add_subdirectory(libraries/ros2)  # the one ROS 2 mapping: type names, .msg texts, CDR (DESIGN §11)
+add_subdirectory(libraries/mcap)  # MCAP files: writer, indexed and streaming reader (Foxglove's format)
 add_subdirectory(framework)
 add_subdirectory(sdk/testing)
 add_subdirectory(libraries/phantom)  # domain library for plugins: the tissue phantom model

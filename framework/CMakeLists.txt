@@ -24,9 +24,16 @@ target_link_libraries(rsoi_transport_intra PUBLIC rsoi_manifest rsoi::sdk PRIVAT
 
 add_subdirectory(transport/dds)
 
-add_library(rsoi_exec STATIC exec/instance.cpp exec/deployment.cpp exec/scheduler.cpp exec/summary.cpp exec/progress.cpp)
-target_link_libraries(rsoi_exec PUBLIC rsoi_transport_intra rsoi_transport_dds rsoi_manifest spdlog::spdlog fmt::fmt Threads::Threads
+# The recorder: port streams to MCAP through the ROS 2 mapping, on a thread of its own.
+add_library(rsoi_record STATIC record/recorder.cpp)
+target_link_libraries(rsoi_record PUBLIC rsoi::sdk rsoi::ros2 rsoi::mcap nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE rsoi_build_flags)
+target_include_directories(rsoi_record PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_library(rsoi_exec STATIC exec/instance.cpp exec/deployment.cpp exec/scheduler.cpp exec/summary.cpp exec/progress.cpp)
+target_link_libraries(rsoi_exec PUBLIC rsoi_transport_intra rsoi_transport_dds rsoi_manifest rsoi_record spdlog::spdlog fmt::fmt
+                      Threads::Threads PRIVATE rsoi_build_flags)
+target_compile_definitions(rsoi_exec PRIVATE RSOI_VERSION="${PROJECT_VERSION}")
 
 add_library(rsoi_cli STATIC cli/commands.cpp)
 target_link_libraries(rsoi_cli PUBLIC rsoi_exec rsoi_conformance PRIVATE rsoi_build_flags)

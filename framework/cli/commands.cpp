@@ -151,6 +151,14 @@ int Run(const RunArgs& args, const CommonOptions& common, std::ostream& out, std
     ro.process = args.process.value_or("");
     ro.domain_id = args.domain_id;
     ro.partition = args.partition;
+    if (args.record) {
+      RecordOptions rec;
+      rec.path = *args.record;
+      rec.compression = mcap::ParseCompression(args.record_compression);
+      rec.chunk_size = args.record_chunk_kib * 1024;
+      rec.critical = args.record_critical;
+      ro.record = rec;
+    }
     dep = Deployment::Create(std::move(*v), ro);
   } catch (const SetupError& e) {
     Print(e.diagnostics(), err);
@@ -170,6 +178,69 @@ int Run(const RunArgs& args, const CommonOptions& common, std::ostream& out, std
     out << "summary written to " << dep->output_dir() << "/summary.json\n";
   }
   return static_cast<int>(code);
+}
+
+int BagInfo(const std::string& file, const CommonOptions& common, std::ostream& out, std::ostream& err) {
+  mcap::FileInfo info;
+  try {
+    info = mcap::ReadInfo(file);
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
+    return static_cast<int>(ExitCode::kSetup);
+  }
+  std::string compression;
+  for (const auto& c : info.compressions) compression += (compression.empty() ? "" : ", ") + (c.empty() ? "none" : c);
+  const double duration_s = info.message_count > 0 ? static_cast<double>(info.end_time - info.start_time) * 1e-9 : 0.0;
+  if (common.json) {
+    nlohmann::ordered_json j{{"file", file},
+                             {"size_bytes", info.file_size},
+                             {"profile", info.profile},
+                             {"library", info.library},
+                             {"indexed", info.summary},
+                             {"truncated", info.truncated},
+                             {"messages", info.message_count},
+                             {"chunks", info.chunk_count},
+                             {"compression", compression},
+                             {"start_ns", info.start_time},
+                             {"end_ns", info.end_time},
+                             {"duration_s", duration_s}};
+    if (info.truncated) j["truncation"] = info.truncation_note;
+    nlohmann::ordered_json channels = nlohmann::ordered_json::array();
+    for (const auto& c : info.channels) {
+      channels.push_back({{"topic", c.topic},
+                          {"type", c.schema_name},
+                          {"serialization", c.message_encoding},
+                          {"count", c.message_count},
+                          {"rsoi_type", c.metadata.count("rsoi_type") ? c.metadata.at("rsoi_type") : ""}});
+    }
+    j["topics"] = channels;
+    nlohmann::ordered_json meta = nlohmann::ordered_json::array();
+    for (const auto& [name, m] : info.metadata) meta.push_back(name);
+    j["metadata"] = meta;
+    out << j.dump(2) << "\n";
+    return 0;
+  }
+  out << fmt::format("Files:             {}\n", file);
+  out << fmt::format("Bag size:          {:.1f} MiB\n", static_cast<double>(info.file_size) / (1024.0 * 1024.0));
+  out << fmt::format("Storage id:        mcap (profile {}, written by {})\n", info.profile, info.library);
+  out << fmt::format("Duration:          {:.9f}s\n", duration_s);
+  out << fmt::format("Start:             {:.9f}s\n", static_cast<double>(info.start_time) * 1e-9);
+  out << fmt::format("End:               {:.9f}s\n", static_cast<double>(info.end_time) * 1e-9);
+  out << fmt::format("Messages:          {}\n", info.message_count);
+  out << fmt::format("Chunks:            {} ({})\n", info.chunk_count, compression.empty() ? "none" : compression);
+  if (info.truncated) out << "Truncated:         yes: " << info.truncation_note << "\n";
+  std::size_t width = 0;
+  for (const auto& c : info.channels) width = std::max(width, c.topic.size());
+  const char* label = "Topic information: ";
+  for (const auto& c : info.channels) {
+    out << fmt::format("{}Topic: {:<{}} | Type: {} | Count: {} | Serialization Format: {}\n", label, c.topic, width,
+                       c.schema_name, c.message_count, c.message_encoding);
+    label = "                   ";
+  }
+  std::string meta;
+  for (const auto& [name, m] : info.metadata) meta += (meta.empty() ? "" : ", ") + name;
+  if (!meta.empty()) out << "Metadata:          " << meta << "\n";
+  return 0;
 }
 
 int Plugins(const CommonOptions& common, std::ostream& out, std::ostream& err) {

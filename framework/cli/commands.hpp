@@ -27,6 +27,10 @@ struct RunArgs {
   std::optional<std::string> process;
   std::optional<int> domain_id;
   std::optional<std::string> partition;
+  std::optional<std::string> record;  ///< --record FILE.mcap
+  std::string record_compression = "zstd";
+  std::uint64_t record_chunk_kib = 4096;
+  bool record_critical = false;
   bool quiet = false;
   ProgressLine* progress_line = nullptr;  ///< set: progress redrawn in place on it (a terminal)
 };
@@ -44,6 +48,8 @@ int Run(const RunArgs& args, const CommonOptions& common, std::ostream& out, std
 int Validate(const std::vector<std::string>& manifests, const CommonOptions& common, std::ostream& out,
              std::ostream& err);
 int Plugins(const CommonOptions& common, std::ostream& out, std::ostream& err);
+/// `rsoi bag info FILE.mcap`: channels, types, counts, duration, like `ros2 bag info`.
+int BagInfo(const std::string& file, const CommonOptions& common, std::ostream& out, std::ostream& err);
 int Inspect(const std::string& plugin, bool load, const CommonOptions& common, std::ostream& out, std::ostream& err);
 int Conformance(const std::vector<std::string>& plugins, int steps, const CommonOptions& common, std::ostream& out,
                 std::ostream& err);

@@ -41,8 +41,26 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--domain-id", run.domain_id, "DDS domain (overrides the manifest's domain_id)")
       ->check(CLI::Range(0, 232));
   run_cmd->add_option("--partition", run.partition, "DDS partition (overrides the manifest's partition)");
+  run_cmd->add_option(
+      "--record", run.record,
+      "Record every connection's stream to this MCAP file (ROS 2 types; Foxglove and ros2 bag open it)");
+  run_cmd->add_option("--record-compression", run.record_compression, "Chunk compression of the recording")
+      ->check(CLI::IsMember({"none", "lz4", "zstd"}))
+      ->capture_default_str();
+  run_cmd->add_option("--record-chunk-kib", run.record_chunk_kib, "Uncompressed size of a recording chunk (KiB)")
+      ->check(CLI::Range(1, 1 << 20))
+      ->capture_default_str();
+  run_cmd->add_flag("--record-critical", run.record_critical,
+                    "Stop the deployment (as a critical fault) when the recording cannot be written");
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress and no summary table");
   add_common(run_cmd);
+
+  std::string bag_file;
+  auto* bag_cmd = app.add_subcommand("bag", "Look into recordings (MCAP)");
+  bag_cmd->require_subcommand(1);
+  auto* bag_info_cmd = bag_cmd->add_subcommand("info", "Channels, types, counts and duration of a recording");
+  bag_info_cmd->add_option("file", bag_file, "MCAP file")->required()->check(CLI::ExistingFile);
+  add_common(bag_info_cmd);
 
   std::vector<std::string> to_validate;
   auto* val_cmd = app.add_subcommand("validate", "Check manifests (syntax, schema, graph) without running them");
@@ -97,5 +115,6 @@ int main(int argc, char** argv) {
   if (*inspect_cmd) return Inspect(plugin, !no_load, common, std::cout, std::cerr);
   if (*conf_cmd) return Conformance(conformance_targets, conformance_steps, common, std::cout, std::cerr);
   if (*graph_cmd) return Graph(graph_manifest, svg, common, std::cout, std::cerr);
+  if (*bag_info_cmd) return BagInfo(bag_file, common, std::cout, std::cerr);
   return 2;
 }

@@ -2,7 +2,10 @@
 #include "exec/runtime_component.hpp"
 
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <set>
+#include <sstream>
 
 #include <spdlog/spdlog.h>
 
@@ -36,7 +39,8 @@ Deployment::Deployment(ValidatedDeployment validated, RunOptions options)
                                              : (fs::path("out") / m.name).string();
   // Processes of one deployment on one host must not overwrite each other's artefacts (an explicit
   // --out is taken as given).
-  if (options_.output_dir.empty() && !options_.process.empty() && m.Processes().size() > 1) output_dir_ = (fs::path(output_dir_) / options_.process).string();
+  if (options_.output_dir.empty() && !options_.process.empty() && m.Processes().size() > 1)
+    output_dir_ = (fs::path(output_dir_) / options_.process).string();
   processes_ = m.Processes();
   const std::optional<double> duration = options_.duration_s ? options_.duration_s : m.duration_s;
   end_ns_ = duration ? FromSeconds(*duration) : 0;
@@ -48,6 +52,7 @@ Deployment::~Deployment() {
   // channels (their slots were made by writer libraries), then the libraries.
   instances_.clear();
   runtime_.reset();
+  recorder_.reset();  // its slots hold values made by the plugins' libraries
   channels_.clear();
   mode_bus_.reset();
   remote_readers_.clear();
@@ -79,22 +84,24 @@ void CheckProcess(const Manifest& m, const RunOptions& options) {
       for (const auto& n : names) {
         if (!n.empty()) hint += (hint.empty() ? "" : "; ") + ("rsoi run " + m.file + " --process " + n);
       }
-      throw SetupError(Error(m.file, "", "the deployment is split over " + std::to_string(names.size()) +
-                                             " processes (" + QuotedList(shown) + "); start one rsoi per process: " + hint +
-                                             (std::find(names.begin(), names.end(), "") != names.end()
-                                                  ? " (instances without \"process\" belong to none of them: give them one)"
-                                                  : "")));
+      throw SetupError(Error(m.file, "",
+                             "the deployment is split over " + std::to_string(names.size()) + " processes (" +
+                                 QuotedList(shown) + "); start one rsoi per process: " + hint +
+                                 (std::find(names.begin(), names.end(), "") != names.end()
+                                      ? " (instances without \"process\" belong to none of them: give them one)"
+                                      : "")));
     }
     return;
   }
   if (std::find(names.begin(), names.end(), options.process) == names.end()) {
-    throw SetupError(Error(m.file, "", "--process " + Quote(options.process) + " names no process of this manifest" +
-                                           DidYouMean(options.process, m.Processes()) + " (processes: " +
-                                           QuotedList(shown) + ")"));
+    throw SetupError(Error(m.file, "",
+                           "--process " + Quote(options.process) + " names no process of this manifest" +
+                               DidYouMean(options.process, m.Processes()) + " (processes: " + QuotedList(shown) + ")"));
   }
   if (names.size() > 1 && m.clock == ClockKind::kSim) {
-    throw SetupError(Error(m.file, "/clock", "a deployment split over processes needs \"clock\": \"real\" (each process "
-                                             "would run its own virtual time as fast as it can); got \"sim\""));
+    throw SetupError(Error(m.file, "/clock",
+                           "a deployment split over processes needs \"clock\": \"real\" (each process "
+                           "would run its own virtual time as fast as it can); got \"sim\""));
   }
 }
 
@@ -103,7 +110,8 @@ bool NeedsTransport(const ValidatedDeployment& v, const std::string& process) {
   if (!process.empty() && m.modes.present && m.Processes().size() > 1) return true;
   for (const auto& c : m.connections) {
     if (c.transport != Transport::kDds) continue;
-    if (process.empty() || m.ProcessOf(c.from.instance) == process || m.ProcessOf(c.to.instance) == process) return true;
+    if (process.empty() || m.ProcessOf(c.from.instance) == process || m.ProcessOf(c.to.instance) == process)
+      return true;
   }
   return false;
 }
@@ -122,6 +130,7 @@ std::unique_ptr<Deployment> Deployment::Create(ValidatedDeployment validated, Ru
   std::unique_ptr<Deployment> d(new Deployment(std::move(validated), std::move(options)));
   d->Load();
   d->Wire();
+  d->SetUpRecording();
   d->BuildGroups();
   return d;
 }
@@ -165,7 +174,8 @@ void Deployment::Wire() {
   const Manifest& m = v_.manifest;
   if (NeedsTransport(v_, options_.process)) {
     try {
-      transport_ = CreateDdsTransport(options_.domain_id.value_or(m.domain_id), options_.partition.value_or(m.partition));
+      transport_ =
+          CreateDdsTransport(options_.domain_id.value_or(m.domain_id), options_.partition.value_or(m.partition));
     } catch (const std::exception& e) {
       throw SetupError(Error(m.file, "", e.what()));
     }
@@ -188,15 +198,16 @@ void Deployment::Wire() {
     auto* out = dynamic_cast<OutputPortBase*>(port_of(c.from));
     auto* in = dynamic_cast<InputPortBase*>(port_of(c.to));
     if (out == nullptr || in == nullptr) {
-      throw SetupError(Error(m.file, c.Pointer(), "internal: ports of " + Quote(c.Label()) + " not found after validation"));
+      throw SetupError(
+          Error(m.file, c.Pointer(), "internal: ports of " + Quote(c.Label()) + " not found after validation"));
     }
     const TypeOps& type = *PortAccess::DeclaredType(*out);
     const TypeOps* want = PortAccess::DeclaredType(*in);
     if (want != nullptr && (std::string_view(want->name) != type.name || want->version != type.version)) {
       throw SetupError(Error(m.file, c.Pointer(),
                              "type mismatch in the compiled plugins: " + Quote(c.from.ToString()) + " writes " +
-                                 FullTypeName(type.name, type.version) + " but " + Quote(c.to.ToString()) +
-                                 " reads " + FullTypeName(want->name, want->version)));
+                                 FullTypeName(type.name, type.version) + " but " + Quote(c.to.ToString()) + " reads " +
+                                 FullTypeName(want->name, want->version)));
     }
     auto ch = std::make_unique<IntraChannel>(type, c.policy, c.depth, c.delay);
     PortAccess::AddWriter(*out, ch.get());
@@ -216,9 +227,10 @@ void Deployment::WireRemote(const ConnectionDecl& c, bool from_local, bool to_lo
   }
   const auto [type_name, type_version] = SplitType(wport->type);
   if (!transport_->Supports(type_name, type_version)) {
-    throw SetupError(Error(m.file, c.Pointer() + "/transport",
-                           Quote(c.from.ToString()) + " writes " + wport->type +
-                               ", which has no DDS wire format (only the standard rsoi.msg types do); keep it \"intra\""));
+    throw SetupError(
+        Error(m.file, c.Pointer() + "/transport",
+              Quote(c.from.ToString()) + " writes " + wport->type +
+                  ", which has no DDS wire format (only the standard rsoi.msg types do); keep it \"intra\""));
   }
   try {
     if (from_local) {
@@ -237,14 +249,56 @@ void Deployment::WireRemote(const ConnectionDecl& c, bool from_local, bool to_lo
       RemoteReader* reader = remote_readers_.back().get();
       remote_reader_of_[c.index] = reader;
       // Staleness: the connection's max_age, else the deadline the reader requests, else its lease.
-      const double max_age = c.max_age_s > 0                        ? c.max_age_s
-                             : c.qos_spec.reader.deadline_s > 0       ? c.qos_spec.reader.deadline_s
-                                                                      : c.qos_spec.reader.liveliness_lease_s;
+      const double max_age = c.max_age_s > 0                    ? c.max_age_s
+                             : c.qos_spec.reader.deadline_s > 0 ? c.qos_spec.reader.deadline_s
+                                                                : c.qos_spec.reader.liveliness_lease_s;
       auto* in = dynamic_cast<InputPortBase*>(FindInstance(c.to.instance)->component().FindPort(c.to.port));
       PortAccess::BindReader(*in, reader, max_age > 0 ? FromSeconds(max_age) : 0);
     }
   } catch (const std::runtime_error& e) {
     throw SetupError(Error(m.file, c.Pointer() + "/topic", e.what()));
+  }
+}
+
+void Deployment::SetUpRecording() {
+  if (!options_.record) return;
+  const Manifest& m = v_.manifest;
+  RecordOptions ro = *options_.record;
+  ro.lossless = m.clock == ClockKind::kSim;
+  recorder_ = std::make_unique<Recorder>(ro, [this, path = ro.path, critical = ro.critical](const std::string& what) {
+    spdlog::error("recording {} failed: {}{}", path, what,
+                  critical ? "; stopping (the recording is critical)" : "; the run goes on unrecorded");
+    if (!critical) return;
+    std::lock_guard<std::mutex> guard(report_mutex_);
+    if (!critical_stop_.exchange(true)) stop_reason_ = "the recording " + path + " failed: " + what;
+  });
+  // One stream per output port that feeds a connection from this process (a port feeding three
+  // connections is recorded once), in manifest order.
+  std::set<std::string> tapped;
+  for (const auto& c : m.connections) {
+    if (c.from.instance == kRuntimeInstanceId) continue;
+    const InstanceDecl* d = m.FindInstance(c.from.instance);
+    if (d == nullptr || !Local(d->index) || !tapped.insert(c.from.ToString()).second) continue;
+    auto* out = dynamic_cast<OutputPortBase*>(FindInstance(c.from.instance)->component().FindPort(c.from.port));
+    const TypeOps* type = out ? PortAccess::DeclaredType(*out) : nullptr;
+    if (type == nullptr || !Recorder::Recordable(*type)) {
+      spdlog::warn("not recording {}: {} has neither a ROS 2 mapping nor a field list", c.from.ToString(),
+                   type ? FullTypeName(type->name, type->version) : std::string("its type"));
+      continue;
+    }
+    PortAccess::AddWriter(*out, recorder_->AddStream(RosTopicName(c.from.instance, c.from.port), *type));
+  }
+  std::ostringstream manifest_text;
+  manifest_text << std::ifstream(m.path).rdbuf();
+  try {
+    recorder_->Start({{"version", RSOI_VERSION},
+                      {"manifest_file", m.file},
+                      {"manifest", manifest_text.str()},
+                      {"clock", m.clock == ClockKind::kSim ? "sim" : "real"},
+                      {"seed", std::to_string(m.seed)},
+                      {"process", options_.process}});
+  } catch (const std::exception& e) {
+    throw SetupError(Error(m.file, "", std::string("--record: ") + e.what()));
   }
 }
 
@@ -323,7 +377,8 @@ void Deployment::BuildGroups() {
   }
   for (const auto& c : m.connections) {
     const InstanceDecl* a = m.FindInstance(c.from.instance);
-    if (c.delay && a != nullptr && channels_[c.index]) groups_[group_of_[a->index]].delayed.push_back(channels_[c.index].get());
+    if (c.delay && a != nullptr && channels_[c.index])
+      groups_[group_of_[a->index]].delayed.push_back(channels_[c.index].get());
   }
   if (transport_ && v_.manifest.modes.present && !options_.process.empty() && processes_.size() > 1) {
     mode_bus_ = transport_->CreateModeBus();
@@ -343,10 +398,18 @@ void Deployment::BuildGroups() {
 
 void Deployment::Log(const std::string& instance_id, LogLevel level, std::string_view message) {
   switch (level) {
-    case LogLevel::kDebug: spdlog::debug("[{}] {}", instance_id, message); break;
-    case LogLevel::kInfo: spdlog::info("[{}] {}", instance_id, message); break;
-    case LogLevel::kWarn: spdlog::warn("[{}] {}", instance_id, message); break;
-    case LogLevel::kError: spdlog::error("[{}] {}", instance_id, message); break;
+    case LogLevel::kDebug:
+      spdlog::debug("[{}] {}", instance_id, message);
+      break;
+    case LogLevel::kInfo:
+      spdlog::info("[{}] {}", instance_id, message);
+      break;
+    case LogLevel::kWarn:
+      spdlog::warn("[{}] {}", instance_id, message);
+      break;
+    case LogLevel::kError:
+      spdlog::error("[{}] {}", instance_id, message);
+      break;
   }
 }
 

@@ -18,6 +18,7 @@
 #include "exec/histogram.hpp"
 #include "exec/instance.hpp"
 #include "manifest/manifest.hpp"
+#include "record/recorder.hpp"
 #include "rsoi/msg/mode.hpp"
 #include "transport/intra/channel.hpp"
 #include "transport/transport.hpp"
@@ -38,6 +39,8 @@ struct RunOptions {
   std::string process;
   std::optional<int> domain_id;          ///< overrides the manifest's domain_id
   std::optional<std::string> partition;  ///< overrides the manifest's partition
+  /// Record every output port that feeds a connection to this MCAP file (`rsoi run --record`).
+  std::optional<RecordOptions> record;
 };
 
 /// Exit codes of `rsoi run`.
@@ -135,6 +138,7 @@ class Deployment final : public rsoi::detail::RuntimeServices {
   void Shutdown(TimeNs now);
   void Progress(TimeNs now, bool force);
   void WriteSummary() const;
+  void SetUpRecording();
 
   ValidatedDeployment v_;
   RunOptions options_;
@@ -151,6 +155,7 @@ class Deployment final : public rsoi::detail::RuntimeServices {
   std::vector<RemoteWriter*> remote_writer_of_;  // per connection (nullptr: none here)
   std::vector<RemoteReader*> remote_reader_of_;  // per connection (nullptr: none here)
   std::unique_ptr<ModeBus> mode_bus_;
+  std::unique_ptr<Recorder> recorder_;  // its taps are writers of instances' ports: destroyed after them
   std::vector<std::string> processes_;  // every process of the manifest
   std::vector<PendingMode> pending_modes_;
   std::uint64_t mode_requests_ = 0;

@@ -358,6 +358,7 @@ ExitCode Deployment::Run() {
     }
   }
   wall_s_ = static_cast<double>(WallNs() - start_wall_ns_) * 1e-9;
+  if (recorder_) recorder_->Finish(Summary());
   if (options_.write_summary) WriteSummary();
   return exit_code_;
 }

@@ -31,6 +31,7 @@ json Deployment::Summary() const {
   j["exit_code"] = static_cast<int>(exit_code_);
   j["stop_reason"] = stop_reason_;
   j["output_dir"] = output_dir_;
+  if (recorder_) j["recording"] = recorder_->Summary();
   if (m.clock == ClockKind::kReal)
     j["realtime_scheduling"] = {{"enabled", realtime_scheduling_}, {"note", realtime_note_}};
   if (m.modes.present) {
@@ -162,6 +163,15 @@ std::string Deployment::SummaryText() const {
                        c["drops"].get<std::uint64_t>(), c["overwritten"].get<std::uint64_t>(),
                        c["stale_events"].get<std::uint64_t>());
     }
+  }
+  if (j.contains("recording")) {
+    const json& r = j["recording"];
+    o << fmt::format("recording {}: {} messages on {} streams, {} dropped, {:.1f} MB encoded -> {:.1f} MB ({})\n",
+                     r["file"].get<std::string>(), r["recorded"].get<std::uint64_t>(), r["streams"].size(),
+                     r["dropped"].get<std::uint64_t>(), static_cast<double>(r["bytes"].get<std::uint64_t>()) / 1e6,
+                     static_cast<double>(r["file_bytes"].get<std::uint64_t>()) / 1e6,
+                     r["compression"].get<std::string>());
+    if (r.contains("error")) o << "    recording error: " << r["error"].get<std::string>() << "\n";
   }
   return o.str();
 }
