@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -417,10 +418,27 @@ struct Codec<msg::StereoImage> {
   }
 };
 
+/// The right camera's P[3] = -fx * baseline, nudged by an ulp or two when needed so that
+/// -P[3] / fx gives the baseline back exactly (a replay sees the very value that was recorded).
+double RightTx(double fx, double baseline) {
+  const double tx = -fx * baseline;
+  double up = tx, down = tx;
+  for (int i = 0; i < 4; ++i) {
+    if (-up / fx == baseline) return up;
+    if (-down / fx == baseline) return down;
+    up = std::nextafter(up, std::numeric_limits<double>::infinity());
+    down = std::nextafter(down, -std::numeric_limits<double>::infinity());
+  }
+  return tx;
+}
+
+// A stereo CameraInfo is what ROS stereo drivers publish: the left camera's on the topic, the
+// right one's on <topic>/right, whose projection holds the baseline (P[3] = -fx * baseline).
 template <>
 struct Codec<msg::CameraInfo> {
-  static constexpr std::array<Part, 1> kParts{{{"", "sensor_msgs/msg/CameraInfo"}}};
-  static void Encode(const msg::CameraInfo& v, std::size_t, std::int64_t off, W& w) {
+  static constexpr std::array<Part, 2> kParts{
+      {{"", "sensor_msgs/msg/CameraInfo"}, {"/right", "sensor_msgs/msg/CameraInfo"}}};
+  static void Encode(const msg::CameraInfo& v, std::size_t part, std::int64_t off, W& w) {
     PutHeader(w, v.header, off);
     w.Put<std::uint32_t>(v.height);
     w.Put<std::uint32_t>(v.width);
@@ -429,15 +447,20 @@ struct Codec<msg::CameraInfo> {
     w.PutArray(v.k.data(), 9);
     w.PutArray(v.r.data(), 9);
     std::array<double, 12> p = v.p;
-    // ROS keeps a stereo baseline in the right camera's projection: P[3] = -fx * baseline.
-    if (p[3] == 0.0 && v.baseline_m != 0.0) p[3] = -p[0] * v.baseline_m;
+    if (part == 1) p[3] = p[0] != 0.0 ? RightTx(p[0], v.baseline_m) : 0.0;
     w.PutArray(p.data(), 12);
     w.Put<std::uint32_t>(0);                              // binning_x
     w.Put<std::uint32_t>(0);                              // binning_y
     for (int i = 0; i < 4; ++i) w.Put<std::uint32_t>(0);  // roi: the full image
     w.PutBool(false);
   }
-  static void Decode(R& r, std::size_t, std::int64_t off, msg::CameraInfo& v) {
+  static void Decode(R& r, std::size_t part, std::int64_t off, msg::CameraInfo& v) {
+    if (part == 1) {  // the right camera: only its baseline is new
+      msg::CameraInfo right;
+      Decode(r, 0, off, right);
+      v.baseline_m = right.p[0] != 0.0 ? -right.p[3] / right.p[0] : 0.0;
+      return;
+    }
     GetHeader(r, v.header, off);
     v.height = r.Get<std::uint32_t>();
     v.width = r.Get<std::uint32_t>();
@@ -448,7 +471,6 @@ struct Codec<msg::CameraInfo> {
     r.GetArray(v.p.data(), 12);
     for (int i = 0; i < 6; ++i) r.Get<std::uint32_t>();
     r.GetBool();
-    v.baseline_m = v.p[0] != 0.0 ? -v.p[3] / v.p[0] : 0.0;
   }
 };
 

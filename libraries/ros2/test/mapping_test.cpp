@@ -2,6 +2,7 @@
 // value exactly, save what the ROS side cannot hold (mapping.hpp says what).
 #include "rsoi/ros2/mapping.hpp"
 
+#include <cmath>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -27,9 +28,9 @@ void DropWhatRosCannotHold(const TypeOps& type, void* v) {
       p = {x, y};
     }
   } else if (name == "rsoi.msg.CameraInfo") {
+    // A baseline -P[3] / fx gives back exactly (see the test below for the others).
     auto& c = *static_cast<msg::CameraInfo*>(v);
-    c.p[0] = 500;
-    c.p[3] = -500 * 0.25;
+    c.p[0] = 1400;
     c.baseline_m = 0.25;
   } else if (name == "rsoi.msg.Image") {
     auto& i = *static_cast<msg::Image*>(v);
@@ -87,6 +88,29 @@ TEST(Ros2Mapping, EveryStandardTypeRoundTripsExactly) {
       type->destroy(b);
     }
   }
+}
+
+TEST(Ros2Mapping, AStereoBaselineComesBackFromTheRightCamerasProjectionToAnUlp) {
+  // -P[3] / fx can reach only about nine baselines in ten exactly (the quotients of consecutive
+  // doubles step by up to two ulps of the baseline); the rest come back one ulp off.
+  int exact = 0, total = 0;
+  for (double fx : {400.0, 1400.0, 2000.5, 1234.567}) {
+    for (int i = 1; i <= 500; ++i) {
+      msg::CameraInfo c;
+      c.p[0] = fx;
+      c.baseline_m = 0.0001 * i + 1e-7 * fx;
+      std::vector<std::uint8_t> bytes;
+      CdrWriter w(bytes);
+      Encode(c, w, 1);
+      msg::CameraInfo back;
+      back.p[0] = fx;
+      Decode(bytes, back, 1);
+      exact += back.baseline_m == c.baseline_m;
+      EXPECT_LE(std::abs(back.baseline_m - c.baseline_m), std::nextafter(c.baseline_m, 1.0) - c.baseline_m);
+      ++total;
+    }
+  }
+  EXPECT_GT(exact, total * 85 / 100);
 }
 
 TEST(Ros2Mapping, SchemasNameEveryDependencyOnceAsFoxgloveResolvesThem) {

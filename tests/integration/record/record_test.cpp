@@ -214,14 +214,18 @@ TEST_P(RecordTest, ThePalpationDemoRecordedOpensInTheNpmReadersValueForValue) {
   EXPECT_GT(bag["chunks"].get<int>(), 3);
   std::map<std::string, std::uint64_t> counts;
   for (const auto& t : bag["topics"]) counts[t["topic"]] = t["count"];
-  std::uint64_t recorded = 0;
+  std::uint64_t recorded = 0, messages = 0;
   for (const auto& s : rec["streams"]) {
+    const std::string topic = s["topic"];
     recorded += s["recorded"].get<std::uint64_t>();
-    if (s["type"] == "rsoi.msg.StereoImage/1") {
-      EXPECT_EQ(counts[s["topic"].get<std::string>() + "/left"], s["recorded"]);
-      EXPECT_EQ(counts[s["topic"].get<std::string>() + "/right"], s["recorded"]);
-    } else {
-      EXPECT_EQ(counts[s["topic"]], s["recorded"]) << s["topic"];
+    // A StereoImage is two messages (/left, /right), a CameraInfo two (the topic, /right).
+    const std::string type = s["type"];  // "rsoi.msg.Pose/1"
+    const auto slash = type.rfind('/');
+    const rsoi::ros2::Mapping* m = rsoi::ros2::FindMapping(type.substr(0, slash), std::stoi(type.substr(slash + 1)));
+    ASSERT_NE(m, nullptr) << s["type"];
+    for (const auto& part : m->parts) {
+      EXPECT_EQ(counts[topic + std::string(part.suffix)], s["recorded"]) << topic << part.suffix;
+      messages += s["recorded"].get<std::uint64_t>();
     }
   }
   EXPECT_EQ(counts["/slave/measured_cp"], 300u);
@@ -254,7 +258,7 @@ TEST_P(RecordTest, ThePalpationDemoRecordedOpensInTheNpmReadersValueForValue) {
     if (::testing::Test::HasFailure()) return;
     ++compared;
   }
-  EXPECT_EQ(compared, recorded + counts["/camera/stereo/left"]);  // a stereo pair is two messages
+  EXPECT_EQ(compared, messages);
 }
 
 INSTANTIATE_TEST_SUITE_P(Compression, RecordTest, ::testing::Values("none", "lz4", "zstd"));

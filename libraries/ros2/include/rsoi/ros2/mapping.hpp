@@ -7,11 +7,12 @@
 ///
 /// A type maps to one ROS 2 message, except StereoImage, which maps to two sensor_msgs/Image
 /// "parts" (`<topic>/left`, `<topic>/right`), as a ROS stereo driver publishes them and as
-/// Foxglove's image panel wants them.
+/// Foxglove's image panel wants them, and CameraInfo, whose stereo baseline goes as the right
+/// camera's CameraInfo on `<topic>/right` (P[3] = -fx * baseline, as ROS keeps it; -P[3] / fx
+/// gives about nine baselines in ten back exactly, the others to one ulp).
 ///
 /// What the ROS side cannot hold: the header's sequence number (ROS 2 dropped Header.seq; MCAP
-/// keeps it in the Message record's `sequence`), CameraInfo.baseline_m (ROS keeps it as
-/// P[3] = -fx * baseline of the right camera; decoding derives it from there), Float64Array's
+/// keeps it in the Message record's `sequence`), Float64Array's
 /// header (std_msgs/Float64MultiArray has none), Polygon2D's doubles (Point32 is float32).
 
 #include <cstddef>
