@@ -55,3 +55,8 @@ set_target_properties(rsoi_overlay_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${C
 add_executable(rsoi_estimation_bench estimation_bench.cpp alloc_counter.cpp)
 target_link_libraries(rsoi_estimation_bench PRIVATE rsoi_estimation benchmark::benchmark rsoi_build_flags)
 set_target_properties(rsoi_estimation_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# rsoi_record_bench: a recorded port's cost on the tick (tap Push), CDR encoding and MCAP writing
+# per message and per byte; record_vs_dd.sh sets its write bandwidth beside dd's.
+add_executable(rsoi_record_bench record_bench.cpp alloc_counter.cpp)
+target_link_libraries(rsoi_record_bench PRIVATE rsoi_record benchmark::benchmark rsoi_build_flags)
+set_target_properties(rsoi_record_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
