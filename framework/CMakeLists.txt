@@ -54,7 +54,8 @@ if(RSOI_BUILD_TESTS)
     exec/test/histogram_test.cpp
     exec/test/deployment_test.cpp
     exec/test/progress_test.cpp
-    cli/test/resolve_manifest_test.cpp)
+    cli/test/resolve_manifest_test.cpp
+    record/test/recorder_test.cpp)
   target_link_libraries(rsoi_framework_test PRIVATE rsoi_cli rsoi_test_harness rsoi_build_flags GTest::gtest_main)
   target_compile_definitions(rsoi_framework_test PRIVATE
     RSOI_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/test_plugins"
