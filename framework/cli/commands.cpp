@@ -151,11 +151,17 @@ int Run(const RunArgs& args, const CommonOptions& common, std::ostream& out, std
     ro.process = args.process.value_or("");
     ro.domain_id = args.domain_id;
     ro.partition = args.partition;
-    if (args.record) {
-      RecordOptions rec;
-      rec.path = *args.record;
-      rec.compression = mcap::ParseCompression(args.record_compression);
-      rec.chunk_size = args.record_chunk_kib * 1024;
+    if (args.record || args.record_compression || args.record_chunk_kib || args.record_critical) {
+      RecordOptions rec;  // on top of the manifest's record section, if any
+      rec.path = args.record.value_or("");
+      if (args.record_compression) {
+        rec.compression = mcap::ParseCompression(*args.record_compression);
+        rec.compression_set = true;
+      }
+      if (args.record_chunk_kib) {
+        rec.chunk_size = *args.record_chunk_kib * 1024;
+        rec.chunk_size_set = true;
+      }
       rec.critical = args.record_critical;
       ro.record = rec;
     }

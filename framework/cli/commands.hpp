@@ -28,8 +28,8 @@ struct RunArgs {
   std::optional<int> domain_id;
   std::optional<std::string> partition;
   std::optional<std::string> record;  ///< --record FILE.mcap
-  std::string record_compression = "zstd";
-  std::uint64_t record_chunk_kib = 4096;
+  std::optional<std::string> record_compression;
+  std::optional<std::uint64_t> record_chunk_kib;
   bool record_critical = false;
   bool quiet = false;
   ProgressLine* progress_line = nullptr;  ///< set: progress redrawn in place on it (a terminal)

@@ -44,12 +44,14 @@ int main(int argc, char** argv) {
   run_cmd->add_option(
       "--record", run.record,
       "Record every connection's stream to this MCAP file (ROS 2 types; Foxglove and ros2 bag open it)");
-  run_cmd->add_option("--record-compression", run.record_compression, "Chunk compression of the recording")
-      ->check(CLI::IsMember({"none", "lz4", "zstd"}))
-      ->capture_default_str();
-  run_cmd->add_option("--record-chunk-kib", run.record_chunk_kib, "Uncompressed size of a recording chunk (KiB)")
-      ->check(CLI::Range(1, 1 << 20))
-      ->capture_default_str();
+  run_cmd
+      ->add_option("--record-compression", run.record_compression,
+                   "Chunk compression of the recording (default: the manifest's record section, else zstd)")
+      ->check(CLI::IsMember({"none", "lz4", "zstd"}));
+  run_cmd
+      ->add_option("--record-chunk-kib", run.record_chunk_kib,
+                   "Uncompressed size of a recording chunk in KiB (default: the manifest's, else 4096)")
+      ->check(CLI::Range(1, 1 << 20));
   run_cmd->add_flag("--record-critical", run.record_critical,
                     "Stop the deployment (as a critical fault) when the recording cannot be written");
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress and no summary table");

@@ -261,9 +261,28 @@ void Deployment::WireRemote(const ConnectionDecl& c, bool from_local, bool to_lo
 }
 
 void Deployment::SetUpRecording() {
-  if (!options_.record) return;
   const Manifest& m = v_.manifest;
-  RecordOptions ro = *options_.record;
+  if (!options_.record && !m.record.present) return;
+  // The manifest's record section, with what the command line gives on top.
+  RecordOptions ro;
+  if (m.record.present) {
+    ro.path = (fs::path(output_dir_) / m.record.file).string();
+    for (const auto& p : m.record.ports) ro.ports.push_back(p.ToString());
+    ro.compression = mcap::ParseCompression(m.record.compression);
+    ro.chunk_size = m.record.chunk_kib * 1024;
+    ro.queue_depth = m.record.queue_depth;
+    ro.critical = m.record.critical;
+  }
+  if (options_.record) {
+    const RecordOptions& cli = *options_.record;
+    if (!cli.path.empty()) ro.path = cli.path;
+    if (cli.compression_set) ro.compression = cli.compression;
+    if (cli.chunk_size_set) ro.chunk_size = cli.chunk_size;
+    ro.critical = ro.critical || cli.critical;
+  }
+  if (ro.path.empty()) return;
+  // The output directory is made for a recording inside it; a --record path is taken as given.
+  if (!options_.record || options_.record->path.empty()) fs::create_directories(fs::path(ro.path).parent_path());
   ro.lossless = m.clock == ClockKind::kSim;
   recorder_ = std::make_unique<Recorder>(ro, [this, path = ro.path, critical = ro.critical](const std::string& what) {
     spdlog::error("recording {} failed: {}{}", path, what,
@@ -272,21 +291,27 @@ void Deployment::SetUpRecording() {
     std::lock_guard<std::mutex> guard(report_mutex_);
     if (!critical_stop_.exchange(true)) stop_reason_ = "the recording " + path + " failed: " + what;
   });
-  // One stream per output port that feeds a connection from this process (a port feeding three
-  // connections is recorded once), in manifest order.
+  // One stream per output port: those the record section names, else every one that feeds a
+  // connection from this process (a port feeding three connections is recorded once).
+  std::vector<Endpoint> ports;
+  if (!ro.ports.empty()) {
+    for (const auto& p : ro.ports) ports.push_back({p.substr(0, p.find('.')), p.substr(p.find('.') + 1)});
+  } else {
+    for (const auto& c : m.connections) ports.push_back(c.from);
+  }
   std::set<std::string> tapped;
-  for (const auto& c : m.connections) {
-    if (c.from.instance == kRuntimeInstanceId) continue;
-    const InstanceDecl* d = m.FindInstance(c.from.instance);
-    if (d == nullptr || !Local(d->index) || !tapped.insert(c.from.ToString()).second) continue;
-    auto* out = dynamic_cast<OutputPortBase*>(FindInstance(c.from.instance)->component().FindPort(c.from.port));
+  for (const auto& e : ports) {
+    if (e.instance == kRuntimeInstanceId) continue;
+    const InstanceDecl* d = m.FindInstance(e.instance);
+    if (d == nullptr || !Local(d->index) || !tapped.insert(e.ToString()).second) continue;
+    auto* out = dynamic_cast<OutputPortBase*>(FindInstance(e.instance)->component().FindPort(e.port));
     const TypeOps* type = out ? PortAccess::DeclaredType(*out) : nullptr;
     if (type == nullptr || !Recorder::Recordable(*type)) {
-      spdlog::warn("not recording {}: {} has neither a ROS 2 mapping nor a field list", c.from.ToString(),
+      spdlog::warn("not recording {}: {} has neither a ROS 2 mapping nor a field list", e.ToString(),
                    type ? FullTypeName(type->name, type->version) : std::string("its type"));
       continue;
     }
-    PortAccess::AddWriter(*out, recorder_->AddStream(RosTopicName(c.from.instance, c.from.port), *type));
+    PortAccess::AddWriter(*out, recorder_->AddStream(RosTopicName(e.instance, e.port), *type));
   }
   std::ostringstream manifest_text;
   manifest_text << std::ifstream(m.path).rdbuf();

@@ -150,6 +150,16 @@ Manifest ReadModel(const json& doc, const fs::path& path, const std::string& fil
     }
   }
   if (doc.contains("outputs")) m.output_dir = doc.at("outputs").value("dir", "");
+  if (doc.contains("record")) {
+    const auto& j = doc.at("record");
+    m.record.present = true;
+    m.record.file = j.at("file").get<std::string>();
+    for (const auto& p : j.value("ports", json::array())) m.record.ports.push_back(ParseEndpoint(p.get<std::string>()));
+    m.record.compression = j.value("compression", "zstd");
+    m.record.chunk_kib = j.value("chunk_kib", std::uint64_t{4096});
+    m.record.queue_depth = j.value("queue_depth", std::size_t{256});
+    m.record.critical = j.value("critical", false);
+  }
   return m;
 }
 

@@ -92,6 +92,17 @@ struct ModesDecl {
   std::vector<ModeChange> schedule;
 };
 
+/// `record`: port streams to MCAP (rsoi run --record FILE records too).
+struct RecordDecl {
+  bool present = false;
+  std::string file;             ///< relative to the output directory
+  std::vector<Endpoint> ports;  ///< empty: every output port that feeds a connection
+  std::string compression = "zstd";
+  std::uint64_t chunk_kib = 4096;
+  std::size_t queue_depth = 256;
+  bool critical = false;
+};
+
 struct Manifest {
   std::filesystem::path path;
   std::string file;  ///< how messages name it (as given on the command line)
@@ -107,6 +118,7 @@ struct Manifest {
   std::vector<ConnectionDecl> connections;
   ModesDecl modes;
   std::string output_dir;  ///< "" when unset
+  RecordDecl record;
 
   const InstanceDecl* FindInstance(std::string_view id) const;
   std::vector<std::string> InstanceIds() const;

@@ -23,7 +23,8 @@ struct Checker {
   std::vector<bool> valid_connection;
   std::set<std::string> ambiguous;
   std::map<std::string, std::size_t> topic_owner;  ///< dds topic -> first connection naming it
-  std::set<std::string> targeted;  ///< every "to" endpoint named by some connection  ///< ids declared twice or as "runtime": their connections are not checked
+  std::set<std::string> targeted;  ///< every "to" endpoint named by some connection  ///< ids declared twice or as
+                                   ///< "runtime": their connections are not checked
 
   void Fail(const std::string& pointer, const std::string& message) { out.push_back(Error(m.file, pointer, message)); }
 
@@ -44,7 +45,8 @@ struct Checker {
     plugin_of.assign(m.instances.size(), nullptr);
     for (const auto& inst : m.instances) {
       if (inst.id == kRuntimeInstanceId) {
-        Fail(inst.Pointer() + "/id", "instance id \"runtime\" is reserved for the runtime's own ports; choose another id");
+        Fail(inst.Pointer() + "/id",
+             "instance id \"runtime\" is reserved for the runtime's own ports; choose another id");
         ambiguous.insert(inst.id);
       } else if (auto it = seen.find(inst.id); it != seen.end()) {
         ambiguous.insert(inst.id);
@@ -101,14 +103,16 @@ struct Checker {
       if (info == nullptr) continue;
       TriggerSpec t = inst.trigger.value_or(info->trigger);
       if (t.kind == TriggerSpec::Kind::kNone) {
-        Fail(inst.Pointer(), "no trigger: plugin " + Quote(info->name) +
-                                 " has no default trigger; add \"trigger\": {\"rate_hz\": ...} or {\"on_input\": \"<input>\"}");
+        Fail(inst.Pointer(),
+             "no trigger: plugin " + Quote(info->name) +
+                 " has no default trigger; add \"trigger\": {\"rate_hz\": ...} or {\"on_input\": \"<input>\"}");
       } else if (t.kind == TriggerSpec::Kind::kOnInput) {
         const PortInfo* p = info->FindPort(t.port);
         const auto inputs = info->PortNames(PortDirection::kInput);
         if (p == nullptr) {
           Fail(inst.Pointer() + "/trigger/on_input", Describe(inst.id) + " has no input " + Quote(t.port) +
-                                                         DidYouMean(t.port, inputs) + "; its inputs: " + QuotedList(inputs));
+                                                         DidYouMean(t.port, inputs) +
+                                                         "; its inputs: " + QuotedList(inputs));
         } else if (p->direction != PortDirection::kInput) {
           Fail(inst.Pointer() + "/trigger/on_input", Quote(t.port) + " is an output of " + Describe(inst.id) +
                                                          "; on_input needs one of its inputs: " + QuotedList(inputs));
@@ -125,8 +129,8 @@ struct Checker {
     const std::string pointer = c.Pointer() + "/" + key;
     if (e.instance != kRuntimeInstanceId && m.FindInstance(e.instance) == nullptr) {
       auto ids = m.InstanceIds();
-      Fail(pointer, "unknown instance " + Quote(e.instance) + " in " + Quote(e.ToString()) + DidYouMean(e.instance, ids) +
-                        "; instances: " + QuotedList(ids));
+      Fail(pointer, "unknown instance " + Quote(e.instance) + " in " + Quote(e.ToString()) +
+                        DidYouMean(e.instance, ids) + "; instances: " + QuotedList(ids));
       return nullptr;
     }
     const PluginInfo* info = PluginOf(e.instance);
@@ -185,12 +189,12 @@ struct Checker {
     }
     if (r.deadline_s > 0 && (w.deadline_s <= 0 || w.deadline_s > r.deadline_s)) {
       Fail(where, on + "the reader requests a deadline of " + Secs(r.deadline_s) + " but the writer offers " +
-                       Secs(w.deadline_s) + "; the writer's deadline must be at most the reader's");
+                      Secs(w.deadline_s) + "; the writer's deadline must be at most the reader's");
     }
     if (r.liveliness_lease_s > 0 && (w.liveliness_lease_s <= 0 || w.liveliness_lease_s > r.liveliness_lease_s)) {
       Fail(where, on + "the reader requests a liveliness lease of " + Secs(r.liveliness_lease_s) +
-                       " but the writer offers " + Secs(w.liveliness_lease_s) +
-                       "; the writer's lease must be at most the reader's");
+                      " but the writer offers " + Secs(w.liveliness_lease_s) +
+                      "; the writer's lease must be at most the reader's");
     }
   }
 
@@ -207,8 +211,10 @@ struct Checker {
                                        " writes " + from->type + "; a topic has one type, choose another topic name");
     } else if (first.from.ToString() != c.from.ToString()) {
       Fail(c.Pointer() + "/topic", "topic " + Quote(c.topic) + " is already written by " +
-                                       Quote(first.from.ToString()) + at + "; a topic has one writer port, choose "
-                                       "another topic name for " + Quote(c.from.ToString()));
+                                       Quote(first.from.ToString()) + at +
+                                       "; a topic has one writer port, choose "
+                                       "another topic name for " +
+                                       Quote(c.from.ToString()));
     } else if (!(first.qos_spec.writer == c.qos_spec.writer)) {
       Fail(c.Pointer() + "/qos", "the writer QoS of " + Quote(c.from.ToString()) + " on topic " + Quote(c.topic) +
                                      " differs from the one given at /connections/" + std::to_string(first.index) +
@@ -233,7 +239,8 @@ struct Checker {
       valid_connection[c.index] = from != nullptr && to != nullptr;
       if (from != nullptr && to != nullptr && to->type != kAnyTypeName && from->type != to->type) {
         Fail(c.Pointer(), "type mismatch: " + Quote(c.from.ToString()) + " is " + from->type + " but " +
-                              Quote(c.to.ToString()) + " is " + to->type + OutputsOfType(c.to.instance, to->type, true));
+                              Quote(c.to.ToString()) + " is " + to->type +
+                              OutputsOfType(c.to.instance, to->type, true));
       }
       if (to != nullptr) {
         auto [it, fresh] = writer_of.emplace(c.to.ToString(), c.index);
@@ -244,15 +251,16 @@ struct Checker {
         }
       }
       if (c.policy == Policy::kLatest && c.depth != 1) {
-        Fail(c.Pointer() + "/depth", "\"depth\" applies to the \"queue\" policy only; add \"policy\": \"queue\" or remove \"depth\"");
+        Fail(c.Pointer() + "/depth",
+             "\"depth\" applies to the \"queue\" policy only; add \"policy\": \"queue\" or remove \"depth\"");
       }
       const std::string pf = ProcessOf(c.from.instance);
       const std::string pt = ProcessOf(c.to.instance);
       if (c.transport == Transport::kIntra && pf != pt && c.from.instance != kRuntimeInstanceId &&
           c.to.instance != kRuntimeInstanceId) {
-        Fail(c.Pointer() + "/transport", "connection " + Quote(c.Label()) + " crosses from process " +
-                                             Quote(pf.empty() ? "(default)" : pf) + " to " +
-                                             Quote(pt.empty() ? "(default)" : pt) + "; it needs \"transport\": \"dds\"");
+        Fail(c.Pointer() + "/transport",
+             "connection " + Quote(c.Label()) + " crosses from process " + Quote(pf.empty() ? "(default)" : pf) +
+                 " to " + Quote(pt.empty() ? "(default)" : pt) + "; it needs \"transport\": \"dds\"");
       }
       if (c.transport == Transport::kDds && c.topic.empty()) {
         Fail(c.Pointer(), "a \"dds\" connection needs a \"topic\", e.g. \"topic\": " +
@@ -262,9 +270,12 @@ struct Checker {
         QosCompatible(c);
         TopicShared(c, from);
       }
-      if (c.transport == Transport::kDds && (c.from.instance == kRuntimeInstanceId || c.to.instance == kRuntimeInstanceId)) {
-        Fail(c.Pointer() + "/transport", "the runtime's ports are in every process and connect within one; use "
-                                         "\"transport\": \"intra\" for " + Quote(c.Label()));
+      if (c.transport == Transport::kDds &&
+          (c.from.instance == kRuntimeInstanceId || c.to.instance == kRuntimeInstanceId)) {
+        Fail(c.Pointer() + "/transport",
+             "the runtime's ports are in every process and connect within one; use "
+             "\"transport\": \"intra\" for " +
+                 Quote(c.Label()));
       }
       if (c.transport == Transport::kIntra && (!c.topic.empty() || !c.qos.is_null())) {
         Fail(c.Pointer() + (c.topic.empty() ? "/qos" : "/topic"),
@@ -278,10 +289,11 @@ struct Checker {
         if (p.direction != PortDirection::kInput || !p.required) continue;
         // An input some connection tries to reach has its error there already.
         if (targeted.count(inst.id + "." + p.name) == 0 && ambiguous.count(inst.id) == 0) {
-          Fail(inst.Pointer(), "required input " + Quote(inst.id + "." + p.name) + " (" +
-                                   (p.type == kAnyTypeName ? std::string("any type") : p.type) +
-                                   ") is not connected; add a connection {\"from\": \"<instance>.<output>\", \"to\": \"" +
-                                   inst.id + "." + p.name + "\"}" + OutputsOfType(inst.id, p.type, true));
+          Fail(inst.Pointer(),
+               "required input " + Quote(inst.id + "." + p.name) + " (" +
+                   (p.type == kAnyTypeName ? std::string("any type") : p.type) +
+                   ") is not connected; add a connection {\"from\": \"<instance>.<output>\", \"to\": \"" + inst.id +
+                   "." + p.name + "\"}" + OutputsOfType(inst.id, p.type, true));
         }
       }
     }
@@ -322,8 +334,8 @@ struct Checker {
       loop += (loop.empty() ? "" : ", ") + m.connections[id].Label();
       where += (where.empty() ? "" : ", ") + m.connections[id].Pointer();
     }
-    Fail("/connections", "cycle without a unit delay: " + loop + " (" + where +
-                             "); mark one of these connections \"delay\": 1");
+    Fail("/connections",
+         "cycle without a unit delay: " + loop + " (" + where + "); mark one of these connections \"delay\": 1");
   }
 
   void Triggered(const std::vector<TriggerSpec>& triggers) {
@@ -336,9 +348,10 @@ struct Checker {
       for (const auto& c : m.connections) connected = connected || c.to.ToString() == inst.id + "." + t.port;
       if (!connected) {
         Fail(inst.Pointer() + (inst.trigger ? "/trigger/on_input" : ""),
-             Quote(inst.id) + " is triggered on input " + Quote(t.port) + ", which is not connected, so it would never run; "
-                              "connect an output to " + Quote(inst.id + "." + t.port) +
-                              " or give it a periodic trigger {\"rate_hz\": ...}");
+             Quote(inst.id) + " is triggered on input " + Quote(t.port) +
+                 ", which is not connected, so it would never run; "
+                 "connect an output to " +
+                 Quote(inst.id + "." + t.port) + " or give it a periodic trigger {\"rate_hz\": ...}");
       }
     }
   }
@@ -354,8 +367,9 @@ struct Checker {
     for (const auto& [name, members] : m.modes.sets) {
       for (std::size_t i = 0; i < members.size(); ++i) {
         if (m.FindInstance(members[i]) == nullptr) {
-          Fail("/modes/sets/" + PointerToken(name) + "/" + std::to_string(i),
-               "unknown instance " + Quote(members[i]) + DidYouMean(members[i], ids) + "; instances: " + QuotedList(ids));
+          Fail("/modes/sets/" + PointerToken(name) + "/" + std::to_string(i), "unknown instance " + Quote(members[i]) +
+                                                                                  DidYouMean(members[i], ids) +
+                                                                                  "; instances: " + QuotedList(ids));
         }
       }
     }
@@ -377,9 +391,32 @@ struct Checker {
     return m.modes.initial;
   }
 
+  /// record.ports: each an output port of an instance.
+  void Record() {
+    for (std::size_t i = 0; i < m.record.ports.size(); ++i) {
+      const Endpoint& e = m.record.ports[i];
+      const std::string pointer = "/record/ports/" + std::to_string(i);
+      if (m.FindInstance(e.instance) == nullptr) {
+        auto ids = m.InstanceIds();
+        Fail(pointer, "unknown instance " + Quote(e.instance) + " in " + Quote(e.ToString()) +
+                          DidYouMean(e.instance, ids) + "; instances: " + QuotedList(ids));
+        continue;
+      }
+      const PluginInfo* info = PluginOf(e.instance);
+      if (info == nullptr) continue;  // unknown plugin, already reported
+      const PortInfo* port = info->FindPort(e.port);
+      const auto outputs = info->PortNames(PortDirection::kOutput);
+      if (port == nullptr || port->direction != PortDirection::kOutput) {
+        Fail(pointer, Describe(e.instance) + " has no output " + Quote(e.port) + DidYouMean(e.port, outputs) +
+                          " to record; its outputs: " + QuotedList(outputs));
+      }
+    }
+  }
+
   void Clock() {
     if (m.clock == ClockKind::kSim && !m.duration_s && !options.duration_s) {
-      Fail("", "the sim clock runs as fast as possible and needs an end: add \"duration\" (seconds) or pass --duration");
+      Fail("",
+           "the sim clock runs as fast as possible and needs an end: add \"duration\" (seconds) or pass --duration");
     }
   }
 };
@@ -397,6 +434,7 @@ std::optional<ValidatedDeployment> CheckSemantics(Manifest manifest, PluginRegis
   check.Cycles();
   check.Triggered(triggers);
   std::string mode = check.Modes();
+  check.Record();
   check.Clock();
   if (out.size() != before) return std::nullopt;
 

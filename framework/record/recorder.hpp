@@ -31,11 +31,15 @@ namespace rsoi::framework {
 
 struct RecordOptions {
   std::string path;  ///< the .mcap file
+  /// Output ports to record ("instance.port"); empty: every output port that feeds a connection.
+  std::vector<std::string> ports;
   mcap::Compression compression = mcap::Compression::kZstd;
   std::uint64_t chunk_size = 4u << 20;  ///< uncompressed bytes per chunk
   std::size_t queue_depth = 256;        ///< samples per tap
   bool critical = false;                ///< a failed recording stops the deployment
   bool lossless = false;                ///< wait for room instead of dropping (the sim clock)
+  bool compression_set = false;         ///< from the command line: compression overrides the manifest's
+  bool chunk_size_set = false;          ///< from the command line: chunk_size overrides the manifest's
 };
 
 /// Per-stream counters, for the summary.

@@ -352,4 +352,42 @@ TEST(Record, AnUnwritablePathIsASetupErrorAndADiskThatFillsKeepsTheRunGoingUnles
       << c["stop_reason"];
 }
 
+TEST(Record, AManifestsRecordSectionChoosesPortsAndCompressionAndABadPortIsNamed) {
+  const fs::path dir = Temp("section");
+  std::ifstream hello_file(std::string(RSOI_SOURCE_DIR) + "/manifests/hello.json");
+  json m = json::parse(hello_file);
+  m["record"] = {{"file", "run.mcap"}, {"ports", {"source.vector3"}}, {"compression", "lz4"}, {"chunk_kib", 16}};
+  const fs::path manifest = dir / "hello_recorded.json";
+  std::ofstream(manifest) << m.dump(2);
+  ASSERT_EQ(Rsoi("run " + manifest.string() + " -q --out " + (dir / "out").string()).code, 0);
+  const Result info = Rsoi("bag info --json " + (dir / "out/run.mcap").string());
+  ASSERT_EQ(info.code, 0) << info.out;
+  const json bag = json::parse(info.out);
+  ASSERT_EQ(bag["topics"].size(), 1u);
+  EXPECT_EQ(bag["topics"][0]["topic"], "/source/vector3");
+  EXPECT_EQ(bag["topics"][0]["type"], "geometry_msgs/msg/Vector3Stamped");
+  EXPECT_EQ(bag["topics"][0]["count"], 2000);
+  EXPECT_EQ(bag["compression"], "lz4");
+  EXPECT_GT(bag["chunks"].get<int>(), 4);
+
+  // The command line overrides the file and the compression.
+  ASSERT_EQ(Rsoi("run " + manifest.string() + " -q --out " + (dir / "out2").string() + " --record " +
+                 (dir / "cli.mcap").string() + " --record-compression zstd")
+                .code,
+            0);
+  EXPECT_EQ(json::parse(Rsoi("bag info --json " + (dir / "cli.mcap").string()).out)["compression"], "zstd");
+
+  m["record"]["ports"] = {"source.vectr3", "recorder.in"};
+  std::ofstream(manifest) << m.dump(2);
+  const Result bad = Shell(std::string(RSOI_BINARY) + " validate " + manifest.string() + " 2>&1");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.out.find("/record/ports/0: \"source\" (signal_source) has no output \"vectr3\" (did you mean "
+                         "\"vector3\"?) to record; its outputs: \"vector3\", \"wrench\""),
+            std::string::npos)
+      << bad.out;
+  EXPECT_NE(bad.out.find("/record/ports/1: \"recorder\" (csv_sink) has no output \"in\" to record; its outputs: none"),
+            std::string::npos)
+      << bad.out;
+}
+
 }  // namespace
