@@ -80,6 +80,7 @@ function primitiveFromJson(type, v, where) {
   }
   if (type === "float32" || type === "float64") {
     if (typeof v === "number") return v;
+    if (v === "-0") return -0;
     if (v === "NaN") return NaN;
     if (v === "Infinity") return Infinity;
     if (v === "-Infinity") return -Infinity;
@@ -142,10 +143,11 @@ function messageFromJson(fields, v, defs, where) {
 }
 
 // ---- message values -> JSON ---------------------------------------------------------------------
-// BigInt: decimal string. NaN/Infinity: "NaN", "Infinity", "-Infinity". TypedArrays: arrays.
+// BigInt: decimal string. NaN/Infinity: "NaN", "Infinity", "-Infinity". Negative zero: "-0"
+// (JSON.stringify writes -0 as 0, and encoding that back would change the sign bit). TypedArrays: arrays.
 function toJson(v) {
   if (typeof v === "bigint") return v.toString();
-  if (typeof v === "number") return Number.isFinite(v) ? v : String(v);
+  if (typeof v === "number") return Object.is(v, -0) ? "-0" : Number.isFinite(v) ? v : String(v);
   if (v === null || v === undefined) return null;
   if (ArrayBuffer.isView(v) || Array.isArray(v)) return Array.from(v, toJson);
   if (typeof v === "object") return Object.fromEntries(Object.entries(v).map(([k, x]) => [k, toJson(x)]));
