@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <map>
+#include <mutex>
 #include <stdexcept>
 
 #include "rsoi/msg/text.hpp"
@@ -158,8 +159,12 @@ void Recorder::Start(const std::map<std::string, std::string>& metadata) {
 }
 
 void Recorder::Fail(const std::string& what) {
-  if (failed_.exchange(true)) return;
-  error_ = what;
+  {
+    std::lock_guard<std::mutex> lock(error_mutex_);
+    if (failed_.load()) return;
+    error_ = what;
+    failed_.store(true);
+  }
   if (on_failure_) on_failure_(what);
 }
 
@@ -203,10 +208,13 @@ bool Recorder::DrainOnce() {
 
 void Recorder::Loop() {
   while (!stop_.load(std::memory_order_acquire)) {
-    if (!DrainOnce()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    const bool any = DrainOnce();
+    file_bytes_.store(writer_.bytes_written(), std::memory_order_relaxed);
+    if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   while (DrainOnce()) {
   }
+  file_bytes_.store(writer_.bytes_written(), std::memory_order_relaxed);
 }
 
 void Recorder::Finish(const nlohmann::json& summary) {
@@ -223,6 +231,7 @@ void Recorder::Finish(const nlohmann::json& summary) {
   } catch (const std::exception& e) {
     Fail(e.what());
   }
+  file_bytes_.store(writer_.bytes_written(), std::memory_order_relaxed);
 }
 
 std::vector<StreamStats> Recorder::Streams() const {
@@ -260,8 +269,9 @@ nlohmann::json Recorder::Summary() const {
   }
   nlohmann::json j{{"file", options_.path}, {"compression", std::string(mcap::ToString(options_.compression))},
                    {"recorded", messages},  {"dropped", dropped},
-                   {"bytes", bytes},        {"file_bytes", writer_.bytes_written()},
+                   {"bytes", bytes},        {"file_bytes", file_bytes_.load(std::memory_order_relaxed)},
                    {"streams", streams}};
+  std::lock_guard<std::mutex> lock(error_mutex_);
   if (failed_) j["error"] = error_;
   return j;
 }

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -89,7 +90,9 @@ class Recorder {
   std::thread thread_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> failed_{false};
-  std::string error_;
+  std::atomic<std::uint64_t> file_bytes_{0};  // the writer's bytes_written(), published by its thread
+  mutable std::mutex error_mutex_;
+  std::string error_;  // under error_mutex_
   bool finished_ = false;
   std::vector<std::uint8_t> buffer_;  // one encoded message, reused
   std::string text_;                  // one JSON message, reused
