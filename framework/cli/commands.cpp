@@ -136,7 +136,20 @@ int Run(const RunArgs& args, const CommonOptions& common, std::ostream& out, std
   opts.duration_s = args.duration_s;
   const auto manifest = ResolveManifest(args.manifest, err);
   if (!manifest) return static_cast<int>(ExitCode::kSetup);
+  if (args.replay) {
+    std::error_code ec;
+    const std::string file = std::filesystem::absolute(*args.replay, ec).string();
+    opts.config_overrides["mcap_player"] = {{"file", file}};
+  }
   auto v = ValidateManifest(*manifest, opts, d);
+  if (v && args.replay &&
+      std::none_of(v->manifest.instances.begin(), v->manifest.instances.end(),
+                   [](const InstanceDecl& i) { return i.plugin == "mcap_player"; })) {
+    err << *manifest << ": no mcap_player instance to play " << *args.replay
+        << " (rsoi replay sets the file of each mcap_player instance; add one whose topics feed the instances to "
+           "re-run)\n";
+    return static_cast<int>(ExitCode::kSetup);
+  }
   if (!v) {
     Print(d, err);
     return static_cast<int>(ExitCode::kSetup);

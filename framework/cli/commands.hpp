@@ -31,6 +31,7 @@ struct RunArgs {
   std::optional<std::string> record_compression;
   std::optional<std::uint64_t> record_chunk_kib;
   bool record_critical = false;
+  std::optional<std::string> replay;  ///< rsoi replay FILE.mcap M: every mcap_player plays FILE
   bool quiet = false;
   ProgressLine* progress_line = nullptr;  ///< set: progress redrawn in place on it (a terminal)
 };

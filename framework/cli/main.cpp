@@ -57,6 +57,19 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress and no summary table");
   add_common(run_cmd);
 
+  // rsoi replay FILE.mcap MANIFEST: run MANIFEST with every mcap_player playing FILE.
+  RunArgs replay;
+  std::string replay_file;
+  auto* replay_cmd = app.add_subcommand("replay", "Run a manifest whose mcap_player instances play this recording");
+  replay_cmd->add_option("file", replay_file, "MCAP recording")->required()->check(CLI::ExistingFile);
+  replay_cmd->add_option("manifest", replay.manifest, "Deployment manifest with mcap_player instances")->required();
+  replay_cmd->add_option("--out", replay.out_dir, "Directory for artefacts and summary.json");
+  replay_cmd->add_option("--duration", replay.duration_s, "Run time in seconds (overrides the manifest)")
+      ->check(CLI::PositiveNumber);
+  replay_cmd->add_option("--record", replay.record, "Record the replayed run too, to this MCAP file");
+  replay_cmd->add_flag("--quiet,-q", replay.quiet, "No progress and no summary table");
+  add_common(replay_cmd);
+
   std::string bag_file;
   auto* bag_cmd = app.add_subcommand("bag", "Look into recordings (MCAP)");
   bag_cmd->require_subcommand(1);
@@ -109,9 +122,13 @@ int main(int argc, char** argv) {
   }
   spdlog::set_default_logger(std::make_shared<spdlog::logger>("rsoi", sink));
   spdlog::set_pattern("[%^%l%$] %v");
-  if (common.json || run.quiet) spdlog::set_level(spdlog::level::warn);
+  if (common.json || run.quiet || replay.quiet) spdlog::set_level(spdlog::level::warn);
 
   if (*run_cmd) return Run(run, common, std::cout, std::cerr);
+  if (*replay_cmd) {
+    replay.replay = replay_file;
+    return Run(replay, common, std::cout, std::cerr);
+  }
   if (*val_cmd) return Validate(to_validate, common, std::cout, std::cerr);
   if (*plugins_cmd) return Plugins(common, std::cout, std::cerr);
   if (*inspect_cmd) return Inspect(plugin, !no_load, common, std::cout, std::cerr);

@@ -175,11 +175,16 @@ std::optional<ValidatedDeployment> ValidateManifest(const fs::path& path, const 
   static const SchemaValidator schema(json::parse(kManifestSchemaText));
   if (!schema.Validate(*doc, file, "", out)) return std::nullopt;
   Manifest manifest = detail::ReadModel(*doc, fs::absolute(path), file);
+  for (auto& inst : manifest.instances) {
+    const auto it = options.config_overrides.find(inst.plugin);
+    if (it == options.config_overrides.end()) continue;
+    inst.config.update(it->second);
+    inst.config_given = true;
+  }
 
   std::vector<fs::path> dirs = options.plugin_path;
   dirs.insert(dirs.end(), manifest.plugin_path.begin(), manifest.plugin_path.end());
-  PluginRegistry registry =
-      PluginRegistry::Discover(options.search_default_paths ? PluginSearchPath(dirs) : dirs);
+  PluginRegistry registry = PluginRegistry::Discover(options.search_default_paths ? PluginSearchPath(dirs) : dirs);
   // Stage 2b (instance configs) and stage 3 (graph semantics).
   return detail::CheckSemantics(std::move(manifest), std::move(registry), options, out);
 }

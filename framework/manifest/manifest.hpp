@@ -154,6 +154,9 @@ struct ValidationOptions {
   std::optional<std::string> mode;                 ///< --mode
   std::optional<double> duration_s;                ///< --duration
   bool search_default_paths = true;
+  /// Plugin name -> keys set in the config of every instance of that plugin, before the configs
+  /// are checked (`rsoi replay FILE M`: {"mcap_player": {"file": FILE}}).
+  std::map<std::string, nlohmann::json> config_overrides;
 };
 
 /// Runs the three stages. Returns nullopt (and errors in `out`) if any stage fails.

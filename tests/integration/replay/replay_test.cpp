@@ -80,7 +80,7 @@ TEST(Replay, APalpationRecordingReRunsItsEstimatorOverlayAndEvaluationIdenticall
   instances.push_back({{"id", "player"},
                        {"plugin", "mcap_player"},
                        {"config",
-                        {{"file", recording.string()},
+                        {{"file", "set by rsoi replay.mcap"},
                          {"topics",
                           {{"pose", "/slave/measured_cp"},
                            {"twist", "/slave/measured_cv"},
@@ -111,8 +111,9 @@ TEST(Replay, APalpationRecordingReRunsItsEstimatorOverlayAndEvaluationIdenticall
   }
   b["instances"] = instances;
   b["connections"] = connections;
-  ASSERT_EQ(Rsoi("run " + Write(dir / "b.json", b).string() + " -q --out " + (dir / "b").string() + " --record " +
-                 (dir / "b.mcap").string() + " --record-compression lz4"),
+  // rsoi replay FILE M: every mcap_player of M plays FILE.
+  ASSERT_EQ(Rsoi("replay " + recording.string() + " " + Write(dir / "b.json", b).string() + " -q --out " +
+                 (dir / "b").string() + " --record " + (dir / "b.mcap").string()),
             0);
 
   // The same estimates, message for message (bytes, log times and sequence numbers).
@@ -133,6 +134,19 @@ TEST(Replay, APalpationRecordingReRunsItsEstimatorOverlayAndEvaluationIdenticall
     EXPECT_TRUE(first == Slurp(dir / "b" / png)) << png << " differs";
   }
   fs::remove_all(dir);
+}
+
+TEST(Replay, AManifestWithoutAPlayerIsRefused) {
+  const std::string cmd = std::string(RSOI_BINARY) + " replay " + RSOI_SOURCE_DIR +
+                          "/plugins/source/mcap_player/data/example.mcap manifests/hello.json 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  std::string out;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  const int status = pclose(p);
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_NE(out.find("manifests/hello.json: no mcap_player instance to play "), std::string::npos) << out;
 }
 
 }  // namespace
