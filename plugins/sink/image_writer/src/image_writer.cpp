@@ -1,5 +1,5 @@
-// sink/image_writer: Image ports to PNG files (every N frames, and the last) and optionally to a
-// video file with OpenCV. See README.md.
+// sink/image_writer: Image ports to PNG, TIFF or PFM files (every N frames, and the last) and
+// optionally to a video file with OpenCV. See README.md.
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -28,8 +28,10 @@ std::optional<cv::Mat> ToWritable(const rsoi::msg::Image& im, std::string* why) 
     type = CV_8UC1, channels = 1, bytes = 1;
   } else if (im.encoding == "mono16") {
     type = CV_16UC1, channels = 1, bytes = 2;
+  } else if (im.encoding == "32FC1") {
+    type = CV_32FC1, channels = 1, bytes = 4;
   } else {
-    *why = "encoding \"" + im.encoding + "\" cannot be written (rgb8, bgr8, rgba8, mono8, mono16)";
+    *why = "encoding \"" + im.encoding + "\" cannot be written (rgb8, bgr8, rgba8, mono8, mono16, 32FC1)";
     return std::nullopt;
   }
   const std::size_t row = static_cast<std::size_t>(im.width) * static_cast<std::size_t>(channels) * bytes;
@@ -59,7 +61,11 @@ class ImageWriter final : public rsoi::Component {
  protected:
   rsoi::CallbackReturn OnConfigure(const rsoi::Config& config) override {
     file_ = config.Get<std::string>("file", instance_id() + ".png");
-    if (std::filesystem::path(file_).extension() != ".png") config.Fail("file", "expected a file name ending in .png, got \"" + file_ + "\"");
+    const std::string ext = std::filesystem::path(file_).extension().string();
+    if (ext != ".png" && ext != ".tiff" && ext != ".tif" && ext != ".pfm") {
+      config.Fail("file", "expected a file name ending in .png, .tiff, .tif or .pfm, got \"" + file_ + "\"");
+    }
+    ext_ = ext;
     every_ = config.Get<int>("every");
     video_file_ = config.Get<std::string>("video");
     const std::string fourcc = config.Get<std::string>("fourcc");
@@ -93,8 +99,8 @@ class ImageWriter final : public rsoi::Component {
     if (last_) WritePng(*last_, file_);
     if (video_) video_->release();
     video_.reset();
-    Log(rsoi::LogLevel::kInfo, std::to_string(count_) + " images received, " + std::to_string(written_) + " PNG files written" +
-                                   (last_ ? ", the last as " + file_ : ", none received"));
+    Log(rsoi::LogLevel::kInfo, std::to_string(count_) + " images received, " + std::to_string(written_) +
+                                   " files written" + (last_ ? ", the last as " + file_ : ", none received"));
     return rsoi::CallbackReturn::kSuccess;
   }
 
@@ -107,13 +113,18 @@ class ImageWriter final : public rsoi::Component {
     const std::filesystem::path p(file_);
     char buf[32];
     std::snprintf(buf, sizeof buf, "_%06llu", static_cast<unsigned long long>(n));
-    return (p.parent_path() / (p.stem().string() + buf + ".png")).string();
+    return (p.parent_path() / (p.stem().string() + buf + ext_)).string();
   }
 
   void WritePng(const rsoi::msg::Image& im, const std::string& name) {
     std::string why;
-    const auto m = ToWritable(im, &why);
+    auto m = ToWritable(im, &why);
     if (!m) return Warn(why);
+    // PNG holds 8 and 16 bits; float images (disparity, depth) go to 32-bit TIFF or PFM, and PFM
+    // holds floats only.
+    if (m->depth() == CV_32F && ext_ == ".png")
+      return Warn(im.encoding + " images need a .tiff or .pfm file, not .png");
+    if (ext_ == ".pfm" && m->depth() != CV_32F) m->convertTo(*m, CV_32F);
     const std::string path = OutputPath(name);
     if (!cv::imwrite(path, *m)) throw std::runtime_error("cannot write " + path);
     ++written_;
@@ -130,7 +141,8 @@ class ImageWriter final : public rsoi::Component {
       const std::string path = OutputPath(video_file_);
       // OpenCV's own MJPEG encoder needs no codec library; other fourccs go to whatever backend has one.
       video_.emplace(path, mjpeg_ ? cv::CAP_OPENCV_MJPEG : cv::CAP_ANY, fourcc_, fps_, m->size(), true);
-      if (!video_->isOpened()) throw std::runtime_error("cannot open the video " + path + " for writing with this fourcc");
+      if (!video_->isOpened())
+        throw std::runtime_error("cannot open the video " + path + " for writing with this fourcc");
       size_ = m->size();
     }
     if (m->size() != size_) return Warn("image size changed; the video keeps its first size and skips the frame");
@@ -144,6 +156,7 @@ class ImageWriter final : public rsoi::Component {
 
   rsoi::InputPort<rsoi::msg::Image>& in_;
   std::string file_;
+  std::string ext_ = ".png";
   int every_ = 0;
   std::string video_file_;
   int fourcc_ = 0;

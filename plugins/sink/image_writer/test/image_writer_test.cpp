@@ -1,3 +1,4 @@
+#include <cmath>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -17,8 +18,9 @@ class ImageWriterTest : public ::testing::Test {
  protected:
   std::vector<msg::StereoImage> Run(const json& writer, double duration) {
     json m = testing::DeploymentHarness::Manifest(duration);
-    m["instances"] = {{{"id", "camera"}, {"plugin", "stereo_camera_sim"}, {"config", {{"width", 64}, {"height", 48}, {"seed", 3}}}},
-                      {{"id", "writer"}, {"plugin", "image_writer"}, {"config", writer}}};
+    m["instances"] = {
+        {{"id", "camera"}, {"plugin", "stereo_camera_sim"}, {"config", {{"width", 64}, {"height", 48}, {"seed", 3}}}},
+        {{"id", "writer"}, {"plugin", "image_writer"}, {"config", writer}}};
     // The stereo camera's depth image is 32FC1 (not writable); its left image comes through stereo.
     m["connections"] = {{{"from", "camera.depth"}, {"to", "writer.image"}, {"policy", "queue"}, {"depth", 8}}};
     auto& d = h_.Create(m);
@@ -26,7 +28,8 @@ class ImageWriterTest : public ::testing::Test {
     EXPECT_EQ(d.Run(), framework::ExitCode::kOk);
     return testing::Drain<msg::StereoImage>(t);
   }
-  testing::DeploymentHarness h_{{RSOI_PLUGIN_DIR, RSOI_TEST_PLUGIN_DIR, RSOI_SCRIPT_PLUGIN_DIR}, testing::CurrentTestName()};
+  testing::DeploymentHarness h_{{RSOI_PLUGIN_DIR, RSOI_TEST_PLUGIN_DIR, RSOI_SCRIPT_PLUGIN_DIR},
+                                testing::CurrentTestName()};
 };
 
 TEST_F(ImageWriterTest, AnUnwritableEncodingWritesNothingAndKeepsRunning) {
@@ -37,13 +40,18 @@ TEST_F(ImageWriterTest, AnUnwritableEncodingWritesNothingAndKeepsRunning) {
 // The camera's left image reaches an Image port through stiffness_map (no palpations: the plain video).
 TEST_F(ImageWriterTest, WritesEveryNthTheLastAndAVideo) {
   json m = testing::DeploymentHarness::Manifest(0.5);
-  m["instances"] = {{{"id", "camera"}, {"plugin", "stereo_camera_sim"}, {"config", {{"width", 64}, {"height", 48}, {"seed", 3}}}},
-                    {{"id", "map"}, {"plugin", "stiffness_map"},
-                     {"config", {{"roi_m", {0, 0, 0.01, 0.01}}, {"texel_m", 0.001}, {"colour_bar", false}}}},
-                    {{"id", "script"}, {"plugin", "test_palpation_script"},
-                     {"config", {{"palpations", json::array()}, {"camera_translation", {0, 0, 0}}, {"camera_rotation_xyzw", {0, 0, 0, 1}}}}},
-                    {{"id", "writer"}, {"plugin", "image_writer"},
-                     {"config", {{"file", "left.png"}, {"every", 4}, {"video", "left.avi"}}}}};
+  m["instances"] = {
+      {{"id", "camera"}, {"plugin", "stereo_camera_sim"}, {"config", {{"width", 64}, {"height", 48}, {"seed", 3}}}},
+      {{"id", "map"},
+       {"plugin", "stiffness_map"},
+       {"config", {{"roi_m", {0, 0, 0.01, 0.01}}, {"texel_m", 0.001}, {"colour_bar", false}}}},
+      {{"id", "script"},
+       {"plugin", "test_palpation_script"},
+       {"config",
+        {{"palpations", json::array()}, {"camera_translation", {0, 0, 0}}, {"camera_rotation_xyzw", {0, 0, 0, 1}}}}},
+      {{"id", "writer"},
+       {"plugin", "image_writer"},
+       {"config", {{"file", "left.png"}, {"every", 4}, {"video", "left.avi"}}}}};
   m["connections"] = {{{"from", "camera.stereo"}, {"to", "map.stereo"}},
                       {{"from", "camera.camera_info"}, {"to", "map.camera_info"}},
                       {{"from", "script.estimate"}, {"to", "map.estimate"}},
@@ -83,6 +91,40 @@ TEST_F(ImageWriterTest, WritesEveryNthTheLastAndAVideo) {
     ++count;
   }
   EXPECT_EQ(count, 15);
+}
+
+// Float images (the camera's 32FC1 depth, a disparity) leave the process as 32-bit TIFF or PFM,
+// every value as it was.
+TEST_F(ImageWriterTest, AFloatImageGoesToTiffAndPfmExactly) {
+  for (const char* file : {"depth.tiff", "depth.pfm"}) {
+    SCOPED_TRACE(file);
+    json m = testing::DeploymentHarness::Manifest(0.2);
+    m["instances"] = {
+        {{"id", "camera"}, {"plugin", "stereo_camera_sim"}, {"config", {{"width", 64}, {"height", 48}, {"seed", 3}}}},
+        {{"id", "writer"}, {"plugin", "image_writer"}, {"config", {{"file", file}}}}};
+    m["connections"] = {{{"from", "camera.depth"}, {"to", "writer.image"}, {"policy", "queue"}, {"depth", 8}}};
+    auto& d = h_.Create(m);
+    auto& t = h_.Tap(d, "camera", "depth");
+    ASSERT_EQ(d.Run(), framework::ExitCode::kOk);
+    const auto frames = testing::Drain<msg::Image>(t);
+    ASSERT_FALSE(frames.empty());
+    const msg::Image& last = frames.back();
+    ASSERT_EQ(last.encoding, "32FC1");
+    const cv::Mat read = cv::imread(h_.output_dir() + "/" + file, cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(read.type(), CV_32FC1);
+    ASSERT_EQ(read.cols, 64);
+    ASSERT_EQ(read.rows, 48);
+    const cv::Mat sent(48, 64, CV_32FC1, const_cast<std::uint8_t*>(last.data->data()), last.stride);
+    int finite = 0;
+    for (int r = 0; r < 48; ++r) {
+      for (int c = 0; c < 64; ++c) {
+        const float a = sent.at<float>(r, c), b = read.at<float>(r, c);
+        if (std::isfinite(a)) ++finite;
+        EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << r << "," << c << ": " << a << " vs " << b;
+      }
+    }
+    EXPECT_GT(finite, 0);
+  }
 }
 
 TEST_F(ImageWriterTest, AFileNameThatIsNotAPngIsRefused) {
