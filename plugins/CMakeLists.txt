@@ -47,6 +47,7 @@ add_subdirectory(sensor/stereo_files)
 add_subdirectory(vision/tool_registration)
 add_subdirectory(overlay/stiffness_map)
 add_subdirectory(sink/image_writer)
+add_subdirectory(sink/cloud_writer)  # point clouds to PCD / PLY (PCL io)
 add_subdirectory(sink/lump_evaluation)
 
 # rsoi_programs: what a user runs, without the tests: the rsoi binary, every plugin above, the

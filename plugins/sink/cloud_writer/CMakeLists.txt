@@ -1,0 +1,20 @@
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+rsoi_add_plugin(cloud_writer MANIFEST plugin.json SOURCES src/cloud_writer.cpp LINK ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
+target_include_directories(cloud_writer SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(cloud_writer PRIVATE ${PCL_DEFINITIONS})
+if(RSOI_SANITIZE MATCHES "address")  # as libraries/frvf: Eigen's allocation as Debian's PCL's
+  target_compile_definitions(cloud_writer PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  set_property(TARGET cloud_writer PROPERTY RSOI_NO_PCH ON)
+endif()
+
+rsoi_add_plugin_test(cloud_writer test/cloud_writer_test.cpp)
+if(TARGET cloud_writer_test)
+  target_include_directories(cloud_writer_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(cloud_writer_test PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
+  add_dependencies(cloud_writer_test stereo_camera_sim depth_to_cloud)
+  # PCL's interface adds -fPIC to an executable, which the shared test PCH (-fPIE) cannot serve.
+  set_property(TARGET cloud_writer_test PROPERTY RSOI_NO_PCH ON)
+  if(RSOI_SANITIZE MATCHES "address")
+    target_compile_definitions(cloud_writer_test PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  endif()
+endif()
