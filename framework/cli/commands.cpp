@@ -15,6 +15,8 @@
 #include "graph/graph.hpp"
 #include "loader/library.hpp"
 #include "manifest/manifest.hpp"
+#include "rsoi/msg/inspect.hpp"
+#include "rsoi/msg/text.hpp"
 #include "rsoi/testing/conformance.hpp"
 
 namespace rsoi::framework::cli {
@@ -259,6 +261,55 @@ int BagInfo(const std::string& file, const CommonOptions& common, std::ostream& 
   std::string meta;
   for (const auto& [name, m] : info.metadata) meta += (meta.empty() ? "" : ", ") + name;
   if (!meta.empty()) out << "Metadata:          " << meta << "\n";
+  return 0;
+}
+
+int BagEcho(const std::string& file, const std::string& topic, std::uint64_t limit, std::ostream& out,
+            std::ostream& err) {
+  try {
+    mcap::MessageReader reader(file);
+    const mcap::ChannelInfo* channel = nullptr;
+    std::vector<std::string> topics;
+    for (const auto& c : reader.info().channels) {
+      topics.push_back(c.topic);
+      if (c.topic == topic) channel = &c;
+    }
+    if (channel == nullptr) {
+      err << "error: " << file << " has no topic " << Quote(topic) << DidYouMean(topic, topics)
+          << "; its topics: " << QuotedList(topics) << "\n";
+      return static_cast<int>(ExitCode::kUsage);
+    }
+    const bool json_channel = channel->message_encoding == "json";
+    const ros2::Mapping* mapping = json_channel ? nullptr : ros2::FindMappingByRosType(channel->schema_name);
+    const TypeOps* type =
+        mapping ? msg::StandardTypeOps(FullTypeName(mapping->rsoi_type, mapping->rsoi_version)) : nullptr;
+    if (!json_channel && (channel->message_encoding != "cdr" || type == nullptr)) {
+      err << "error: " << topic << " holds " << channel->schema_name << " (" << channel->message_encoding
+          << "), which has no RSOI mapping to print it with\n";
+      return static_cast<int>(ExitCode::kSetup);
+    }
+    std::unique_ptr<void, void (*)(void*)> value(
+        type ? type->create() : nullptr, type ? type->destroy : [](void*) {});
+    mcap::Message m;
+    std::string line;
+    for (std::uint64_t n = 0; (limit == 0 || n < limit) && reader.Next(m);) {
+      if (m.channel_id != channel->id) continue;
+      line = fmt::format(R"({{"log_time_ns":{},"sequence":{},"value":)", m.log_time, m.sequence);
+      if (json_channel) {
+        line.append(m.data.begin(), m.data.end());
+      } else {
+        ros2::CdrReader cdr(m.data.data(), m.data.size());
+        mapping->decode(cdr, 0, 0, value.get());
+        mapping->header(value.get()).seq = m.sequence;
+        msg::AppendJson(*type, value.get(), line);
+      }
+      out << line << "}\n";
+      ++n;
+    }
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
+    return static_cast<int>(ExitCode::kSetup);
+  }
   return 0;
 }
 

@@ -51,6 +51,10 @@ int Validate(const std::vector<std::string>& manifests, const CommonOptions& com
 int Plugins(const CommonOptions& common, std::ostream& out, std::ostream& err);
 /// `rsoi bag info FILE.mcap`: channels, types, counts, duration, like `ros2 bag info`.
 int BagInfo(const std::string& file, const CommonOptions& common, std::ostream& out, std::ostream& err);
+/// `rsoi bag echo FILE.mcap TOPIC`: the topic's messages as JSON lines, decoded through the ROS 2
+/// mapping and printed from the RSOI type's field list ({"log_time_ns", "sequence", "value"}).
+int BagEcho(const std::string& file, const std::string& topic, std::uint64_t limit, std::ostream& out,
+            std::ostream& err);
 int Inspect(const std::string& plugin, bool load, const CommonOptions& common, std::ostream& out, std::ostream& err);
 int Conformance(const std::vector<std::string>& plugins, int steps, const CommonOptions& common, std::ostream& out,
                 std::ostream& err);

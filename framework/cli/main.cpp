@@ -76,6 +76,13 @@ int main(int argc, char** argv) {
   auto* bag_info_cmd = bag_cmd->add_subcommand("info", "Channels, types, counts and duration of a recording");
   bag_info_cmd->add_option("file", bag_file, "MCAP file")->required()->check(CLI::ExistingFile);
   add_common(bag_info_cmd);
+  std::string echo_file, echo_topic;
+  std::uint64_t echo_limit = 0;
+  auto* bag_echo_cmd =
+      bag_cmd->add_subcommand("echo", "A topic's messages as JSON lines (decoded by the ROS 2 mapping)");
+  bag_echo_cmd->add_option("file", echo_file, "MCAP file")->required()->check(CLI::ExistingFile);
+  bag_echo_cmd->add_option("topic", echo_topic, "Topic, e.g. /slave/measured_cp")->required();
+  bag_echo_cmd->add_option("--limit,-n", echo_limit, "Print at most this many messages (0: all)");
 
   std::vector<std::string> to_validate;
   auto* val_cmd = app.add_subcommand("validate", "Check manifests (syntax, schema, graph) without running them");
@@ -135,5 +142,6 @@ int main(int argc, char** argv) {
   if (*conf_cmd) return Conformance(conformance_targets, conformance_steps, common, std::cout, std::cerr);
   if (*graph_cmd) return Graph(graph_manifest, svg, common, std::cout, std::cerr);
   if (*bag_info_cmd) return BagInfo(bag_file, common, std::cout, std::cerr);
+  if (*bag_echo_cmd) return BagEcho(echo_file, echo_topic, echo_limit, std::cout, std::cerr);
   return 2;
 }

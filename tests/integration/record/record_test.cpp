@@ -370,6 +370,26 @@ TEST(Record, AManifestsRecordSectionChoosesPortsAndCompressionAndABadPortIsNamed
   EXPECT_EQ(bag["compression"], "lz4");
   EXPECT_GT(bag["chunks"].get<int>(), 4);
 
+  // rsoi bag echo: the topic's messages as JSON lines, from the RSOI type's field list.
+  const Result echo = Rsoi("bag echo " + (dir / "out/run.mcap").string() + " /source/vector3 -n 3");
+  ASSERT_EQ(echo.code, 0);
+  std::istringstream lines(echo.out);
+  std::string line;
+  std::vector<json> echoed;
+  while (std::getline(lines, line)) echoed.push_back(json::parse(line));
+  ASSERT_EQ(echoed.size(), 3u);
+  EXPECT_EQ(echoed[2]["log_time_ns"], 2'000'000);
+  EXPECT_EQ(echoed[2]["value"]["header"]["seq"], 3);
+  EXPECT_EQ(echoed[2]["value"]["header"]["frame_id"], "world");
+  EXPECT_TRUE(echoed[2]["value"]["value"]["x"].is_number());
+  const Result typo =
+      Shell(std::string(RSOI_BINARY) + " bag echo " + (dir / "out/run.mcap").string() + " /source/vectr3 2>&1");
+  EXPECT_EQ(typo.code, 2);
+  EXPECT_NE(typo.out.find(
+                "has no topic \"/source/vectr3\" (did you mean \"/source/vector3\"?); its topics: \"/source/vector3\""),
+            std::string::npos)
+      << typo.out;
+
   // The command line overrides the file and the compression.
   ASSERT_EQ(Rsoi("run " + manifest.string() + " -q --out " + (dir / "out2").string() + " --record " +
                  (dir / "cli.mcap").string() + " --record-compression zstd")
