@@ -284,6 +284,8 @@ void Deployment::SetUpRecording() {
   // The output directory is made for a recording inside it; a --record path is taken as given.
   if (!options_.record || options_.record->path.empty()) fs::create_directories(fs::path(ro.path).parent_path());
   ro.lossless = m.clock == ClockKind::kSim;
+  record_critical_ = ro.critical;
+  record_path_ = ro.path;
   recorder_ = std::make_unique<Recorder>(ro, [this, path = ro.path, critical = ro.critical](const std::string& what) {
     spdlog::error("recording {} failed: {}{}", path, what,
                   critical ? "; stopping (the recording is critical)" : "; the run goes on unrecorded");
@@ -311,7 +313,10 @@ void Deployment::SetUpRecording() {
                    type ? FullTypeName(type->name, type->version) : std::string("its type"));
       continue;
     }
-    PortAccess::AddWriter(*out, recorder_->AddStream(RosTopicName(e.instance, e.port), *type));
+    // The ring holds RecordOptions::queue_seconds of the port's writes (on-input ports: as 1 kHz).
+    const TriggerSpec& trigger = v_.trigger_of[d->index];
+    const double rate = trigger.kind == TriggerSpec::Kind::kPeriodic ? trigger.rate_hz : 1000.0;
+    PortAccess::AddWriter(*out, recorder_->AddStream(RosTopicName(e.instance, e.port), *type, rate));
   }
   std::ostringstream manifest_text;
   manifest_text << std::ifstream(m.path).rdbuf();

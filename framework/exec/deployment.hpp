@@ -155,6 +155,8 @@ class Deployment final : public rsoi::detail::RuntimeServices {
   std::vector<RemoteWriter*> remote_writer_of_;  // per connection (nullptr: none here)
   std::vector<RemoteReader*> remote_reader_of_;  // per connection (nullptr: none here)
   std::unique_ptr<ModeBus> mode_bus_;
+  bool record_critical_ = false;
+  std::string record_path_;
   std::unique_ptr<Recorder> recorder_;  // its taps are writers of instances' ports: destroyed after them
   std::vector<std::string> processes_;  // every process of the manifest
   std::vector<PendingMode> pending_modes_;

@@ -358,7 +358,14 @@ ExitCode Deployment::Run() {
     }
   }
   wall_s_ = static_cast<double>(WallNs() - start_wall_ns_) * 1e-9;
-  if (recorder_) recorder_->Finish(Summary());
+  if (recorder_) {
+    recorder_->Finish(Summary());
+    // A critical recording that failed while the last samples were written fails the run too.
+    if (record_critical_ && !recorder_->error().empty() && exit_code_ == ExitCode::kOk) {
+      exit_code_ = ExitCode::kCriticalFault;
+      stop_reason_ = "the recording " + record_path_ + " failed: " + recorder_->error();
+    }
+  }
   if (options_.write_summary) WriteSummary();
   return exit_code_;
 }

@@ -157,7 +157,7 @@ Manifest ReadModel(const json& doc, const fs::path& path, const std::string& fil
     for (const auto& p : j.value("ports", json::array())) m.record.ports.push_back(ParseEndpoint(p.get<std::string>()));
     m.record.compression = j.value("compression", "zstd");
     m.record.chunk_kib = j.value("chunk_kib", std::uint64_t{4096});
-    m.record.queue_depth = j.value("queue_depth", std::size_t{256});
+    m.record.queue_depth = j.value("queue_depth", std::size_t{0});
     m.record.critical = j.value("critical", false);
   }
   return m;

@@ -99,7 +99,7 @@ struct RecordDecl {
   std::vector<Endpoint> ports;  ///< empty: every output port that feeds a connection
   std::string compression = "zstd";
   std::uint64_t chunk_kib = 4096;
-  std::size_t queue_depth = 256;
+  std::size_t queue_depth = 0;  ///< 0: two seconds of the port's writes
   bool critical = false;
 };
 

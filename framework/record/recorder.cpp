@@ -1,6 +1,8 @@
 #include "record/recorder.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -115,12 +117,16 @@ bool Recorder::Recordable(const TypeOps& type) {
   return ros2::FindMapping(type.name, type.version) != nullptr || type.description != nullptr;
 }
 
-rsoi::detail::ChannelWriter* Recorder::AddStream(const std::string& topic, const TypeOps& type) {
+rsoi::detail::ChannelWriter* Recorder::AddStream(const std::string& topic, const TypeOps& type, double rate_hz) {
   if (!Recordable(type)) {
     throw std::invalid_argument(FullTypeName(type.name, type.version) +
                                 " has neither a ROS 2 mapping nor a field list");
   }
-  taps_.push_back(std::make_unique<Tap>(topic, type, ros2::FindMapping(type.name, type.version), options_.queue_depth,
+  const std::size_t depth =
+      options_.queue_depth > 0
+          ? options_.queue_depth
+          : std::max<std::size_t>(16, static_cast<std::size_t>(std::ceil(rate_hz * options_.queue_seconds)));
+  taps_.push_back(std::make_unique<Tap>(topic, type, ros2::FindMapping(type.name, type.version), depth,
                                         options_.lossless, failed_));
   return taps_.back().get();
 }
@@ -232,6 +238,11 @@ void Recorder::Finish(const nlohmann::json& summary) {
     Fail(e.what());
   }
   file_bytes_.store(writer_.bytes_written(), std::memory_order_relaxed);
+}
+
+std::string Recorder::error() const {
+  std::lock_guard<std::mutex> lock(error_mutex_);
+  return failed_ ? error_ : std::string();
 }
 
 std::vector<StreamStats> Recorder::Streams() const {

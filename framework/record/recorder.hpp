@@ -36,7 +36,8 @@ struct RecordOptions {
   std::vector<std::string> ports;
   mcap::Compression compression = mcap::Compression::kZstd;
   std::uint64_t chunk_size = 4u << 20;  ///< uncompressed bytes per chunk
-  std::size_t queue_depth = 256;        ///< samples per tap
+  std::size_t queue_depth = 0;          ///< samples per tap; 0: queue_seconds at the port's rate
+  double queue_seconds = 2.0;           ///< how long the writer may stall before a real-clock tap drops
   bool critical = false;                ///< a failed recording stops the deployment
   bool lossless = false;                ///< wait for room instead of dropping (the sim clock)
   bool compression_set = false;         ///< from the command line: compression overrides the manifest's
@@ -65,7 +66,8 @@ class Recorder {
   static bool Recordable(const TypeOps& type);
   /// A tap for one output port, to be added as one of its writers; owned by the recorder.
   /// Before Start() only. Throws std::invalid_argument for a type that is not Recordable.
-  rsoi::detail::ChannelWriter* AddStream(const std::string& topic, const TypeOps& type);
+  /// `rate_hz`: how often the port is written (sizes the ring when queue_depth is 0).
+  rsoi::detail::ChannelWriter* AddStream(const std::string& topic, const TypeOps& type, double rate_hz = 1000.0);
 
   /// Opens the file (throws mcap::Error naming it), writes the metadata records, starts the
   /// writer thread.
@@ -76,6 +78,8 @@ class Recorder {
   /// {"file", "compression", "messages", "dropped", "bytes", "file_bytes", "error", "streams": [...]}.
   nlohmann::json Summary() const;
   std::vector<StreamStats> Streams() const;
+  /// Why the file could not be written ("" while it could).
+  std::string error() const;
 
  private:
   class Tap;
