@@ -16,7 +16,8 @@ std::string CurrentTestName() {
 }
 
 DeploymentHarness::DeploymentHarness(std::vector<fs::path> plugin_dirs, std::string name)
-    : plugin_dirs_(std::move(plugin_dirs)), dir_(fs::path(::testing::TempDir()) / ("rsoi_" + std::to_string(getpid()) + "_" + name)) {
+    : plugin_dirs_(std::move(plugin_dirs)),
+      dir_(fs::path(::testing::TempDir()) / ("rsoi_" + std::to_string(getpid()) + "_" + name)) {
   fs::remove_all(dir_);
   fs::create_directories(dir_);
   output_dir_ = (dir_ / "out").string();
@@ -79,8 +80,13 @@ framework::IntraChannel& DeploymentHarness::Tap(framework::Deployment& d, const 
 }
 
 json DeploymentHarness::Manifest(double duration_s) {
-  return json{{"rsoi", 1},  {"name", "t"}, {"clock", "sim"}, {"duration", duration_s}, {"seed", 3},
-              {"instances", json::array()}, {"connections", json::array()}};
+  return json{{"rsoi", 1},
+              {"name", "t"},
+              {"clock", "sim"},
+              {"duration", duration_s},
+              {"seed", 3},
+              {"instances", json::array()},
+              {"connections", json::array()}};
 }
 
 }  // namespace rsoi::testing

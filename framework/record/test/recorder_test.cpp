@@ -7,8 +7,8 @@
 #include <thread>
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include "rsoi/msg/all.hpp"
 #include "rsoi/msg/inspect.hpp"
@@ -34,7 +34,8 @@ struct Opaque {
 };
 
 std::string Temp(const std::string& name) {
-  return (fs::path(::testing::TempDir()) / ("rsoi_recorder_" + std::to_string(getpid()) + "_" + name + ".mcap")).string();
+  return (fs::path(::testing::TempDir()) / ("rsoi_recorder_" + std::to_string(getpid()) + "_" + name + ".mcap"))
+      .string();
 }
 
 TEST(Recorder, LosslessTapsWaitForTheWriterAndEveryMessageIsInTheFile) {

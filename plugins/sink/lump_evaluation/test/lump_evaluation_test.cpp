@@ -3,9 +3,9 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 #include <rsoi/phantom/phantom.hpp>
-#include <unistd.h>
 
 #include "harness.hpp"
 #include "rsoi/msg/all.hpp"
@@ -19,7 +19,8 @@ using nlohmann::json;
 // at the point (as a perfect estimator would report), mapped by stiffness_map and scored.
 class LumpEvaluationTest : public ::testing::Test {
  protected:
-  json RunGrid(const std::string& phantom_file, const Eigen::Vector3d& origin, double spacing, const json& eval_extra = json::object()) {
+  json RunGrid(const std::string& phantom_file, const Eigen::Vector3d& origin, double spacing,
+               const json& eval_extra = json::object()) {
     const auto phantom = phantom::Phantom::Load(std::string(RSOI_PHANTOM_DIR) + "/" + phantom_file);
     json p = json::array();
     int i = 0;
@@ -27,7 +28,8 @@ class LumpEvaluationTest : public ::testing::Test {
       for (double y = 0.01; y <= 0.09 + 1e-9; y += spacing) {
         const double k = phantom.TissueAt(x, y, phantom.lump_depth()).k;
         const Eigen::Vector3d at = origin + Eigen::Vector3d(x, y, phantom.Height(x, y));
-        p.push_back({{"at", {at.x(), at.y(), at.z()}}, {"k", k}, {"from_s", 0.01 + 0.12 * i}, {"to_s", 0.12 + 0.12 * i}});
+        p.push_back(
+            {{"at", {at.x(), at.y(), at.z()}}, {"k", k}, {"from_s", 0.01 + 0.12 * i}, {"to_s", 0.12 + 0.12 * i}});
         ++i;
       }
     }
@@ -39,15 +41,22 @@ class LumpEvaluationTest : public ::testing::Test {
     eval.update(eval_extra);
     json m = testing::DeploymentHarness::Manifest(0.12 * i + 0.1);
     m["instances"] = {
-        {{"id", "script"}, {"plugin", "test_palpation_script"},
-         {"config", {{"palpations", p}, {"camera_translation", {0, 0, 0}}, {"camera_rotation_xyzw", {0, 0, 0, 1}},
-                     {"local_translation", {origin.x(), origin.y(), origin.z()}}}}},
-        {{"id", "map"}, {"plugin", "stiffness_map"}, {"trigger", {{"rate_hz", 10}}},
+        {{"id", "script"},
+         {"plugin", "test_palpation_script"},
+         {"config",
+          {{"palpations", p},
+           {"camera_translation", {0, 0, 0}},
+           {"camera_rotation_xyzw", {0, 0, 0, 1}},
+           {"local_translation", {origin.x(), origin.y(), origin.z()}}}}},
+        {{"id", "map"},
+         {"plugin", "stiffness_map"},
+         {"trigger", {{"rate_hz", 10}}},
          {"config", {{"roi_m", roi}, {"texel_m", 0.0005}}}},
         {{"id", "eval"}, {"plugin", "lump_evaluation"}, {"trigger", {{"rate_hz", 10}}}, {"config", eval}}};
     // No camera: the map (texture) does not need one. A constant stereo frame is not needed either,
     // but the overlay requires the ports, so they come from a camera of minimal size.
-    m["instances"].push_back({{"id", "camera"}, {"plugin", "stereo_camera_sim"},
+    m["instances"].push_back({{"id", "camera"},
+                              {"plugin", "stereo_camera_sim"},
                               {"trigger", {{"rate_hz", 10}}},
                               {"config", {{"width", 16}, {"height", 12}, {"supersample", 1}}}});
     m["connections"] = {{{"from", "script.estimate"}, {"to", "map.estimate"}, {"policy", "queue"}, {"depth", 256}},
@@ -66,7 +75,8 @@ class LumpEvaluationTest : public ::testing::Test {
     return f.good() ? json::parse(f) : json();
   }
   int palpations_ = 0;
-  testing::DeploymentHarness h_{{RSOI_PLUGIN_DIR, RSOI_TEST_PLUGIN_DIR, RSOI_SCRIPT_PLUGIN_DIR}, testing::CurrentTestName()};
+  testing::DeploymentHarness h_{{RSOI_PLUGIN_DIR, RSOI_TEST_PLUGIN_DIR, RSOI_SCRIPT_PLUGIN_DIR},
+                                testing::CurrentTestName()};
 };
 
 TEST_F(LumpEvaluationTest, AMapOfTheTrueStiffnessFindsTheLump) {
@@ -115,12 +125,20 @@ TEST_F(LumpEvaluationTest, AMapOfAnotherSizeIsRefusedNamingTheMismatch) {
   const Eigen::Vector3d origin(0, 0, 0);
   json m = testing::DeploymentHarness::Manifest(0.2);
   m["instances"] = {
-      {{"id", "script"}, {"plugin", "test_palpation_script"},
-       {"config", {{"palpations", json::array()}, {"camera_translation", {0, 0, 0}}, {"camera_rotation_xyzw", {0, 0, 0, 1}}}}},
-      {{"id", "camera"}, {"plugin", "stereo_camera_sim"}, {"config", {{"width", 16}, {"height", 12}, {"supersample", 1}}}},
+      {{"id", "script"},
+       {"plugin", "test_palpation_script"},
+       {"config",
+        {{"palpations", json::array()}, {"camera_translation", {0, 0, 0}}, {"camera_rotation_xyzw", {0, 0, 0, 1}}}}},
+      {{"id", "camera"},
+       {"plugin", "stereo_camera_sim"},
+       {"config", {{"width", 16}, {"height", 12}, {"supersample", 1}}}},
       {{"id", "map"}, {"plugin", "stiffness_map"}, {"config", {{"roi_m", {0, 0, 0.02, 0.02}}, {"texel_m", 0.001}}}},
-      {{"id", "eval"}, {"plugin", "lump_evaluation"},
-       {"config", {{"phantom", std::string(RSOI_PHANTOM_DIR) + "/slab.json"}, {"roi_m", {0, 0, 0.03, 0.02}}, {"texel_m", 0.001}}}}};
+      {{"id", "eval"},
+       {"plugin", "lump_evaluation"},
+       {"config",
+        {{"phantom", std::string(RSOI_PHANTOM_DIR) + "/slab.json"},
+         {"roi_m", {0, 0, 0.03, 0.02}},
+         {"texel_m", 0.001}}}}};
   m["connections"] = {{{"from", "script.estimate"}, {"to", "map.estimate"}},
                       {{"from", "script.camera_to_robot"}, {"to", "map.camera_to_robot"}},
                       {{"from", "camera.stereo"}, {"to", "map.stereo"}},
