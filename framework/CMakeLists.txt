@@ -16,13 +16,14 @@ add_library(rsoi_loader STATIC loader/plugin_info.cpp loader/library.cpp)
 target_compile_definitions(rsoi_loader PRIVATE RSOI_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
 target_link_libraries(rsoi_loader PUBLIC rsoi_common rsoi::sdk Boost::filesystem ${CMAKE_DL_LIBS} PRIVATE rsoi_build_flags)
 
-add_library(rsoi_manifest STATIC manifest/manifest.cpp manifest/semantics.cpp graph/graph.cpp)
-target_link_libraries(rsoi_manifest PUBLIC rsoi_loader PRIVATE rsoi_build_flags)
+add_library(rsoi_manifest STATIC manifest/manifest.cpp manifest/semantics.cpp manifest/ros2_semantics.cpp graph/graph.cpp)
+target_link_libraries(rsoi_manifest PUBLIC rsoi_loader PRIVATE rsoi::ros2 rsoi_build_flags)
 
 add_library(rsoi_transport_intra STATIC transport/intra/channel.cpp)
 target_link_libraries(rsoi_transport_intra PUBLIC rsoi_manifest rsoi::sdk PRIVATE rsoi_build_flags)
 
 add_subdirectory(transport/dds)
+add_subdirectory(transport/ros2)
 
 # The recorder: port streams to MCAP through the ROS 2 mapping, on a thread of its own.
 add_library(rsoi_record STATIC record/recorder.cpp)
@@ -30,12 +31,13 @@ target_link_libraries(rsoi_record PUBLIC rsoi::sdk rsoi::ros2 rsoi::mcap nlohman
                       PRIVATE rsoi_build_flags)
 target_include_directories(rsoi_record PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-add_library(rsoi_exec STATIC exec/instance.cpp exec/deployment.cpp exec/scheduler.cpp exec/summary.cpp exec/progress.cpp)
-target_link_libraries(rsoi_exec PUBLIC rsoi_transport_intra rsoi_transport_dds rsoi_manifest rsoi_record spdlog::spdlog fmt::fmt
+add_library(rsoi_exec STATIC exec/instance.cpp exec/deployment.cpp exec/scheduler.cpp exec/summary.cpp exec/progress.cpp
+            exec/ros2_endpoints.cpp)
+target_link_libraries(rsoi_exec PUBLIC rsoi_transport_intra rsoi_transport_dds rsoi_transport_ros2 rsoi_manifest rsoi_record spdlog::spdlog fmt::fmt
                       Threads::Threads PRIVATE rsoi_build_flags)
 target_compile_definitions(rsoi_exec PRIVATE RSOI_VERSION="${PROJECT_VERSION}")
 
-add_library(rsoi_cli STATIC cli/commands.cpp)
+add_library(rsoi_cli STATIC cli/commands.cpp cli/topic_commands.cpp)
 target_link_libraries(rsoi_cli PUBLIC rsoi_exec rsoi_conformance PRIVATE rsoi_build_flags)
 
 add_executable(rsoi cli/main.cpp)

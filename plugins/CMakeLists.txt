@@ -17,6 +17,7 @@ endfunction()
 add_subdirectory(source/signal_source)
 add_subdirectory(source/mcap_player)  # plays MCAP recordings onto ports (links rsoi::mcap, rsoi::ros2)
 add_subdirectory(sink/csv_sink)
+add_subdirectory(robot/crtk_arm)
 add_subdirectory(robot/mock_robot)
 add_subdirectory(sensor/mock_sensor)
 

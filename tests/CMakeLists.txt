@@ -1,4 +1,5 @@
 add_subdirectory(plugins)
+add_subdirectory(peers)  # the simulated dVRK (crtk_psm_peer): for tests, benchmarks and manifests/palpation_dvrk.json
 if(RSOI_BUILD_TESTS)
   add_library(rsoi_test_harness STATIC support/harness.cpp)
   target_include_directories(rsoi_test_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)

@@ -55,6 +55,20 @@ int BagInfo(const std::string& file, const CommonOptions& common, std::ostream& 
 /// mapping and printed from the RSOI type's field list ({"log_time_ns", "sequence", "value"}).
 int BagEcho(const std::string& file, const std::string& topic, std::uint64_t limit, std::ostream& out,
             std::ostream& err);
+/// `rsoi topic list | echo | hz`: live topics on a DDS domain (topic_commands.cpp).
+struct TopicArgs {
+  std::string topic;             ///< echo, hz: ROS name or DDS topic
+  std::optional<int> domain_id;  ///< else ROS_DOMAIN_ID, else 0
+  double wait_s = 1.0;           ///< discovery time
+  double timeout_s = 10.0;       ///< echo: give up after this long without a sample
+  double duration_s = 0.0;       ///< hz: stop after this long (0: until interrupted)
+  std::uint64_t limit = 0;       ///< echo: messages; hz: reports (0: no limit)
+  std::size_t window = 10000;    ///< hz: inter-arrival times kept
+  bool json = false;             ///< list
+};
+int TopicList(const TopicArgs& a, std::ostream& out, std::ostream& err);
+int TopicEcho(const TopicArgs& a, std::ostream& out, std::ostream& err);
+int TopicHz(const TopicArgs& a, std::ostream& out, std::ostream& err);
 int Inspect(const std::string& plugin, bool load, const CommonOptions& common, std::ostream& out, std::ostream& err);
 int Conformance(const std::vector<std::string>& plugins, int steps, const CommonOptions& common, std::ostream& out,
                 std::ostream& err);

@@ -84,6 +84,33 @@ int main(int argc, char** argv) {
   bag_echo_cmd->add_option("topic", echo_topic, "Topic, e.g. /slave/measured_cp")->required();
   bag_echo_cmd->add_option("--limit,-n", echo_limit, "Print at most this many messages (0: all)");
 
+  TopicArgs topic;
+  auto* topic_cmd = app.add_subcommand("topic", "Live DDS topics, RSOI's and ROS 2's (as ros2 topic shows them)");
+  topic_cmd->require_subcommand(1);
+  auto topic_common = [&](CLI::App* c) {
+    c->add_option("--domain-id", topic.domain_id, "DDS domain (default: ROS_DOMAIN_ID, else 0)")
+        ->check(CLI::Range(0, 232));
+    c->add_option("--wait", topic.wait_s, "Seconds of discovery before answering (default 1)")
+        ->check(CLI::PositiveNumber);
+  };
+  auto* topic_list_cmd = topic_cmd->add_subcommand("list", "Topics with their types (demangled) and endpoint counts");
+  topic_list_cmd->add_flag("--json", topic.json, "As JSON");
+  topic_common(topic_list_cmd);
+  auto* topic_echo_cmd = topic_cmd->add_subcommand("echo", "A topic's messages as JSON lines, from its description");
+  topic_echo_cmd->add_option("topic", topic.topic, "ROS name (/PSM1/measured_cp) or DDS topic")->required();
+  topic_echo_cmd->add_option("--limit,-n", topic.limit, "Stop after this many messages (0: never)");
+  topic_echo_cmd->add_option("--timeout", topic.timeout_s, "Stop after this many seconds without one (default 10)")
+      ->check(CLI::PositiveNumber);
+  topic_common(topic_echo_cmd);
+  auto* topic_hz_cmd = topic_cmd->add_subcommand("hz", "A topic's rate, every second (as ros2 topic hz prints it)");
+  topic_hz_cmd->add_option("topic", topic.topic, "ROS name or DDS topic")->required();
+  topic_hz_cmd->add_option("--window,-w", topic.window, "Inter-arrival times averaged (default 10000)")
+      ->check(CLI::PositiveNumber);
+  topic_hz_cmd->add_option("--duration", topic.duration_s, "Stop after this many seconds (default: never)")
+      ->check(CLI::PositiveNumber);
+  topic_hz_cmd->add_option("--limit,-n", topic.limit, "Stop after this many reports (0: never)");
+  topic_common(topic_hz_cmd);
+
   std::vector<std::string> to_validate;
   auto* val_cmd = app.add_subcommand("validate", "Check manifests (syntax, schema, graph) without running them");
   val_cmd->add_option("manifests", to_validate, "Deployment manifests")->required();
@@ -143,5 +170,8 @@ int main(int argc, char** argv) {
   if (*graph_cmd) return Graph(graph_manifest, svg, common, std::cout, std::cerr);
   if (*bag_info_cmd) return BagInfo(bag_file, common, std::cout, std::cerr);
   if (*bag_echo_cmd) return BagEcho(echo_file, echo_topic, echo_limit, std::cout, std::cerr);
+  if (*topic_list_cmd) return TopicList(topic, std::cout, std::cerr);
+  if (*topic_echo_cmd) return TopicEcho(topic, std::cout, std::cerr);
+  if (*topic_hz_cmd) return TopicHz(topic, std::cout, std::cerr);
   return 2;
 }

@@ -58,6 +58,9 @@ Deployment::~Deployment() {
   remote_readers_.clear();
   remote_writers_.clear();
   transport_.reset();
+  ros2_readers_.clear();
+  ros2_writers_.clear();
+  ros2_.reset();
   libraries_.clear();
 }
 
@@ -130,6 +133,7 @@ std::unique_ptr<Deployment> Deployment::Create(ValidatedDeployment validated, Ru
   std::unique_ptr<Deployment> d(new Deployment(std::move(validated), std::move(options)));
   d->Load();
   d->Wire();
+  d->WireRos2();
   d->SetUpRecording();
   d->BuildGroups();
   return d;
@@ -399,6 +403,12 @@ void Deployment::BuildGroups() {
         member.trigger = channels_[c.index].get();
         member.remote_trigger = remote_reader_of_[c.index];
       }
+    }
+    for (const auto& e : m.ros2) {
+      RemoteReader* r = ros2_readers_.empty() ? nullptr : ros2_readers_[e.index].get();
+      if (r == nullptr || e.port.instance != m.instances[i].id) continue;
+      r->SetClock(&g.now);
+      if (t.kind == TriggerSpec::Kind::kOnInput && e.port.port == t.port) member.remote_trigger = r;
     }
     ComponentAccess::Setup(instances_[i]->component(), m.instances[i].id, this, &g.now,
                            t.kind == TriggerSpec::Kind::kPeriodic ? g.period_ns : 0,

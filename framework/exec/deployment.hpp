@@ -21,6 +21,7 @@
 #include "record/recorder.hpp"
 #include "rsoi/msg/mode.hpp"
 #include "transport/intra/channel.hpp"
+#include "transport/ros2/ros2_transport.hpp"
 #include "transport/transport.hpp"
 
 namespace rsoi::framework {
@@ -139,6 +140,8 @@ class Deployment final : public rsoi::detail::RuntimeServices {
   void Progress(TimeNs now, bool force);
   void WriteSummary() const;
   void SetUpRecording();
+  void WireRos2();
+  nlohmann::json Ros2Summary() const;
 
   ValidatedDeployment v_;
   RunOptions options_;
@@ -155,6 +158,10 @@ class Deployment final : public rsoi::detail::RuntimeServices {
   std::vector<RemoteWriter*> remote_writer_of_;  // per connection (nullptr: none here)
   std::vector<RemoteReader*> remote_reader_of_;  // per connection (nullptr: none here)
   std::unique_ptr<ModeBus> mode_bus_;
+  int ros2_domain_ = 0;
+  std::unique_ptr<Ros2Transport> ros2_;  // the ROS 2 endpoints (`ros2`): before their ends, destroyed after
+  std::vector<std::unique_ptr<RemoteWriter>> ros2_writers_;  // per /ros2 entry (nullptr: input, or not here)
+  std::vector<std::unique_ptr<RemoteReader>> ros2_readers_;  // per /ros2 entry (nullptr: output, or not here)
   bool record_critical_ = false;
   std::string record_path_;
   std::unique_ptr<Recorder> recorder_;  // its taps are writers of instances' ports: destroyed after them

@@ -268,6 +268,12 @@ void Deployment::RunReal() {
   // group's thread) take it exclusively, between ticks of every group.
   const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
   const std::int64_t t0 = WallNs();
+  // ROS time of the real clock: the epoch at the run's start.
+  if (ros2_) {
+    ros2_->SetTimeOffset(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+            .count());
+  }
   std::vector<std::thread> threads;
   threads.reserve(groups_.size());
   for (std::size_t gi = 0; gi < groups_.size(); ++gi) {

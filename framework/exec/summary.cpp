@@ -129,6 +129,10 @@ json Deployment::Summary() const {
                            {"stale_events", s.stale_events}});
   }
   j["connections"] = connections;
+  if (ros2_) {
+    j["ros2"] = {{"domain_id", ros2_domain_}, {"endpoints", Ros2Summary()}};
+    if (m.clock == ClockKind::kSim) j["ros2"]["clock_published"] = ros2_->clock_published();
+  }
   return j;
 }
 
@@ -162,6 +166,20 @@ std::string Deployment::SummaryText() const {
                        c["samples"].get<std::uint64_t>(), c["read"].get<std::uint64_t>(),
                        c["drops"].get<std::uint64_t>(), c["overwritten"].get<std::uint64_t>(),
                        c["stale_events"].get<std::uint64_t>());
+    }
+  }
+  if (j.contains("ros2")) {
+    o << fmt::format("{:<52} {:>10} {:>8} {:>8} {:>6}\n",
+                     "ROS 2 endpoint (domain " + std::to_string(j["ros2"]["domain_id"].get<int>()) + ")", "samples",
+                     "matched", "errors", "stale");
+    for (const auto& e : j["ros2"]["endpoints"]) {
+      const bool pub = e["direction"] == "publish";
+      o << fmt::format("{:<52} {:>10} {:>8} {:>8} {:>6}\n",
+                       e["port"].get<std::string>() + (pub ? " -> " : " <- ") + e["topic"].get<std::string>(),
+                       (pub ? e["written"] : e["read"]).get<std::uint64_t>(),
+                       (pub ? e["matched_subscribers"] : e["matched_publishers"]).get<std::uint32_t>(),
+                       (pub ? e["write_errors"] : e["undecodable"]).get<std::uint64_t>(),
+                       pub ? std::uint64_t{0} : e["stale_events"].get<std::uint64_t>());
     }
   }
   if (j.contains("recording")) {

@@ -100,6 +100,7 @@ Manifest ReadModel(const json& doc, const fs::path& path, const std::string& fil
   if (doc.contains("duration")) m.duration_s = doc.at("duration").get<double>();
   m.seed = doc.value("seed", std::uint64_t{0});
   m.domain_id = doc.value("domain_id", 0);
+  m.domain_id_given = doc.contains("domain_id");
   m.partition = doc.value("partition", "rsoi." + m.name);
   const fs::path base = path.parent_path();
   for (const auto& p : doc.value("plugin_path", json::array())) {
@@ -160,10 +161,49 @@ Manifest ReadModel(const json& doc, const fs::path& path, const std::string& fil
     m.record.queue_depth = j.value("queue_depth", std::size_t{0});
     m.record.critical = j.value("critical", false);
   }
+  const auto ros2 = doc.value("ros2", json::array());
+  for (std::size_t i = 0; i < ros2.size(); ++i) {
+    const auto& j = ros2[i];
+    Ros2EndpointDecl e;
+    e.index = i;
+    e.port = ParseEndpoint(j.at("port").get<std::string>());
+    e.topic = j.at("topic").get<std::string>();
+    const json qos = j.value("qos", json("default"));
+    if (qos.is_string()) {
+      e.qos_profile = qos.get<std::string>();
+      e.qos = Ros2QosProfile(e.qos_profile).value_or(QosDecl{});
+    } else {
+      // Explicit policies start from the default profile.
+      e.qos_given_as_object = true;
+      e.qos = *Ros2QosProfile("default");
+      ReadQosEnd(qos, e.qos.writer);
+      e.qos.reader = e.qos.writer;
+      if (qos.contains("history")) e.qos.history = qos.at("history").get<std::size_t>();
+    }
+    e.max_age_s = j.value("max_age", 0.0);
+    m.ros2.push_back(std::move(e));
+  }
   return m;
 }
 
 }  // namespace detail
+
+std::optional<QosDecl> Ros2QosProfile(std::string_view name) {
+  QosDecl q;
+  if (name == "default") {
+    q.history = 10;
+  } else if (name == "sensor_data") {
+    q.history = 5;
+    q.writer.reliability = Reliability::kBestEffort;
+  } else if (name == "latched") {
+    q.history = 1;
+    q.writer.durability = Durability::kTransientLocal;
+  } else {
+    return std::nullopt;
+  }
+  q.reader = q.writer;
+  return q;
+}
 
 std::optional<ValidatedDeployment> ValidateManifest(const fs::path& path, const ValidationOptions& options,
                                                     Diagnostics& out) {

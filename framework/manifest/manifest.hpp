@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -103,6 +104,24 @@ struct RecordDecl {
   bool critical = false;
 };
 
+/// One entry of `ros2`: a port on a ROS 2 topic that has no RSOI peer. The direction is the
+/// port's: an output is published, an input subscribed.
+struct Ros2EndpointDecl {
+  std::size_t index = 0;  ///< position in /ros2
+  Endpoint port;
+  std::string topic;        ///< as written ("/PSM1/measured_cp"; a relative name resolves against "/")
+  std::string qos_profile;  ///< "default", "sensor_data", "latched" (as written), or "" when explicit
+  bool qos_given_as_object = false;
+  QosDecl qos;              ///< resolved (writer and reader ends equal)
+  double max_age_s = 0.0;   ///< subscriptions: 0 = no limit
+  std::string Pointer() const { return "/ros2/" + std::to_string(index); }
+  /// The fully qualified ROS name ("/" + a relative one).
+  std::string RosName() const { return !topic.empty() && topic[0] == '/' ? topic : "/" + topic; }
+};
+
+/// A ROS 2 QoS profile by name (rmw/qos_profiles.h), or nullopt for an unknown name.
+std::optional<QosDecl> Ros2QosProfile(std::string_view name);
+
 struct Manifest {
   std::filesystem::path path;
   std::string file;  ///< how messages name it (as given on the command line)
@@ -112,6 +131,7 @@ struct Manifest {
   std::optional<double> duration_s;
   std::uint64_t seed = 0;
   int domain_id = 0;                               ///< DDS domain of the dds connections
+  bool domain_id_given = false;                    ///< the manifest sets "domain_id"
   std::string partition;                           ///< DDS partition; "rsoi.<name>" unless given
   std::vector<std::filesystem::path> plugin_path;  ///< resolved against the manifest's directory
   std::vector<InstanceDecl> instances;
@@ -119,6 +139,7 @@ struct Manifest {
   ModesDecl modes;
   std::string output_dir;  ///< "" when unset
   RecordDecl record;
+  std::vector<Ros2EndpointDecl> ros2;
 
   const InstanceDecl* FindInstance(std::string_view id) const;
   std::vector<std::string> InstanceIds() const;
@@ -170,6 +191,10 @@ namespace detail {
 /// Stage 2b and 3, on a parsed and schema-valid document (exposed for tests).
 std::optional<ValidatedDeployment> CheckSemantics(Manifest manifest, PluginRegistry registry,
                                                   const ValidationOptions& options, Diagnostics& out);
+/// Stage 3 of the `ros2` section (ros2_semantics.cpp); `connected_inputs`: every input a
+/// connection feeds.
+void CheckRos2Endpoints(const Manifest& m, const std::vector<const PluginInfo*>& plugin_of,
+                        const std::set<std::string>& connected_inputs, Diagnostics& out);
 Manifest ReadModel(const nlohmann::json& doc, const std::filesystem::path& path, const std::string& file);
 }  // namespace detail
 

@@ -282,6 +282,8 @@ struct Checker {
              "\"topic\" and \"qos\" apply to \"transport\": \"dds\" only; add \"transport\": \"dds\" or remove them");
       }
     }
+    CheckRos2Endpoints(m, plugin_of, targeted, out);
+    for (const auto& e : m.ros2) targeted.insert(e.port.ToString());  // a subscribed input has its source
     for (const auto& inst : m.instances) {
       const PluginInfo* info = plugin_of[inst.index];
       if (info == nullptr) continue;
@@ -346,6 +348,7 @@ struct Checker {
       if (p == nullptr || p->direction != PortDirection::kInput || p->required) continue;  // required: reported
       bool connected = false;
       for (const auto& c : m.connections) connected = connected || c.to.ToString() == inst.id + "." + t.port;
+      for (const auto& e : m.ros2) connected = connected || e.port.ToString() == inst.id + "." + t.port;
       if (!connected) {
         Fail(inst.Pointer() + (inst.trigger ? "/trigger/on_input" : ""),
              Quote(inst.id) + " is triggered on input " + Quote(t.port) +

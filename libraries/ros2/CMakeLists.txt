@@ -22,6 +22,9 @@ target_include_directories(rsoi_ros2 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(rsoi_ros2 PUBLIC rsoi::sdk PRIVATE rsoi_build_flags)
 install(DIRECTORY msg/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rsoi/ros2/msg)
+# The same messages as DDS-wire IDL (rmw_cyclonedds' names: pkg::msg::dds_::Name_, @final,
+# keyless), for native Cyclone programs on the other end (tests/peers/crtk_psm_peer.c).
+install(DIRECTORY idl/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rsoi/idl/ros2)
 
 if(RSOI_BUILD_TESTS)
   add_executable(rsoi_ros2_test test/cdr_test.cpp test/mapping_test.cpp)

@@ -23,6 +23,8 @@ set_target_properties(rsoi_bench rsoi_realtime_bench PROPERTIES
 # Cyclone's ddsperf in the same run by dds_vs_ddsperf.sh.
 add_executable(rsoi_dds_bench dds_bench.cpp)
 target_link_libraries(rsoi_dds_bench PRIVATE rsoi_exec rsoi_transport_dds benchmark::benchmark rsoi_build_flags)
+target_compile_definitions(rsoi_dds_bench PRIVATE CRTK_PEER="$<TARGET_FILE:crtk_psm_peer>")
+add_dependencies(rsoi_dds_bench crtk_psm_peer)
 set_target_properties(rsoi_dds_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # rsoi_describe_bench: the field-list-derived CSV, JSON, finiteness, equality and DDS conversion,
 # each beside a hand-written baseline of the same work.

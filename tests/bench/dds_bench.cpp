@@ -2,6 +2,8 @@
 //   DdsWrenchRoundTrip      a Wrench to a pong process and back, through the RemoteWriter /
 //                           RemoteReader the ports use (p50/p99 counters in microseconds)
 //   IntraWrenchRoundTrip    the same round trip through two intra-process channels
+//   Ros2PoseRoundTrip       a Pose over the ROS 2 endpoints (PoseStamped, CDR) to the simulated
+//                           dVRK (tests/peers/crtk_psm_peer --echo, native Cyclone C) and back
 //   DdsCloudOneWay/N        a point cloud of N points (xyz, normals, rgb, row, col) to another
 //                           process: write -> taken and converted on the other side (steady clock,
 //                           shared by processes on one host)
@@ -20,6 +22,7 @@
 #include "rsoi/msg/all.hpp"
 #include "transport/dds/dds_transport.hpp"
 #include "transport/intra/channel.hpp"
+#include "transport/ros2/ros2_transport.hpp"
 
 namespace {
 
@@ -137,6 +140,70 @@ void IntraWrenchRoundTrip(benchmark::State& state) {
   Report(state, h);
 }
 BENCHMARK(IntraWrenchRoundTrip)->Iterations(1'000'000);
+
+/// A child process running the simulated dVRK (tests/peers/crtk_psm_peer) in echo mode: each
+/// servo_cp it takes goes straight back on measured_cp.
+class EchoPeer {
+ public:
+  explicit EchoPeer(int domain) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      const std::string d = std::to_string(domain);
+      if (!freopen("/dev/null", "w", stdout)) _exit(126);
+      execl(CRTK_PEER, "crtk_psm_peer", "--domain", d.c_str(), "--echo", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+  }
+  ~EchoPeer() {
+    kill(pid_, SIGTERM);
+    waitpid(pid_, nullptr, 0);
+  }
+  EchoPeer(const EchoPeer&) = delete;
+  EchoPeer& operator=(const EchoPeer&) = delete;
+
+ private:
+  pid_t pid_;
+};
+
+// A Pose through the ROS 2 endpoints the ports use (CDR of the ROS 2 mapping on raw-CDR topics,
+// geometry_msgs/msg/PoseStamped) to a native Cyclone program and back: /PSM1/servo_cp out,
+// /PSM1/measured_cp in. The sample is recognised by its stamp (ROS 2 has no sequence number).
+void Ros2PoseRoundTrip(benchmark::State& state) {
+  const int domain = kDomain - 2;
+  EchoPeer peer(domain);
+  auto t = CreateRos2Transport(domain, false);
+  QosDecl qos = *Ros2QosProfile("default");
+  auto w = t->CreateWriter("/PSM1/servo_cp", "rsoi.msg.Pose", 1, qos);
+  auto r = t->CreateReader("/PSM1/measured_cp", "rsoi.msg.Pose", 1, qos);
+  TimeNs now = 0;
+  r->SetClock(&now);
+  WaitMatched(*r, *w);
+  msg::Pose ping;
+  msg::Pose back;
+  for (int i = 0; i < 200; ++i) {
+    ping.header.stamp_ns = i + 1;
+    w->Push(&ping, 0);
+    (void)Spin(*r, back, SteadyNs() + 100'000'000);
+  }
+  LatencyHistogram h;
+  TimeNs id = 1'000'000;
+  for (auto _ : state) {
+    ping.header.stamp_ns = ++id;
+    const std::int64_t t0 = SteadyNs();
+    w->Push(&ping, 0);
+    do {
+      if (!Spin(*r, back, t0 + 1'000'000'000)) {
+        state.SkipWithError("no echo within 1 s");
+        return;
+      }
+    } while (back.header.stamp_ns != id);
+    const std::int64_t rtt = SteadyNs() - t0;
+    h.Record(rtt);
+    state.SetIterationTime(static_cast<double>(rtt) * 1e-9);
+  }
+  Report(state, h);
+}
+BENCHMARK(Ros2PoseRoundTrip)->UseManualTime()->Iterations(20000)->Unit(benchmark::kMicrosecond);
 
 msg::PointCloud Cloud(std::size_t n) {
   auto d = std::make_shared<msg::PointCloudData>();

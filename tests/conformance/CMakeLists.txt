@@ -7,4 +7,4 @@ add_dependencies(rsoi_conformance_test rsoi_test_plugins rsoi_data signal_source
                  tissue_phantom force_sensor stereo_camera_sim sim_arm scripted position_position)
 gtest_discover_tests(rsoi_conformance_test DISCOVERY_MODE PRE_TEST)
 add_dependencies(rsoi_conformance_test rls_hunt_crossley rls_kelvin_voigt adaptive_identification multi_estimator)
-add_dependencies(rsoi_conformance_test wrench_sum depth_to_cloud forbidden_region point_cloud_frvf fixture_metrics)
+add_dependencies(rsoi_conformance_test crtk_arm wrench_sum depth_to_cloud forbidden_region point_cloud_frvf fixture_metrics)

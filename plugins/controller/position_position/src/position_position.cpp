@@ -18,7 +18,8 @@ class PositionPosition final : public rsoi::Component {
         slave_wrench_(DeclareInput<rsoi::msg::Wrench>("slave_wrench", {.units = "N", .doc = "Measured environment force on the slave tool (direct force channel).", .required = false})),
         slave_cf_(DeclareOutput<rsoi::msg::Wrench>("slave_servo_cf", {.units = "N", .doc = "Force command to the slave (its servo_cf)."})),
         master_cf_(DeclareOutput<rsoi::msg::Wrench>("master_servo_cf", {.units = "N", .doc = "Force feedback to the master (its servo_cf)."})),
-        error_(DeclareOutput<rsoi::msg::Vector3>("tracking_error", {.units = "m", .doc = "Slave set-point minus slave position."})) {}
+        error_(DeclareOutput<rsoi::msg::Vector3>("tracking_error", {.units = "m", .doc = "Slave set-point minus slave position."})),
+        slave_cp_out_(DeclareOutput<rsoi::msg::Pose>("slave_servo_cp", {.units = "m", .doc = "The slave's position set-point (scaled master position), for a position-controlled slave such as a dVRK PSM (its servo_cp)."})) {}
 
  protected:
   rsoi::CallbackReturn OnConfigure(const rsoi::Config& config) override {
@@ -79,15 +80,17 @@ class PositionPosition final : public rsoi::Component {
     // Optional direct force channel (C2): the environment's force on the slave, reflected.
     if (wrench) master_msg_.force += force_gain_ * slave_wrench_.value().force;
     error_msg_.value = e;
+    setpoint_msg_.position = slave_origin_ + scale_ * xm;
     const rsoi::TimeNs now = Now();
     ++seq_;
-    for (rsoi::msg::Header* h : {&slave_msg_.header, &master_msg_.header, &error_msg_.header}) {
+    for (rsoi::msg::Header* h : {&slave_msg_.header, &master_msg_.header, &error_msg_.header, &setpoint_msg_.header}) {
       h->stamp_ns = now;
       h->seq = seq_;
     }
     slave_cf_.Write(slave_msg_);
     master_cf_.Write(master_msg_);
     error_.Write(error_msg_);
+    slave_cp_out_.Write(setpoint_msg_);
     return rsoi::StepResult::kOk;
   }
 
@@ -100,6 +103,7 @@ class PositionPosition final : public rsoi::Component {
   rsoi::OutputPort<rsoi::msg::Wrench>& slave_cf_;
   rsoi::OutputPort<rsoi::msg::Wrench>& master_cf_;
   rsoi::OutputPort<rsoi::msg::Vector3>& error_;
+  rsoi::OutputPort<rsoi::msg::Pose>& slave_cp_out_;
   double scale_ = 1.0;
   double slave_kp_ = 0.0;
   double slave_kd_ = 0.0;
@@ -117,6 +121,7 @@ class PositionPosition final : public rsoi::Component {
   rsoi::msg::Wrench slave_msg_;
   rsoi::msg::Wrench master_msg_;
   rsoi::msg::Vector3 error_msg_;
+  rsoi::msg::Pose setpoint_msg_;
 };
 
 }  // namespace

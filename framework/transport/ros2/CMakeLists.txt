@@ -1,0 +1,9 @@
+# ROS 2 endpoints: ports on ROS 2 topics over Cyclone DDS, with the CDR of the one ROS 2 mapping
+# (libraries/ros2) carried by a raw-CDR sertype, as rmw_cyclonedds does. The IDL of the ROS 2
+# side (libraries/ros2/idl) is for the programs on the other end; this target needs none of it.
+find_package(CycloneDDS REQUIRED)
+
+add_library(rsoi_transport_ros2 STATIC raw_cdr.cpp ros2_transport.cpp topic_tools.cpp)
+target_include_directories(rsoi_transport_ros2 PUBLIC ${PROJECT_SOURCE_DIR}/framework)
+target_link_libraries(rsoi_transport_ros2 PUBLIC rsoi_manifest rsoi::sdk PRIVATE rsoi::ros2 CycloneDDS::ddsc
+                      spdlog::spdlog fmt::fmt rsoi_build_flags)
