@@ -43,6 +43,10 @@ print(f"  ddsperf ping/pong (waitset)     {p50:9.2f} {p99:9.2f}")
 print(f"  rsoi DDS ports (Wrench)         {dds['p50_us']:9.2f} {dds['p99_us']:9.2f}")
 print(f"  rsoi intra-process channels     {intra['p50_us']:9.3f} {intra['p99_us']:9.3f}")
 print(f"  ratio rsoi DDS / ddsperf        {dds['p50_us'] / p50:9.2f} {dds['p99_us'] / p99:9.2f}   (target p50 <= 1.2)")
+ros = ours.get("Ros2PoseRoundTrip/iterations:20000/manual_time")
+if ros:
+    print(f"  rsoi ROS 2 endpoints (Pose) to the simulated dVRK and back {ros['p50_us']:9.2f} {ros['p99_us']:9.2f}")
+    print(f"  ratio ROS 2 / rsoi DDS          {ros['p50_us'] / dds['p50_us']:9.2f} {ros['p99_us'] / dds['p99_us']:9.2f}   (target p50 <= 1.2)")
 for n in (8000, 100000):
     b = ours.get(f"DdsCloudOneWay/{n}/iterations:200/manual_time")
     if b:

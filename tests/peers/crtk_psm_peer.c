@@ -16,9 +16,10 @@
  * ("state_command enable", "operating_state ENABLED"), flushed, for the tests to read.
  *
  * Usage: crtk_psm_peer [--arm PSM1] [--domain N] [--period-ms 10] [--lag-s 0.005]
- *                      [--initial X Y Z] [--duration S] [--echo]
- * --echo: publish each servo_cp back on measured_cp at once (no lag, no period): the round-trip
- * benchmark's mirror. SIGINT / SIGTERM end it cleanly. */
+ *                      [--initial X Y Z] [--duration S] [--echo | --echo-wait]
+ * --echo: publish each servo_cp back on measured_cp at once (no lag, no period), polling without
+ * pause: the round-trip benchmark's mirror, as its own pong spins; --echo-wait: the same, blocking
+ * on a waitset between samples. SIGINT / SIGTERM end it cleanly. */
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -114,7 +115,7 @@ int main(int argc, char** argv) {
   const char* arm = "PSM1";
   int domain = 0;
   double period_s = 0.010, lag_s = 0.005, duration_s = 0;
-  bool echo = false;
+  bool echo = false, echo_wait = false;
   struct arm_state a = {"DISABLED", true, {0, 0, 0.02}, {0, 0, 0}, {0, 0, 0}, false};
   for (int i = 1; i < argc; ++i) {
     if (strcmp(argv[i], "--arm") == 0 && i + 1 < argc) {
@@ -131,10 +132,12 @@ int main(int argc, char** argv) {
       for (int k = 0; k < 3; ++k) a.x[k] = atof(argv[++i]);
     } else if (strcmp(argv[i], "--echo") == 0) {
       echo = true;
+    } else if (strcmp(argv[i], "--echo-wait") == 0) {
+      echo = echo_wait = true;
     } else {
       fprintf(stderr,
               "usage: crtk_psm_peer [--arm PSM1] [--domain N] [--period-ms 10] [--lag-s 0.005] "
-              "[--initial X Y Z] [--duration S] [--echo]\n");
+              "[--initial X Y Z] [--duration S] [--echo | --echo-wait]\n");
       return 2;
     }
   }
@@ -179,7 +182,7 @@ int main(int argc, char** argv) {
   fflush(stdout);
   publish_state(w_os, &a, frame);
 
-  /* --echo blocks on the set-point's arrival (or a state command's). */
+  /* --echo-wait blocks on the set-point's arrival (or a state command's). */
   const dds_entity_t waitset = dds_create_waitset(pp);
   dds_waitset_attach(waitset, dds_create_readcondition(r_servo, DDS_ANY_STATE), 0);
   dds_waitset_attach(waitset, dds_create_readcondition(r_cmd, DDS_ANY_STATE), 0);
@@ -218,8 +221,8 @@ int main(int argc, char** argv) {
       dds_return_loan(r_servo, servo_buf, 1);
     }
     if (echo) {
-      dds_waitset_wait(waitset, NULL, 0, DDS_MSECS(100));
-      continue;
+      if (echo_wait) dds_waitset_wait(waitset, NULL, 0, DDS_MSECS(100));
+      continue; /* else spin, as the benchmark's own pong does */
     }
     const double t = now_s();
     if (t < next) {
