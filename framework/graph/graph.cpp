@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <functional>
 #include <queue>
+#include <set>
 #include <sstream>
 
 #include "manifest/manifest.hpp"
@@ -94,8 +95,8 @@ std::string ToDot(const ValidatedDeployment& d) {
       if (!side.empty()) side += "|";
       side += "<" + p.name + ">" + Escape(p.name) + "\\n" + Escape(ShortType(p.type));
     }
-    dot << "  \"" << id << "\" [label=\"{{" << ins << "}|" << Escape(id) << "\\n(" << Escape(info.name) << ")"
-        << extra << "|{" << outs << "}}\"];\n";
+    dot << "  \"" << id << "\" [label=\"{{" << ins << "}|" << Escape(id) << "\\n(" << Escape(info.name) << ")" << extra
+        << "|{" << outs << "}}\"];\n";
   };
   bool runtime_used = false;
   for (const auto& c : m.connections) {
@@ -123,6 +124,27 @@ std::string ToDot(const ValidatedDeployment& d) {
     dot << "  \"" << c.from.instance << "\":" << c.from.port << " -> \"" << c.to.instance << "\":" << c.to.port
         << " [label=\"" << label << "\"" << (c.delay ? ", style=dashed, taillabel=\"z^-1\"" : "")
         << (c.transport == Transport::kDds ? ", color=blue" : "") << "];\n";
+  }
+  // ROS 2 topics: one node per topic, an edge from each publishing port and to each subscribing one.
+  std::set<std::string> topics;
+  for (const auto& e : m.ros2) {
+    const std::string node = "ros2:" + e.RosName();
+    if (topics.insert(node).second) {
+      dot << "  \"" << Escape(node) << "\" [shape=box, style=rounded, color=darkgreen, label=\"ROS 2\\n"
+          << Escape(e.RosName()) << "\"];\n";
+    }
+    const InstanceDecl* inst = m.FindInstance(e.port.instance);
+    const PortInfo* port = inst ? d.plugin_of[inst->index]->FindPort(e.port.port) : nullptr;
+    if (port == nullptr) continue;
+    const std::string qos = e.qos_given_as_object ? "explicit QoS" : e.qos_profile;
+    const std::string label = ShortType(port->type) + "\\n" + qos;
+    if (port->direction == PortDirection::kOutput) {
+      dot << "  \"" << e.port.instance << "\":" << e.port.port << " -> \"" << Escape(node) << "\" [label=\"" << label
+          << "\", color=darkgreen];\n";
+    } else {
+      dot << "  \"" << Escape(node) << "\" -> \"" << e.port.instance << "\":" << e.port.port << " [label=\"" << label
+          << "\", color=darkgreen];\n";
+    }
   }
   dot << "}\n";
   return dot.str();

@@ -18,8 +18,14 @@ for manifest in "$src"/manifests/*.json; do
     echo "$name: split over processes (DDS); validated, not run"  # tests/integration/multiprocess runs it
     continue
   fi
+  # ROS 2 endpoints with no peer here: on loopback, on a domain of their own (the arm's inputs
+  # simply stay stale).
+  dds_env=()
+  if grep -q '"ros2"' "$manifest"; then
+    dds_env=(CYCLONEDDS_URI="file://$src/tests/support/cyclonedds_loopback.xml" ROS_DOMAIN_ID=$((200 + $$ % 30)))
+  fi
   # Configure and activate read every data file; half a second of sim time runs every plugin.
-  env -u RSOI_PLUGIN_PATH -u RSOI_DATA_PATH "$prefix/bin/rsoi" run "$name" -q --duration 0.5 --out "$work/out/$name"
+  env -u RSOI_PLUGIN_PATH -u RSOI_DATA_PATH "${dds_env[@]}" "$prefix/bin/rsoi" run "$name" -q --duration 0.5 --out "$work/out/$name"
   test -s "$work/out/$name/summary.json"
   echo "$name: ran"
 done

@@ -188,3 +188,25 @@ TEST(Ros2Endpoints, TopicListEchoAndHzShowThePeersTopicsWithRosNamesAndTypes) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Ros2Endpoints, TheGraphShowsEachTopicAsANodeWithItsPublishersAndSubscribers) {
+  const fs::path out = Temp("graph");
+  ChildProcess graph(Rsoi({"graph", kDir + "dvrk_teleop.json"}), out / "graph.dot");
+  ASSERT_EQ(graph.Wait(), 0) << Slurp(out / "graph.dot");
+  const std::string dot = Slurp(out / "graph.dot");
+  EXPECT_NE(
+      dot.find(R"("ros2:/PSM1/servo_cp" [shape=box, style=rounded, color=darkgreen, label="ROS 2\n/PSM1/servo_cp"];)"),
+      std::string::npos)
+      << dot;
+  EXPECT_NE(dot.find(R"("slave":arm_servo_cp -> "ros2:/PSM1/servo_cp" [label="Pose/1\ndefault", color=darkgreen];)"),
+            std::string::npos)
+      << dot;
+  EXPECT_NE(
+      dot.find(R"("ros2:/PSM1/operating_state" -> "slave":arm_operating_state [label="OperatingState/1\nlatched")"),
+      std::string::npos)
+      << dot;
+}
+
+}  // namespace
