@@ -7,3 +7,11 @@ add_library(rsoi_transport_ros2 STATIC raw_cdr.cpp ros2_transport.cpp topic_tool
 target_include_directories(rsoi_transport_ros2 PUBLIC ${PROJECT_SOURCE_DIR}/framework)
 target_link_libraries(rsoi_transport_ros2 PUBLIC rsoi_manifest rsoi::sdk PRIVATE rsoi::ros2 CycloneDDS::ddsc
                       spdlog::spdlog fmt::fmt rsoi_build_flags)
+
+if(RSOI_BUILD_TESTS)
+  add_executable(rsoi_ros2_transport_test test/ros2_transport_test.cpp)
+  target_link_libraries(rsoi_ros2_transport_test PRIVATE rsoi_transport_ros2 CycloneDDS::ddsc rsoi_build_flags
+                        GTest::gtest_main)
+  gtest_discover_tests(rsoi_ros2_transport_test DISCOVERY_MODE PRE_TEST
+                       PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/tests/support/cyclonedds_loopback.xml")
+endif()
