@@ -65,14 +65,13 @@ struct ClockPublisher {
   const ddsi_sertype* type = nullptr;
   std::atomic<TimeNs> last{-1};
   std::atomic<std::uint64_t> published{0};
-  std::mutex mutex;
   std::vector<std::uint8_t> buf;
 
   void Advance(TimeNs t) {
     if (writer <= 0) return;
     TimeNs seen = last.load(std::memory_order_relaxed);
     if (t <= seen || !last.compare_exchange_strong(seen, t)) return;
-    std::lock_guard<std::mutex> guard(mutex);  // only writers of the same tick meet here
+    // Only under the sim clock, whose rate groups all step on one thread: buf has one user.
     ros2::CdrWriter w(buf);
     w.Start();
     const ros2::RosTime rt = ros2::ToRosTime(t);
