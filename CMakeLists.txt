@@ -94,6 +94,7 @@ add_subdirectory(libraries/frvf)  # domain library: the point-cloud forbidden-re
 add_subdirectory(libraries/stereo)  # stereo calibration and reconstruction (OpenCV)
 add_subdirectory(libraries/registration)  # robot, camera and local frames: three-point frame, rigid fit
 add_subdirectory(libraries/stiffness_map)  # the stiffness map and its HSL overlay rendering
+add_subdirectory(libraries/teleoperation)  # four-channel teleoperation: Controllers I and II, analysis, 1 kHz law
 add_subdirectory(plugins)
 if(RSOI_BUILD_TESTS OR RSOI_BUILD_BENCHMARKS)
   add_subdirectory(tests)
