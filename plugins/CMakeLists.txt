@@ -49,6 +49,10 @@ add_subdirectory(overlay/stiffness_map)
 add_subdirectory(sink/image_writer)
 add_subdirectory(sink/cloud_writer)  # point clouds to PCD / PLY (PCL io)
 add_subdirectory(sink/lump_evaluation)
+# Teleoperation with an estimated environment model (Yamamoto 2011 Ch. 3; libraries/teleoperation).
+add_subdirectory(controller/transparent_3ch)
+add_subdirectory(controller/model_based)
+add_subdirectory(controller/wrench_select)  # one arm input, controllers that change with the mode
 
 # rsoi_programs: what a user runs, without the tests: the rsoi binary, every plugin above, the
 # tools and the data (scripts/demo builds only this; scripts/test builds the rest).
@@ -70,4 +74,4 @@ function(rsoi_plugin_targets dir out)
 endfunction()
 rsoi_plugin_targets(${CMAKE_CURRENT_SOURCE_DIR} rsoi_plugins)
 add_custom_target(rsoi_programs)
-add_dependencies(rsoi_programs rsoi rsoi-tissue-validate rsoi-stereo-calibrate rsoi_data ${rsoi_plugins})
+add_dependencies(rsoi_programs rsoi rsoi-tissue-validate rsoi-stereo-calibrate rsoi-teleop-analysis rsoi_data ${rsoi_plugins})

@@ -1,0 +1,6 @@
+rsoi_add_plugin(transparent_3ch MANIFEST plugin.json SOURCES src/transparent_3ch.cpp LINK rsoi_teleoperation_component)
+rsoi_add_plugin_test(transparent_3ch test/transparent_3ch_test.cpp)
+if(TARGET transparent_3ch_test)
+  target_include_directories(transparent_3ch_test PRIVATE ${PROJECT_SOURCE_DIR}/libraries/teleoperation/test)
+  add_dependencies(transparent_3ch_test sim_arm mock_robot tissue_phantom force_sensor rls_kelvin_voigt)
+endif()
