@@ -8,6 +8,7 @@ gtest_discover_tests(rsoi_cli_test DISCOVERY_MODE PRE_TEST WORKING_DIRECTORY ${P
 
 # The simulated testbed's whole-manifest tests.
 add_subdirectory(teleoperation)
+add_subdirectory(teleoperation_model_based)  # Controllers I and II beside position_position (Ch. 3)
 add_subdirectory(multiprocess)
 
 # Palpation trials and the offline tissue-model validation (rsoi-tissue-validate).
