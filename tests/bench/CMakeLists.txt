@@ -51,6 +51,10 @@ set_target_properties(rsoi_frvf_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAK
 add_executable(rsoi_overlay_bench stiffness_overlay_bench.cpp)
 target_link_libraries(rsoi_overlay_bench PRIVATE rsoi_stiffness_map benchmark::benchmark rsoi_build_flags)
 set_target_properties(rsoi_overlay_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# rsoi_teleoperation_bench  Google Benchmark: per-tick cost of Controllers I and II, one analysis grid point
+add_executable(rsoi_teleoperation_bench teleoperation_bench.cpp alloc_counter.cpp)
+target_link_libraries(rsoi_teleoperation_bench PRIVATE rsoi_teleoperation_component benchmark::benchmark rsoi_build_flags)
+set_target_properties(rsoi_teleoperation_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # rsoi_estimation_bench  Google Benchmark: per-update cost of each online tissue estimator
 add_executable(rsoi_estimation_bench estimation_bench.cpp alloc_counter.cpp)
 target_link_libraries(rsoi_estimation_bench PRIVATE rsoi_estimation benchmark::benchmark rsoi_build_flags)
