@@ -136,12 +136,19 @@ void WriteMaps(const std::string& path, const std::vector<Map>& maps) {
       if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
     }
     if (m.binary) lo = 0.0, hi = 1.0;
+    bool any_infinite = false;
     for (int i = 0; i < nx; ++i) {
       for (int j = 0; j < ny; ++j) {
         const double v = m.values(i, j);
-        if (!std::isfinite(v)) continue;  // unstable: white, as in the dissertation
+        if (std::isnan(v)) continue;  // unstable: white, as in the dissertation
+        const cv::Rect r(x + i * cell, top + (ny - 1 - j) * cell, cell, cell);
+        if (std::isinf(v)) {  // e.g. an infinite margin: grey, outside the colour scale
+          cv::rectangle(img, r, cv::Scalar(160, 160, 160), cv::FILLED);
+          any_infinite = true;
+          continue;
+        }
         const double t = m.binary ? 0.25 : (hi > lo ? (v - lo) / (hi - lo) : 0.5);
-        cv::rectangle(img, cv::Rect(x + i * cell, top + (ny - 1 - j) * cell, cell, cell), Jet(t), cv::FILLED);
+        cv::rectangle(img, r, Jet(t), cv::FILLED);
       }
     }
     const cv::Rect box(x, top, nx * cell, ny * cell);
@@ -162,6 +169,7 @@ void WriteMaps(const std::string& path, const std::vector<Map>& maps) {
     } else if (m.binary) {
       Text(img, "coloured: stable, white: unstable", cv::Point(x, top + ny * cell + 40), 0.4);
     }
+    if (any_infinite) Text(img, "grey: infinite, white: unstable", cv::Point(x, top + ny * cell + 40), 0.4);
     x += nx * cell + left + bar + 90;
   }
   if (!cv::imwrite(path, img)) throw std::runtime_error(path + ": could not write the PNG");

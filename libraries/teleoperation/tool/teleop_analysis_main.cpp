@@ -336,6 +336,9 @@ int main(int argc, char** argv) {
     tp::plots::WriteMaps(
         (o.out / "fig3_14_margins_controller_1.png").string(),
         {{"I gain margin (dB)", a, b, Field(one, gm)}, {"I phase margin (deg)", a, b, Field(one, pm)}});
+    tp::plots::WriteMaps(
+        (o.out / "fig3_14_margins_controller_2.png").string(),
+        {{"II gain margin (dB)", a, b, Field(two, gm)}, {"II phase margin (deg)", a, b, Field(two, pm)}});
     summary["controller_1"] = SummaryOf(one);
     summary["controller_1"]["master_pd"] = o.master_pd;
     summary["controller_2"] = SummaryOf(two);
