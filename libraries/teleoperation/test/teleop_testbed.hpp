@@ -2,7 +2,7 @@
 // The simulated testbed for the controller plugins' tests: a master sim_arm held by a "hand" (its
 // own servo_cp PD toward a parked target, 800 N/m and 10 N s/m like the scripted operator's), the
 // controller under test, a slave sim_arm over the prostate phantom, the force sensor and, for
-// Controller II, a Kelvin-Voigt estimator. The soft hill's top is at (-0.035, 0, -0.010).
+// Controller II, an estimator (rls_kelvin_voigt unless named). The soft hill's top is at (-0.035, 0, -0.010).
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -12,7 +12,7 @@ namespace rsoi::testing::teleop {
 using nlohmann::json;
 
 inline json Testbed(const std::string& plugin, const json& controller_config, std::vector<double> target,
-                    double duration_s) {
+                    double duration_s, const std::string& estimator = "rls_kelvin_voigt") {
   json m = {{"rsoi", 1}, {"name", "teleop_testbed"}, {"clock", "sim"}, {"duration", duration_s}, {"seed", 3}};
   const std::vector<double> start = {-0.035, 0.0, 0.0};
   m["instances"] = {
@@ -38,7 +38,7 @@ inline json Testbed(const std::string& plugin, const json& controller_config, st
                       {{"from", "phantom.wrench"}, {"to", "sensor.truth"}},
                       {{"from", "slave.measured_cp"}, {"to", "sensor.tool_pose"}, {"max_age", 0.005}}};
   if (plugin == "model_based") {
-    m["instances"].push_back({{"id", "estimator"}, {"plugin", "rls_kelvin_voigt"}, {"config", json::object()}});
+    m["instances"].push_back({{"id", "estimator"}, {"plugin", estimator}, {"config", json::object()}});
     for (const char* c : {"slave.measured_cp:estimator.position", "slave.measured_cv:estimator.velocity",
                           "sensor.wrench:estimator.force", "sensor.contact:estimator.contact"}) {
       const std::string s = c;

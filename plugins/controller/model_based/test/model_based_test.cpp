@@ -49,6 +49,35 @@ TEST_F(ModelBasedTest, PalpatesStablyAtPerfectMassEstimatesRenderingTheEstimate)
   EXPECT_NEAR(r.back().value.x(), 0.9 * e[e.size() - 2].parameters[1], 1e-6);  // k, one tick behind
 }
 
+// The same with rls_hunt_crossley: the rendered stiffness is its k (N/m^n) linearised at the
+// current indentation, n k x^(n-1) with x = (p_s - contact_location).d + x0, computed from the
+// estimate and slave position the controller read (both one tick behind). On this step
+// indentation the estimator puts most of the force in its offset a0, so k, and what is
+// rendered, is small: the rendering is only as good as the estimate.
+TEST_F(ModelBasedTest, RendersTheHuntCrossleyEstimateLinearisedAtTheCurrentIndentation) {
+  auto& d = h_.Create(Testbed("model_based", {{"alpha", 1.0}, {"beta", 1.0}, {"environment_scale", 0.9}},
+                              {-0.035, 0.0, -0.015}, 3.0, "rls_hunt_crossley"));
+  auto& err = h_.Tap(d, "ctl", "tracking_error");
+  auto& rendered = h_.Tap(d, "ctl", "rendered_impedance");
+  auto& estimate = h_.Tap(d, "estimator", "estimate");
+  auto& slave = h_.Tap(d, "slave", "measured_cp");
+  ASSERT_EQ(d.Run(), framework::ExitCode::kOk);
+  EXPECT_EQ(d.FindInstance("ctl")->stats().errors, 0u) << d.FindInstance("ctl")->stats().last_error;
+  EXPECT_LT(testing::Drain<msg::Vector3>(err).back().value.norm(), 1e-3);
+  const auto e = testing::Drain<msg::TissueEstimate>(estimate);
+  const auto p = testing::Drain<msg::Pose>(slave);
+  const auto r = testing::Drain<msg::Vector3>(rendered);
+  const msg::TissueEstimate& used = e[e.size() - 2];
+  ASSERT_EQ(used.model, "hunt_crossley");
+  ASSERT_TRUE(used.in_contact);
+  const double k = used.parameters[1], lambda = used.parameters[2], n = used.parameters[3], x0 = used.parameters[4];
+  const double x = used.contact_location.z() - p[p.size() - 2].position.z() + x0;
+  ASSERT_GT(x, 0.0);
+  EXPECT_GT(r.back().value.x(), 0.0);
+  EXPECT_NEAR(r.back().value.x(), 0.9 * n * k * std::pow(x, n - 1.0), 1e-9 * r.back().value.x());
+  EXPECT_NEAR(r.back().value.y(), 0.9 * lambda * std::pow(x, n), 1e-9 * r.back().value.y());
+}
+
 TEST_F(ModelBasedTest, SendsNothingWhileTheEstimateIsStale) {
   json m = Testbed("model_based", json::object(), {-0.035, 0.0, 0.0}, 0.1);
   std::vector<std::string> all, without;
