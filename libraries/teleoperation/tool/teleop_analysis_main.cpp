@@ -286,6 +286,48 @@ json FreeSpacePoles(const tp::Plant& plant) {
           {"master_damping_ns_per_m", plant.master_damping_ns_per_m}};
 }
 
+void WriteMapFigures(const Options& o, const tp::Sweep& one, const tp::Sweep& two) {
+  auto stable = [](const tp::PointResult& p) { return p.stable ? 1.0 : kNaN; };
+  auto free = [](const tp::PointResult& p) { return p.free_space_stable ? 1.0 : kNaN; };
+  const Eigen::VectorXd& a = one.settings.alphas;
+  const Eigen::VectorXd& b = one.settings.betas;
+  tp::plots::WriteMaps((o.out / "stability_maps.png").string(),
+                       {{"I, contact, operator off (cond. 3)", a, b, Field(one, stable, false), true},
+                        {"II, contact, delta 0.9 (cond. 3)", a, b, Field(two, stable, false), true},
+                        {"I, free space, hand on (cond. 2)", a, b, Field(one, free, false), true},
+                        {"II, free space, hand on (cond. 2)", a, b, Field(two, free, false), true}});
+  auto pos = [](const tp::PointResult& p) { return p.position_error_m; };
+  auto force = [](const tp::PointResult& p) { return p.force_error_n; };
+  tp::plots::WriteMaps((o.out / "fig3_9_3_10_tracking_errors.png").string(),
+                       {{"I position error (m)", a, b, Field(one, pos)},
+                        {"II position error (m)", a, b, Field(two, pos)},
+                        {"I force error (N)", a, b, Field(one, force)},
+                        {"II force error (N)", a, b, Field(two, force)}});
+  auto radius = [](const tp::PointResult& p) { return p.stability_radius; };
+  tp::plots::WriteMaps(
+      (o.out / "fig3_13_stability_radius.png").string(),
+      {{"I stability radius", a, b, Field(one, radius)}, {"II stability radius", a, b, Field(two, radius)}});
+  auto gm = [](const tp::PointResult& p) { return 20.0 * std::log10(p.margins.gain_margin); };
+  auto pm = [](const tp::PointResult& p) { return p.margins.phase_margin_deg; };
+  tp::plots::WriteMaps((o.out / "fig3_14_margins_controller_1.png").string(),
+                       {{"I gain margin (dB)", a, b, Field(one, gm)}, {"I phase margin (deg)", a, b, Field(one, pm)}});
+  tp::plots::WriteMaps(
+      (o.out / "fig3_14_margins_controller_2.png").string(),
+      {{"II gain margin (dB)", a, b, Field(two, gm)}, {"II phase margin (deg)", a, b, Field(two, pm)}});
+}
+
+json PlantJson(const tp::Plant& p) {
+  return {{"master_mass_kg", p.master_mass_kg},
+          {"master_damping_ns_per_m", p.master_damping_ns_per_m},
+          {"slave_mass_kg", p.slave_mass_kg},
+          {"slave_damping_ns_per_m", p.slave_damping_ns_per_m},
+          {"master_pd", {p.master_kp_n_per_m, p.master_kd_ns_per_m}},
+          {"slave_pd", {p.slave_kp_n_per_m, p.slave_kd_ns_per_m}},
+          {"env_stiffness_n_per_m", p.env_stiffness_n_per_m},
+          {"env_damping_ns_per_m", p.env_damping_ns_per_m},
+          {"hand", {p.hand_stiffness_n_per_m, p.hand_damping_ns_per_m}}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -305,40 +347,14 @@ int main(int argc, char** argv) {
     fs::create_directories(o.out);
     WriteBodeFigures(o);
     json summary;
+    const auto grid_start = std::chrono::steady_clock::now();
     const tp::Sweep one = Sweep(o, tp::ControllerKind::kI, o.delta, o.master_pd);
     const tp::Sweep two = Sweep(o, tp::ControllerKind::kII, o.delta, false);
+    const auto grid_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - grid_start).count();
     const tp::Sweep one_other = Sweep(o, tp::ControllerKind::kI, o.delta, !o.master_pd);
-    const auto grid_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     WriteSweepCsv(o.out / "sweep_controller_1.csv", one);
     WriteSweepCsv(o.out / "sweep_controller_2.csv", two);
-    auto stable = [](const tp::PointResult& p) { return p.stable ? 1.0 : kNaN; };
-    auto free = [](const tp::PointResult& p) { return p.free_space_stable ? 1.0 : kNaN; };
-    const Eigen::VectorXd& a = one.settings.alphas;
-    const Eigen::VectorXd& b = one.settings.betas;
-    tp::plots::WriteMaps((o.out / "stability_maps.png").string(),
-                         {{"I, contact, operator off (cond. 3)", a, b, Field(one, stable, false), true},
-                          {"II, contact, delta 0.9 (cond. 3)", a, b, Field(two, stable, false), true},
-                          {"I, free space, hand on (cond. 2)", a, b, Field(one, free, false), true},
-                          {"II, free space, hand on (cond. 2)", a, b, Field(two, free, false), true}});
-    auto pos = [](const tp::PointResult& p) { return p.position_error_m; };
-    auto force = [](const tp::PointResult& p) { return p.force_error_n; };
-    tp::plots::WriteMaps((o.out / "fig3_9_3_10_tracking_errors.png").string(),
-                         {{"I position error (m)", a, b, Field(one, pos)},
-                          {"II position error (m)", a, b, Field(two, pos)},
-                          {"I force error (N)", a, b, Field(one, force)},
-                          {"II force error (N)", a, b, Field(two, force)}});
-    auto radius = [](const tp::PointResult& p) { return p.stability_radius; };
-    tp::plots::WriteMaps(
-        (o.out / "fig3_13_stability_radius.png").string(),
-        {{"I stability radius", a, b, Field(one, radius)}, {"II stability radius", a, b, Field(two, radius)}});
-    auto gm = [](const tp::PointResult& p) { return 20.0 * std::log10(p.margins.gain_margin); };
-    auto pm = [](const tp::PointResult& p) { return p.margins.phase_margin_deg; };
-    tp::plots::WriteMaps(
-        (o.out / "fig3_14_margins_controller_1.png").string(),
-        {{"I gain margin (dB)", a, b, Field(one, gm)}, {"I phase margin (deg)", a, b, Field(one, pm)}});
-    tp::plots::WriteMaps(
-        (o.out / "fig3_14_margins_controller_2.png").string(),
-        {{"II gain margin (dB)", a, b, Field(two, gm)}, {"II phase margin (deg)", a, b, Field(two, pm)}});
+    WriteMapFigures(o, one, two);
     summary["controller_1"] = SummaryOf(one);
     summary["controller_1"]["master_pd"] = o.master_pd;
     summary["controller_2"] = SummaryOf(two);
@@ -357,18 +373,9 @@ int main(int argc, char** argv) {
                                  {"grid", "alpha 0.6:0.05:1.0, beta 0.6:0.1:1.4"},
                                  {"controller_1", DiscreteCheck(o, tp::ControllerKind::kI)},
                                  {"controller_2", DiscreteCheck(o, tp::ControllerKind::kII)}};
-    const tp::Plant& p = o.plant;
-    summary["plant"] = {{"master_mass_kg", p.master_mass_kg},
-                        {"master_damping_ns_per_m", p.master_damping_ns_per_m},
-                        {"slave_mass_kg", p.slave_mass_kg},
-                        {"slave_damping_ns_per_m", p.slave_damping_ns_per_m},
-                        {"master_pd", {p.master_kp_n_per_m, p.master_kd_ns_per_m}},
-                        {"slave_pd", {p.slave_kp_n_per_m, p.slave_kd_ns_per_m}},
-                        {"env_stiffness_n_per_m", p.env_stiffness_n_per_m},
-                        {"env_damping_ns_per_m", p.env_damping_ns_per_m},
-                        {"hand", {p.hand_stiffness_n_per_m, p.hand_damping_ns_per_m}}};
+    summary["plant"] = PlantJson(o.plant);
     summary["grid"] = {{"alpha", {0.6, 1.0, o.alpha_step}}, {"beta", {0.6, 1.4, o.beta_step}}};
-    summary["grid_seconds"] = grid_time;
+    summary["grid_seconds"] = grid_time;  // the two full grids, Controllers I and II
     summary["total_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
     std::cout << summary.dump(2) << '\n';
