@@ -78,6 +78,17 @@ TEST_F(ModelBasedTest, RendersTheHuntCrossleyEstimateLinearisedAtTheCurrentInden
   EXPECT_NEAR(r.back().value.y(), 0.9 * lambda * std::pow(x, n), 1e-9 * r.back().value.y());
 }
 
+TEST_F(ModelBasedTest, ClampsTheRenderedStiffnessToItsLimit) {
+  auto& d = h_.Create(Testbed("model_based", {{"environment_scale", 0.9}, {"max_environment_stiffness_n_per_m", 50.0}},
+                              {-0.035, 0.0, -0.015}, 2.0));
+  auto& rendered = h_.Tap(d, "ctl", "rendered_impedance");
+  ASSERT_EQ(d.Run(), framework::ExitCode::kOk);
+  EXPECT_EQ(d.FindInstance("ctl")->stats().errors, 0u) << d.FindInstance("ctl")->stats().last_error;
+  double most = 0.0;
+  for (const auto& r : testing::Drain<msg::Vector3>(rendered)) most = std::max(most, r.value.x());
+  EXPECT_EQ(most, 50.0);
+}
+
 TEST_F(ModelBasedTest, SendsNothingWhileTheEstimateIsStale) {
   json m = Testbed("model_based", json::object(), {-0.035, 0.0, 0.0}, 0.1);
   std::vector<std::string> all, without;
