@@ -71,7 +71,8 @@ include(RsoiPlugin)
 # Data files components find by relative path (FindDataFile), and the example manifests `rsoi run
 # NAME` finds by name: share/rsoi in the build tree and after install, the same layout as plugins.
 # tests/integration/installed checks that every manifests/*.json is listed here.
-set(RSOI_EXAMPLE_MANIFESTS hello palpation palpation_dvrk palpation_trials rsoi_two_computers teleoperation virtual_fixture)
+set(RSOI_EXAMPLE_MANIFESTS hello palpation palpation_dvrk palpation_trials rsoi_two_computers teleoperation
+                            teleoperation_model_based virtual_fixture)
 list(TRANSFORM RSOI_EXAMPLE_MANIFESTS PREPEND ${PROJECT_SOURCE_DIR}/manifests/ OUTPUT_VARIABLE example_manifests)
 list(TRANSFORM example_manifests APPEND .json)
 add_custom_target(rsoi_data ALL
@@ -94,6 +95,7 @@ add_subdirectory(libraries/frvf)  # domain library: the point-cloud forbidden-re
 add_subdirectory(libraries/stereo)  # stereo calibration and reconstruction (OpenCV)
 add_subdirectory(libraries/registration)  # robot, camera and local frames: three-point frame, rigid fit
 add_subdirectory(libraries/stiffness_map)  # the stiffness map and its HSL overlay rendering
+add_subdirectory(libraries/teleoperation)  # four-channel teleoperation: Controllers I and II, analysis, 1 kHz law
 add_subdirectory(plugins)
 if(RSOI_BUILD_TESTS OR RSOI_BUILD_BENCHMARKS)
   add_subdirectory(tests)
