@@ -11,6 +11,7 @@ rsoi_packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   liblz4-dev libzstd-dev zlib1g-dev
   graphviz
+  libopenigtlink-dev openigtlink-examples
 )
 
 # Installs the Debian packages that are missing (apt-get, with sudo unless root).
