@@ -48,6 +48,8 @@ add_subdirectory(vision/tool_registration)
 add_subdirectory(overlay/stiffness_map)
 add_subdirectory(sink/image_writer)
 add_subdirectory(sink/cloud_writer)  # point clouds to PCD / PLY (PCL io)
+# OpenIGTLink bridge to 3D Slicer (issue 17; libopenigtlink-dev).
+add_subdirectory(bridge/openigtlink)
 add_subdirectory(sink/lump_evaluation)
 
 # rsoi_programs: what a user runs, without the tests: the rsoi binary, every plugin above, the
