@@ -8,3 +8,4 @@ add_dependencies(rsoi_conformance_test rsoi_test_plugins rsoi_data signal_source
 gtest_discover_tests(rsoi_conformance_test DISCOVERY_MODE PRE_TEST)
 add_dependencies(rsoi_conformance_test rls_hunt_crossley rls_kelvin_voigt adaptive_identification multi_estimator)
 add_dependencies(rsoi_conformance_test wrench_sum depth_to_cloud forbidden_region point_cloud_frvf fixture_metrics)
+add_dependencies(rsoi_conformance_test openigtlink)  # bridge/openigtlink (libopenigtlink-dev)

@@ -10,10 +10,6 @@
 
 namespace rsoi::igtl_bridge {
 
-inline constexpr const char* kOutPorts[] = {"pose",    "pose_2", "transform", "transform_2", "image",
-                                            "image_2", "cloud",  "contact",   "estimate",    "mode_ack"};
-inline constexpr const char* kDefaultDevices[] = {"Pose",   "Pose2", "Transform", "Transform2", "Image",
-                                                  "Image2", "Cloud", "Contact",   "Palpations", "Mode"};
 enum Device : std::uint8_t {
   kPose,
   kPose2,

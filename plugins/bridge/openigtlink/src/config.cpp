@@ -7,6 +7,12 @@
 namespace rsoi::igtl_bridge {
 namespace {
 
+// Input ports in Device order, and their default device names.
+constexpr const char* kOutPorts[] = {"pose",    "pose_2", "transform", "transform_2", "image",
+                                     "image_2", "cloud",  "contact",   "estimate",    "mode_ack"};
+constexpr const char* kDefaultDevices[] = {"Pose",   "Pose2", "Transform", "Transform2", "Image",
+                                           "Image2", "Cloud", "Contact",   "Palpations", "Mode"};
+
 Eigen::Isometry3d RigidMatrix(const Config& config, const char* key) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   if (!config.Has(key)) return t;

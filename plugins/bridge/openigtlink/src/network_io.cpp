@@ -242,7 +242,7 @@ bool Network::OnHeader(Peer& p) {
   if (h.body_size > s_.max_body_bytes) {
     ++c_.oversize;
     Close(p,
-          "sent a " + type + " header announcing " + std::to_string(h.body_size) +
+          "sent a " + type + " header announcing " + std::to_string(static_cast<std::uint64_t>(h.body_size)) +
               " body bytes, over max_body_bytes (" + std::to_string(s_.max_body_bytes) +
               "): disconnected (the stream cannot be resynchronised)",
           true);
@@ -338,7 +338,9 @@ void Network::OnMessage(Peer& p) {
 }
 
 // GET_<TYPE> (OpenIGTLink 2 queries): the newest message of that device, or of that type when the
-// device is not one of ours; a STATUS "not found" when there is none.
+// device is not one of ours. Before any message of that type was sent there is no answer: the
+// first one reaches every peer anyway (an early STATUS would only confuse a peer that waits for
+// the data, as the reference PolyDataClient does).
 void Network::Answer(Peer& p, const std::string& type, const std::string& device) {
   auto it = latest_.find({type, device});
   Packed bytes = it != latest_.end() ? it->second : nullptr;
@@ -346,10 +348,7 @@ void Network::Answer(Peer& p, const std::string& type, const std::string& device
     auto t = latest_of_type_.find(type);
     if (t != latest_of_type_.end()) bytes = t->second;
   }
-  if (!bytes) {
-    Enqueue(p, PackStatus(device, 0, false, "no " + type + " to send yet"), Type::kStatus);
-    return;
-  }
+  if (!bytes) return;
   Enqueue(p, bytes,
           type == "TRANSFORM"  ? Type::kTransform
           : type == "IMAGE"    ? Type::kImage

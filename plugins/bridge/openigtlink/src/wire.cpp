@@ -138,7 +138,7 @@ igtl::PointElement::Pointer Element(const std::string& name, const std::string& 
 
 std::string Fixed(double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
+  std::snprintf(buf, sizeof buf, "%.5g", v);
   return buf;
 }
 }  // namespace

@@ -1,0 +1,124 @@
+// Malformed input from peers: each kind is dropped (or its peer disconnected) with one warning and
+// counted; the bridge neither crashes nor allocates an advertised body; the stream that carried a
+// bad message goes on; a peer that connects and sends nothing blocks no one. And bad config.
+#include <gtest/gtest.h>
+
+#include "fixture.hpp"
+#include "rsoi/msg/all.hpp"
+
+namespace rsoi {
+namespace {
+
+const float kT1[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 10, 20, 30};
+const float kT2[12] = {0, 1, 0, -1, 0, 0, 0, 0, 1, -5, 0, 5};  // 90 degrees about z
+
+TEST_F(BridgeTest, MalformedMessagesAreDroppedWithOneWarningEachAndTheStreamGoesOn) {
+  json m = testing::DeploymentHarness::Manifest(0.002);  // two steps, each waiting for one good TRANSFORM
+  m["instances"] = {Bridge({{"wait_for_clients", 1}, {"await_input_s", 20.0}, {"max_body_bytes", 4096}})};
+  m["connections"] = json::array();
+  auto& d = h_.Create(m);
+  auto& tap = h_.Tap(d, "bridge", "received_transform");
+  Start(d);
+  igtl_test::RawPeer silent(port_);  // connects and never sends: must not hold anything up
+  ASSERT_TRUE(silent.connected());
+
+  igtl_test::RawPeer a(port_);
+  auto bad_crc = igtl_test::PackedTransform("Target", kT1);
+  bad_crc.back() ^= 0x40;  // one bit of the body: the CRC-64 in the header no longer matches
+  a.Send(bad_crc);
+  auto unknown = igtl_test::PackedString("Text", "hello");
+  igtl_test::SetType(unknown, "NOSUCHTYPE");
+  a.Send(unknown);
+  auto short_body = igtl_test::PackedTransform("Target", kT1);  // a TRANSFORM body is 48 bytes; announce 40
+  igtl_test::SetBodySize(short_body, 40);
+  short_body.resize(58 + 40);
+  a.Send(short_body);
+  auto bad_length = igtl_test::PackedString("Text", "hello");  // string length field past the body
+  bad_length[58 + 3] = 200;
+  a.Send(bad_length);
+  a.Send(igtl_test::PackedTransform("Target", kT1));
+
+  igtl_test::RawPeer b(port_);  // announces a 1 TiB body: disconnected before any allocation
+  auto huge = igtl_test::PackedString("Text", "x");
+  igtl_test::SetBodySize(huge, std::uint64_t{1} << 40);
+  b.Send(huge);
+  EXPECT_TRUE(b.ClosedByPeer(20.0));
+
+  {
+    igtl_test::RawPeer c(port_);  // half a header, then gone
+    auto t = igtl_test::PackedTransform("Target", kT1);
+    t.resize(20);
+    c.Send(t);
+  }
+  a.Send(igtl_test::PackedTransform("Target", kT2));
+  ASSERT_EQ(Join(), framework::ExitCode::kOk);
+
+  const auto got = testing::Drain<msg::Transform>(tap);
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_TRUE(got[0].translation.isApprox(Eigen::Vector3d(0.010, 0.020, 0.030), 1e-9));
+  EXPECT_TRUE(got[0].rotation.isApprox(Eigen::Quaterniond::Identity(), 1e-9));
+  EXPECT_TRUE(got[1].translation.isApprox(Eigen::Vector3d(-0.005, 0.0, 0.005), 1e-9));
+  EXPECT_NEAR(got[1].rotation.toRotationMatrix()(1, 0), 1.0, 1e-6);  // x -> y
+  const json c = Counters();
+  EXPECT_EQ(c["bad_crc"], 1);
+  EXPECT_EQ(c["unknown_type"], 1);
+  EXPECT_EQ(c["bad_body"], 2);
+  EXPECT_EQ(c["oversize"], 1);
+  EXPECT_EQ(c["truncated"], 1);
+  EXPECT_EQ(c["received_transform"], 2);
+  EXPECT_EQ(c["clients_connected"], 4);
+  EXPECT_EQ(c["warnings"],
+            6);  // one each: bad CRC, unknown type, bad TRANSFORM body, bad STRING body, oversize, truncated
+}
+
+TEST_F(BridgeTest, ALatePeerIsSentTheNewestValueOfEveryDeviceAndPeersBeyondMaxClientsAreRefused) {
+  json m = testing::DeploymentHarness::Manifest(0.001);  // one step, which waits for the first peer's TRANSFORM
+  m["instances"] = {{{"id", "scene"}, {"plugin", "test_igtl_scene"}, {"config", json::object()}},
+                    Bridge({{"wait_for_clients", 1}, {"max_clients", 2}, {"await_input_s", 20.0}})};
+  m["connections"] = {{{"from", "scene.pose"}, {"to", "bridge.pose"}}};
+  auto& d = h_.Create(m);
+  Start(d);
+  igtl_test::RawPeer first(port_);
+  EXPECT_EQ(first.Read(58 + 48, 20.0).size(), 58u + 48u);  // the step's pose
+  igtl_test::RawPeer late(port_);
+  igtl_test::RawPeer refused(port_);
+  EXPECT_TRUE(refused.ClosedByPeer(20.0));
+  first.Send(igtl_test::PackedTransform("Target", kT1));  // ends the step
+  ASSERT_EQ(Join(), framework::ExitCode::kOk);
+  const auto welcome = late.ReadAll(20.0);
+  ASSERT_EQ(welcome.size(), 58u + 48u);  // the newest TRANSFORM of device Pose, sent on connect
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(welcome.data()) + 2, 9), "TRANSFORM");
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(welcome.data()) + 14, 4), "Pose");
+  EXPECT_EQ(first.ReadAll(20.0).size(), 0u);  // nothing more for the first
+  const json c = Counters();
+  EXPECT_EQ(c["clients_refused"], 1);
+  EXPECT_EQ(c["sent_transform"], 2);
+  EXPECT_EQ(c["warnings"], 1);
+}
+
+TEST_F(BridgeTest, ANonRigidRobotToRasIsRefusedAtConfigureWithItsPointer) {
+  json m = testing::DeploymentHarness::Manifest(0.01);
+  m["instances"] = {Bridge({{"robot_to_ras", {{2, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}}})};
+  m["connections"] = json::array();
+  auto& d = h_.Create(m);
+  EXPECT_EQ(d.Run(), framework::ExitCode::kSetup);
+  const std::string error = d.FindInstance("bridge")->stats().last_error;
+  EXPECT_NE(error.find("/instances/0/config/robot_to_ras: expected a rigid transform (orthonormal rotation with "
+                       "determinant +1, last row [0, 0, 0, 1]; translation in mm), got a matrix whose rotation is "
+                       "off orthonormal by 3"),
+            std::string::npos)
+      << error;
+}
+
+TEST_F(BridgeTest, ADeviceNameOverTwentyCharactersIsASchemaError) {
+  json m = testing::DeploymentHarness::Manifest(0.01);
+  m["instances"] = {Bridge({{"devices", {{"pose", "AVeryLongDeviceNameIndeed"}}}})};
+  m["connections"] = json::array();
+  const auto errors = h_.Errors(m);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].pointer, "/instances/0/config/devices/pose");
+  EXPECT_NE(errors[0].message.find("20"), std::string::npos) << errors[0].message;
+}
+
+}  // namespace
+}  // namespace rsoi
