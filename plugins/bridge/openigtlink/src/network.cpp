@@ -131,12 +131,13 @@ void Network::Run() {
       const bool out = p->connecting || !p->queue.empty();
       fds.push_back({p->fd, static_cast<short>((p->connecting ? 0 : POLLIN) | (out ? POLLOUT : 0)), 0});
     }
-    sleeping_.store(true, std::memory_order_release);
-    if (out_.Front() != nullptr) {  // a slot published before the flag was seen
-      sleeping_.store(false, std::memory_order_release);
-      continue;
+    // Sleep only when the hand-off ring is empty; otherwise just look at the sockets and go on
+    // (a ring that never empties must not starve them).
+    int timeout_ms = 0;
+    if (out_.Front() == nullptr) {
+      sleeping_.store(true, std::memory_order_release);
+      timeout_ms = out_.Front() == nullptr ? (s_.server ? 200 : 50) : 0;  // a slot published meanwhile
     }
-    const int timeout_ms = s_.server ? 200 : 50;
     poll(fds.data(), fds.size(), timeout_ms);
     sleeping_.store(false, std::memory_order_release);
     if (fds[0].revents & POLLIN) {
@@ -157,7 +158,10 @@ void Network::Run() {
     }
     std::erase_if(peers_list_, [](const std::unique_ptr<Peer>& p) { return p->fd < 0; });
   }
-  // Flush what is queued, for at most flush_s.
+  // Flush what is queued (the newest image included), for at most flush_s.
+  for (auto& [device, pending] : pending_images_) {
+    if (pending.pixels) SendImage(pending);
+  }
   const std::int64_t until = SteadyNs() + static_cast<std::int64_t>(flush_s_ * 1e9);
   while (SteadyNs() < until) {
     bool pending = false;

@@ -81,6 +81,9 @@ class Network {
   void Welcome(Peer& p);
   void DrainOutgoing();
   void Handle(const Outgoing& o);
+  bool ImageRoom() const;
+  void SendImage(Outgoing& o);
+  void SendPendingImages();
   void Broadcast(const Packed& bytes, Type type, const std::string& device);
   void Enqueue(Peer& p, const Packed& bytes, Type type);
   bool Flush(Peer& p);  // false: the peer is gone
@@ -114,6 +117,8 @@ class Network {
   std::map<std::pair<std::string, std::string>, Packed> latest_;
   std::map<std::string, Packed> latest_of_type_;
   std::vector<Palpation> palpations_;
+  // The newest image per image port that no peer had room for yet (sent when one has).
+  std::map<std::uint8_t, Outgoing> pending_images_;
   std::uint32_t contacts_ = 0;
   std::set<std::string> warned_;  // one warning per kind of bad input from the tick
 };

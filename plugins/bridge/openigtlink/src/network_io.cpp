@@ -26,8 +26,9 @@ bool Kept(const std::string& type) { return type == "TRANSFORM" || type == "STRI
 }  // namespace
 
 void Network::DrainOutgoing() {
+  SendPendingImages();
   // Bounded per pass so that a flood from the tick cannot starve the sockets.
-  for (int i = 0; i < 4096; ++i) {
+  for (int i = 0; i < 512; ++i) {
     Outgoing* o = out_.Front();
     if (o == nullptr) return;
     Handle(*o);
@@ -44,14 +45,17 @@ void Network::Handle(const Outgoing& o) {
       Broadcast(PackTransform(s_, device, o.stamp, o.position, o.rotation), Type::kTransform, device);
       return;
     case OutKind::kImage: {
-      Packed p = PackImage(s_, device, o);
-      if (!p) {
+      // Packing (a copy and a CRC-64 of the whole image) only pays when some peer can take it;
+      // otherwise the newest waits and the one it replaces is a dropped image.
+      if (!o.pixels) {
         ++c_.bad_inputs;
-        Warn(nullptr, "image:" + device,
-             "image for " + device + " is inconsistent (size, stride) or not rgb8/mono8/mono16: not sent");
+        Warn(nullptr, "image:" + device, "image for " + device + " is not rgb8, mono8 or mono16: not sent");
         return;
       }
-      Broadcast(p, Type::kImage, device);
+      Outgoing& pending = pending_images_[o.device];
+      if (pending.pixels && peers() > 0) ++c_.image_drops;
+      pending = o;
+      if (ImageRoom()) SendImage(pending);
       return;
     }
     case OutKind::kCloud:
@@ -99,6 +103,33 @@ void Network::Handle(const Outgoing& o) {
       return;
     }
   }
+}
+
+bool Network::ImageRoom() const {
+  for (const auto& p : peers_list_) {
+    if (p->fd >= 0 && !p->connecting && p->images < s_.client_image_queue) return true;
+  }
+  return false;
+}
+
+void Network::SendPendingImages() {
+  if (!ImageRoom()) return;
+  for (auto& [device, pending] : pending_images_) {
+    if (pending.pixels) SendImage(pending);
+  }
+}
+
+void Network::SendImage(Outgoing& o) {
+  const std::string& device = s_.devices.at(o.device);
+  Packed p = PackImage(s_, device, o);
+  o.pixels.reset();
+  if (!p) {
+    ++c_.bad_inputs;
+    Warn(nullptr, "image:" + device,
+         "image for " + device + " is inconsistent (size, stride) or not rgb8/mono8/mono16: not sent");
+    return;
+  }
+  Broadcast(p, Type::kImage, device);
 }
 
 void Network::Broadcast(const Packed& bytes, Type type, const std::string& device) {
