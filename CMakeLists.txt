@@ -71,7 +71,8 @@ include(RsoiPlugin)
 # Data files components find by relative path (FindDataFile), and the example manifests `rsoi run
 # NAME` finds by name: share/rsoi in the build tree and after install, the same layout as plugins.
 # tests/integration/installed checks that every manifests/*.json is listed here.
-set(RSOI_EXAMPLE_MANIFESTS hello palpation palpation_trials rsoi_two_computers teleoperation virtual_fixture)
+set(RSOI_EXAMPLE_MANIFESTS hello palpation palpation_slicer palpation_trials rsoi_two_computers teleoperation
+    virtual_fixture)
 list(TRANSFORM RSOI_EXAMPLE_MANIFESTS PREPEND ${PROJECT_SOURCE_DIR}/manifests/ OUTPUT_VARIABLE example_manifests)
 list(TRANSFORM example_manifests APPEND .json)
 add_custom_target(rsoi_data ALL

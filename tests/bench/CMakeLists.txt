@@ -60,3 +60,15 @@ set_target_properties(rsoi_estimation_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY 
 add_executable(rsoi_record_bench record_bench.cpp alloc_counter.cpp)
 target_link_libraries(rsoi_record_bench PRIVATE rsoi_record benchmark::benchmark rsoi_build_flags)
 set_target_properties(rsoi_record_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# rsoi_igtl_bench: bridge/openigtlink TRANSFORM one-way latency at 1 kHz and 640 x 384 rgb8 IMAGE
+# throughput, each beside the reference (Debian's TrackerClient; a libOpenIGTLink image sender).
+if(TARGET openigtlink AND TARGET test_igtl_scene)
+  set(igtl_dir ${PROJECT_BINARY_DIR}/plugins/bridge/openigtlink)
+  add_executable(rsoi_igtl_bench openigtlink_bench.cpp)
+  target_link_libraries(rsoi_igtl_bench PRIVATE rsoi_exec rsoi_openigtlink benchmark::benchmark rsoi_build_flags)
+  target_compile_definitions(rsoi_igtl_bench PRIVATE RSOI_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/test_plugins"
+                             RSOI_PLUGIN_DIR="${RSOI_PLUGIN_OUTPUT_DIR}" RSOI_SCENE_PLUGIN_DIR="${igtl_dir}/test_plugins"
+                             RSOI_IGTL_EXAMPLES="${igtl_dir}/examples")
+  add_dependencies(rsoi_igtl_bench openigtlink test_igtl_scene openigtlink_examples)
+  set_target_properties(rsoi_igtl_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()

@@ -23,7 +23,23 @@ class IgtlScene final : public Component {
     width_ = static_cast<std::uint32_t>(c.Get<int>("width", 64));
     height_ = static_cast<std::uint32_t>(c.Get<int>("height", 48));
     every_ = static_cast<std::uint64_t>(c.Get<int>("image_every", 10));
+    const std::string only = c.Get<std::string>("encoding", "cycle");
+    only_ = only == "rgb8" ? 0 : only == "mono8" ? 1 : only == "mono16" ? 2 : -1;
+    // One immutable buffer per encoding, made here and shared by every image written.
+    static constexpr const char* kEnc[] = {"rgb8", "mono8", "mono16"};
+    static constexpr std::uint32_t kBytes[] = {3, 1, 2};
+    for (std::size_t e = 0; e < 3; ++e) {
+      msg::Image& im = images_by_encoding_[e];
+      im.width = width_;
+      im.height = height_;
+      im.encoding = kEnc[e];
+      im.stride = width_ * kBytes[e] + 4;  // padded rows: the bridge must send width * pixel bytes
+      auto data = std::make_shared<std::vector<std::uint8_t>>(static_cast<std::size_t>(im.stride) * height_);
+      for (std::size_t i = 0; i < data->size(); ++i) (*data)[i] = static_cast<std::uint8_t>(i * 7 + e);
+      im.data = data;
+    }
     step_ = 0;
+    images_ = 0;
     return CallbackReturn::kSuccess;
   }
   StepResult OnStep() override {
@@ -32,18 +48,9 @@ class IgtlScene final : public Component {
     pose_msg_.header.seq = step_;
     pose_.Write(pose_msg_);
     if ((step_ - 1) % every_ == 0) {
-      static constexpr const char* kEnc[] = {"rgb8", "mono8", "mono16"};
-      static constexpr std::uint32_t kBytes[] = {3, 1, 2};
-      const std::size_t e = images_++ % 3;
-      msg::Image im;
+      const std::size_t e = only_ >= 0 ? static_cast<std::size_t>(only_) : images_++ % 3;
+      msg::Image im = images_by_encoding_[e];
       im.header.stamp_ns = Now();
-      im.width = width_;
-      im.height = height_;
-      im.encoding = kEnc[e];
-      im.stride = width_ * kBytes[e] + 4;  // padded rows: the bridge must send width * pixel bytes
-      auto data = std::make_shared<std::vector<std::uint8_t>>(static_cast<std::size_t>(im.stride) * height_);
-      for (std::size_t i = 0; i < data->size(); ++i) (*data)[i] = static_cast<std::uint8_t>(i * 7 + e);
-      im.data = data;
       image_.Write(im);
     }
     if (step_ == 2) {
@@ -91,6 +98,8 @@ class IgtlScene final : public Component {
   msg::Pose pose_msg_;
   std::uint32_t width_ = 64, height_ = 48;
   std::uint64_t every_ = 10, step_ = 0, images_ = 0;
+  int only_ = -1;
+  msg::Image images_by_encoding_[3];
 };
 }  // namespace
 
