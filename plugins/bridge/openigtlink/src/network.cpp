@@ -59,15 +59,17 @@ void Network::Start() {
   wake_fd_ = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   if (wake_fd_ < 0) throw std::runtime_error(std::string("eventfd: ") + std::strerror(errno));
   stop_ = false;
-  if (s_.server) {
-    Listen();
-  } else {
-    bound_port_ = s_.port;
+  bound_port_ = s_.port;
+  if (s_.server && !Listen()) {
+    Warn(nullptr, "busy",
+         "port " + std::to_string(s_.port) + " on " + s_.host + " is in use: retrying every " +
+             std::to_string(s_.reconnect_s) + " s");
+    next_connect_ns_ = SteadyNs() + static_cast<std::int64_t>(s_.reconnect_s * 1e9);
   }
   thread_ = std::thread([this] { Run(); });
 }
 
-void Network::Listen() {
+bool Network::Listen() {
   sockaddr_in a{};
   const std::string where = s_.host + ":" + std::to_string(s_.port);
   if (!Resolve(s_.host, s_.port, a)) throw std::runtime_error("cannot resolve host " + s_.host);
@@ -75,10 +77,12 @@ void Network::Listen() {
   const int one = 1;
   setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
   if (bind(listen_fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || listen(listen_fd_, 8) != 0) {
-    const std::string err = std::strerror(errno);
+    const int err = errno;
     close(listen_fd_);
     listen_fd_ = -1;
-    throw std::runtime_error("cannot listen on " + where + ": " + err);
+    // A port another program holds may be freed: the bridge retries rather than failing the run.
+    if (err == EADDRINUSE) return false;
+    throw std::runtime_error("cannot listen on " + where + ": " + std::strerror(err));
   }
   NonBlocking(listen_fd_);
   socklen_t len = sizeof a;
@@ -89,6 +93,7 @@ void Network::Listen() {
                       (loopback ? ""
                                 : " (not loopback: any host that reaches it may connect; OpenIGTLink has no "
                                   "authentication)"));
+  return true;
 }
 
 void Network::Stop(double flush_s) {
@@ -123,6 +128,14 @@ void Network::Run() {
     DrainOutgoing();
     if (stop_) break;
     if (!s_.server && peers_list_.empty() && SteadyNs() >= next_connect_ns_) TryConnect();
+    if (s_.server && listen_fd_ < 0 && SteadyNs() >= next_connect_ns_) {
+      try {
+        if (!Listen()) next_connect_ns_ = SteadyNs() + static_cast<std::int64_t>(s_.reconnect_s * 1e9);
+      } catch (const std::exception& e) {
+        Warn(nullptr, "listen", e.what());
+        next_connect_ns_ = SteadyNs() + static_cast<std::int64_t>(s_.reconnect_s * 1e9);
+      }
+    }
     fds.clear();
     fds.push_back({wake_fd_, POLLIN, 0});
     if (listen_fd_ >= 0) fds.push_back({listen_fd_, POLLIN, 0});
@@ -197,7 +210,7 @@ void Network::Accept() {
     auto p = std::make_unique<Peer>();
     p->fd = fd;
     p->name = Address(a);
-    log_(false, "client " + p->name + " connected");
+    log_(false, "peer " + p->name + " connected");
     Welcome(*p);
     peers_list_.push_back(std::move(p));
   }
@@ -271,7 +284,7 @@ void Network::Close(Peer& p, const std::string& why, bool warning) {
   }
   peers_changed_.notify_all();
   if (warning) ++c_.warnings;
-  log_(warning, "client " + p.name + " " + why);
+  log_(warning, "peer " + p.name + " " + why);
   if (!s_.server) next_connect_ns_ = SteadyNs() + static_cast<std::int64_t>(s_.reconnect_s * 1e9);
 }
 
@@ -280,7 +293,7 @@ void Network::Warn(Peer* p, const std::string& kind, const std::string& message)
   if (!warned.insert(kind).second) return;
   ++c_.warnings;
   log_(true,
-       (p ? "client " + p->name + ": " : std::string()) + message + " (further ones of this kind are only counted)");
+       (p ? "peer " + p->name + ": " : std::string()) + message + " (further ones of this kind are only counted)");
 }
 
 }  // namespace rsoi::igtl_bridge

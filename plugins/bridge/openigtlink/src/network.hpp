@@ -34,7 +34,7 @@ class Network {
   Network& operator=(const Network&) = delete;
 
   /// Binds and listens (server) and starts the thread. Throws std::runtime_error naming the
-  /// address when the socket cannot be bound.
+  /// address when the socket cannot be bound; a port in use is retried every reconnect_s.
   void Start();
   /// Sends what is queued for up to `flush_s`, then closes every socket and joins the thread.
   void Stop(double flush_s);
@@ -74,7 +74,7 @@ class Network {
 
   void Run();
   void Notify();
-  void Listen();
+  bool Listen();  // false: the port is in use (retried); throws on other errors
   void Accept();
   void TryConnect();
   void FinishConnect(Peer& p);
@@ -103,7 +103,7 @@ class Network {
   LogFn log_;
   int listen_fd_ = -1;
   int wake_fd_ = -1;
-  int bound_port_ = 0;
+  std::atomic<int> bound_port_{0};
   std::vector<std::unique_ptr<Peer>> peers_list_;
   std::atomic<int> peers_{0};
   std::atomic<bool> stop_{false};
