@@ -39,7 +39,10 @@ class BridgeTest : public ::testing::Test {
     std::ifstream in(fs::path(h_.output_dir()) / "openigtlink_bridge.json");
     return json::parse(in);
   }
-  fs::path Log(const std::string& name) const { return fs::path(h_.output_dir()) / (name + ".log"); }
+  fs::path Log(const std::string& name) const {
+    fs::create_directories(h_.output_dir());
+    return fs::path(h_.output_dir()) / (name + ".log");
+  }
   std::string Host() const { return "127.0.0.1"; }
   std::string Port() const { return std::to_string(port_); }
 

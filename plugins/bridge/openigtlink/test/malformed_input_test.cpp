@@ -96,6 +96,43 @@ TEST_F(BridgeTest, ALatePeerIsSentTheNewestValueOfEveryDeviceAndPeersBeyondMaxCl
   EXPECT_EQ(c["warnings"], 1);
 }
 
+TEST_F(BridgeTest, APortInUseDoesNotFailTheRunItIsWarnedAboutOnceAndRetried) {
+  igtl_test::Listener holder(port_);  // another program holds the port for the whole run
+  json m = testing::DeploymentHarness::Manifest(0.01);
+  m["instances"] = {Bridge({{"reconnect_s", 0.001}})};
+  m["connections"] = json::array();
+  auto& d = h_.Create(m);
+  ASSERT_EQ(d.Run(), framework::ExitCode::kOk);
+  const json c = Counters();
+  EXPECT_EQ(c["warnings"], 1);
+  EXPECT_EQ(c["clients_connected"], 0);
+}
+
+TEST_F(BridgeTest, PeersGetTheBridgeOnceABusyPortIsFreed) {
+  auto holder = std::make_unique<igtl_test::Listener>(port_);
+  json m = testing::DeploymentHarness::Manifest(0.001);  // one step, waiting for the peer
+  m["instances"] = {Bridge({{"reconnect_s", 0.02}, {"wait_for_clients", 1}, {"await_input_s", 20.0}})};
+  m["connections"] = json::array();
+  auto& d = h_.Create(m);
+  auto& tap = h_.Tap(d, "bridge", "received_transform");
+  runner_ = std::thread([&d, this] { exit_ = d.Run(); });
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(300));  // let activation meet the busy port (order, not a measurement)
+  holder.reset();
+  std::unique_ptr<igtl_test::RawPeer> peer;
+  for (int i = 0; i < 2000 && !(peer && peer->connected()); ++i) {  // hang guard: 20 s
+    if (igtl_test::WaitListening(port_, 0.01)) peer = std::make_unique<igtl_test::RawPeer>(port_);
+  }
+  ASSERT_TRUE(peer && peer->connected());
+  auto both = igtl_test::PackedTransform("Target", kT1);  // one write: both arrive together
+  const auto second = igtl_test::PackedTransform("Target", kT2);
+  both.insert(both.end(), second.begin(), second.end());
+  peer->Send(both);
+  ASSERT_EQ(Join(), framework::ExitCode::kOk);
+  EXPECT_EQ(testing::Drain<msg::Transform>(tap).size(), 2u);
+  EXPECT_EQ(Counters()["received_transform"], 2);
+}
+
 TEST_F(BridgeTest, ANonRigidRobotToRasIsRefusedAtConfigureWithItsPointer) {
   json m = testing::DeploymentHarness::Manifest(0.01);
   m["instances"] = {Bridge({{"robot_to_ras", {{2, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}}})};

@@ -130,6 +130,25 @@ TEST_F(BridgeTest, TrackerClientTransformsArriveOnTheOutputPortInTheRobotFrame) 
   EXPECT_EQ(Counters()["received_transform"].get<std::size_t>() >= got.size(), true);
 }
 
+TEST_F(BridgeTest, AsAClientItReconnectsToTrackerServerWithoutARestart) {
+  // TrackerServer sends 100 TRANSFORMs per connection, then drops it when its next accept times
+  // out: 150 steps that each wait for a transform need a second connection.
+  Child server({kExamples + "/TrackerServer", Port(), "1000"}, Log("tracker_server"));
+  ASSERT_TRUE(igtl_test::WaitListening(port_, 20.0)) << server.Output();
+  json m = testing::DeploymentHarness::Manifest(0.15);
+  m["instances"] = {
+      Bridge({{"role", "client"}, {"reconnect_s", 0.05}, {"wait_for_clients", 1}, {"await_input_s", 20.0}})};
+  m["connections"] = json::array();
+  auto& d = h_.Create(m);
+  auto& tap = h_.Tap(d, "bridge", "received_transform");
+  ASSERT_EQ(d.Run(), framework::ExitCode::kOk);
+  server.Kill();
+  EXPECT_GE(testing::Drain<msg::Transform>(tap).size(), 150u);
+  const json c = Counters();
+  EXPECT_GE(c["clients_connected"].get<int>(), 2);
+  EXPECT_GE(c["received_transform"].get<int>(), 150);
+}
+
 TEST_F(BridgeTest, MappedStringCommandsFromStringClientBecomeModeCommands) {
   json m = testing::DeploymentHarness::Manifest(0.004);
   m["instances"] = {Bridge({{"wait_for_clients", 1},

@@ -42,7 +42,7 @@ bool WaitListening(int port, double timeout_s) {
   char want[32];
   std::snprintf(want, sizeof want, ":%04X", port);
   const double until = Seconds() + timeout_s;
-  while (Seconds() < until) {
+  do {
     std::ifstream in("/proc/net/tcp");
     std::string line;
     std::getline(in, line);
@@ -53,7 +53,7 @@ bool WaitListening(int port, double timeout_s) {
       if (state == "0A" && local.size() > 5 && local.substr(local.size() - 5) == want) return true;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  } while (Seconds() < until);
   return false;
 }
 
@@ -96,6 +96,18 @@ void Child::Kill() {
 }
 
 std::string Child::Output() const { return Slurp(log_); }
+
+Listener::Listener(int port) {
+  fd_ = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  listen(fd_, 1);
+}
+
+Listener::~Listener() { close(fd_); }
 
 RawPeer::RawPeer(int port) {
   fd_ = socket(AF_INET, SOCK_STREAM, 0);

@@ -32,6 +32,16 @@ class Child {
   std::filesystem::path log_;
 };
 
+/// A socket listening on 127.0.0.1:port (another program holding the port).
+class Listener {
+ public:
+  explicit Listener(int port);
+  ~Listener();
+
+ private:
+  int fd_ = -1;
+};
+
 /// A plain TCP connection to 127.0.0.1:port.
 class RawPeer {
  public:
