@@ -72,6 +72,31 @@ TEST_F(BridgeTest, ReceiveClientGetsTransformImagePointStringAndStatusWithValidC
   EXPECT_EQ(c["warnings"], 0);
 }
 
+TEST_F(BridgeTest, RobotToRasMapsEveryPoseAndPointAndTheOtherMessageChoicesArriveToo) {
+  // RAS = 90 degrees about z, then +100 mm along R: robot (10, 20, 30) mm -> RAS (80, 10, 30).
+  const json m90 = {{0, -1, 0, 100}, {1, 0, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+  auto& d = h_.Create(SceneManifest(Bridge({{"wait_for_clients", 1},
+                                            {"robot_to_ras", m90},
+                                            {"cloud_as", "point"},
+                                            {"contact_as", "string"},
+                                            {"estimate_as", "string"},
+                                            {"stiffness_units", "N/m"},
+                                            {"devices", {{"pose", "ToolToRAS"}}}})));
+  Start(d);
+  Child client({kExamples + "/ReceiveClient", Host(), Port()}, Log("receive_client"));
+  ASSERT_EQ(Join(), framework::ExitCode::kOk);
+  ASSERT_EQ(client.Wait(20.0), 0);
+  const std::string out = client.Output();
+  EXPECT_EQ(Count(out, "0, -1, 0, 80\n1, 0, 0, 10\n0, 0, 1, 30\n0, 0, 0, 1\n"), 30) << out.substr(0, 1500);
+  // The cloud as POINT: robot (1, 2, 3) mm -> RAS (98, 1, 3).
+  EXPECT_EQ(Count(out, " Name      : Cloud-0"), 1) << out;
+  EXPECT_EQ(Count(out, " Position  : ( 98.000000, 1.000000, 3.000000 )"), 1) << out;
+  EXPECT_EQ(Count(out, " RGBA      : ( 255, 0, 0, 255 )"), 1);
+  EXPECT_EQ(Count(out, "String: contact 1 at (80.00, 10.00, 30.00) mm RAS, 0.500 N"), 1) << out;
+  EXPECT_EQ(Count(out, "String: palpation 1: stiffness 1234.5 N/m at (80.00, 10.00, 30.00) mm RAS"), 1) << out;
+  EXPECT_EQ(Count(out, "Receiving : POLYDATA"), 0);  // nothing sent as POLYDATA in these choices
+}
+
 TEST_F(BridgeTest, PolyDataClientReadsTheColouredCloudWithAValidCrc) {
   json m = SceneManifest(Bridge({{"wait_for_clients", 1}}));
   m["connections"] = {{{"from", "scene.cloud"}, {"to", "bridge.cloud"}}};
