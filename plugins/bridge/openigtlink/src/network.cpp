@@ -66,7 +66,19 @@ void Network::Start() {
              std::to_string(s_.reconnect_s) + " s");
     next_connect_ns_ = SteadyNs() + static_cast<std::int64_t>(s_.reconnect_s * 1e9);
   }
-  thread_ = std::thread([this] { Run(); });
+  thread_ = std::thread([this] {
+    // Nothing may leave this thread (std::terminate would take the runtime down): the tick
+    // sees failed() and turns it into the instance's error.
+    try {
+      Run();
+    } catch (const std::exception& e) {
+      failure_ = std::string("network thread stopped: ") + e.what();
+      failed_.store(true, std::memory_order_release);
+    } catch (...) {
+      failure_ = "network thread stopped: unknown exception";
+      failed_.store(true, std::memory_order_release);
+    }
+  });
 }
 
 bool Network::Listen() {

@@ -45,6 +45,9 @@ class Network {
   /// The bound port (server; the real one when configured 0) or the configured one (client).
   int port() const { return bound_port_; }
   int peers() const { return peers_.load(std::memory_order_acquire); }
+  /// True once the thread stopped on an exception; failure() says which (then stable).
+  bool failed() const { return failed_.load(std::memory_order_acquire); }
+  const std::string& failure() const { return failure_; }
   /// Waits until `n` peers are connected or `timeout_s` passes; true if they are.
   bool WaitForPeers(int n, double timeout_s);
 
@@ -108,6 +111,8 @@ class Network {
   std::atomic<int> peers_{0};
   std::atomic<bool> stop_{false};
   std::atomic<bool> sleeping_{false};
+  std::atomic<bool> failed_{false};
+  std::string failure_;
   double flush_s_ = 0.0;
   std::int64_t next_connect_ns_ = 0;
   std::thread thread_;

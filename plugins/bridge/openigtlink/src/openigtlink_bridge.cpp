@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <stdexcept>
 #include <thread>
 
 #include "bridge.hpp"
@@ -16,22 +17,19 @@
 namespace rsoi::igtl_bridge {
 
 StepResult OpenIgtLinkBridge::OnStep() {
+  if (network_->failed()) throw std::runtime_error(network_->failure());
   SendPoses();
   for (int i = 0; i < 2; ++i) {
     if (image_[i]->Read() != ReadStatus::kNew) continue;
     const msg::Image& im = image_[i]->value();
-    const Encoding e = im.encoding == "rgb8"     ? Encoding::kRgb8
-                       : im.encoding == "mono8"  ? Encoding::kMono8
-                       : im.encoding == "mono16" ? Encoding::kMono16
-                                                 : Encoding::kRgb8;
+    const bool rgb8 = im.encoding == "rgb8", mono8 = im.encoding == "mono8", mono16 = im.encoding == "mono16";
     Outgoing* o = Slot(OutKind::kImage, i == 0 ? kImage : kImage2, im.header.stamp_ns);
     if (o == nullptr) continue;
-    const bool known = im.encoding == "rgb8" || im.encoding == "mono8" || im.encoding == "mono16";
-    o->pixels = known ? im.data : nullptr;  // an unknown encoding reaches the network thread empty: warned there
+    o->pixels = rgb8 || mono8 || mono16 ? im.data : nullptr;  // another encoding arrives empty: warned there
     o->width = im.width;
     o->height = im.height;
     o->stride = im.stride;
-    o->encoding = e;
+    o->encoding = mono16 ? Encoding::kMono16 : mono8 ? Encoding::kMono8 : Encoding::kRgb8;
     out_.Publish();
   }
   if (cloud_.Read() == ReadStatus::kNew) {
