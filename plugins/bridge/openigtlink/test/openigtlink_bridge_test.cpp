@@ -31,42 +31,46 @@ json SceneManifest(const json& bridge) {
   return m;
 }
 
-TEST_F(BridgeTest, ReceiveClientGetsTransformImagePointStringAndStatusWithValidCrcs) {
-  auto& d = h_.Create(SceneManifest(Bridge({{"wait_for_clients", 1},
+TEST_F(BridgeTest, TwoReceiveClientsEachGetTransformImagePointStringAndStatusWithValidCrcs) {
+  auto& d = h_.Create(SceneManifest(Bridge({{"wait_for_clients", 2},
                                             {"client_image_queue", 8},
                                             {"k_min", 1000},
                                             {"k_max", 2000},
                                             {"stiffness_units", "N/m"}})));
   Start(d);
-  Child client({kExamples + "/ReceiveClient", Host(), Port()}, Log("receive_client"));
+  Child first({kExamples + "/ReceiveClient", Host(), Port()}, Log("receive_client_1"));
+  Child second({kExamples + "/ReceiveClient", Host(), Port()}, Log("receive_client_2"));
   ASSERT_EQ(Join(), framework::ExitCode::kOk);
-  ASSERT_EQ(client.Wait(20.0), 0) << "ReceiveClient did not exit when the bridge closed";
-  const std::string out = client.Output();
-  // ReceiveClient prints a TRANSFORM's matrix, an IMAGE's geometry, a POINT's elements, a STRING's
-  // text and a STATUS block only when Unpack(1) passed the CRC-64 check.
-  EXPECT_EQ(Count(out, "Receiving TRANSFORM data type."), 30) << out;
-  EXPECT_EQ(Count(out, "1, 0, 0, 10\n0, 1, 0, 20\n0, 0, 1, 30\n0, 0, 0, 1\n"), 30) << out;  // (0.01, 0.02, 0.03) m
-  EXPECT_EQ(Count(out, "Receiving IMAGE data type."), 3);
-  EXPECT_EQ(Count(out, "Dimensions            : (64, 48, 1)"), 3) << out;
-  EXPECT_EQ(Count(out, "Scalar Type           : 3"), 2);  // rgb8, mono8: uint8
-  EXPECT_EQ(Count(out, "Scalar Type           : 5"), 1);  // mono16: uint16
-  EXPECT_EQ(Count(out, "Device Name           : Image"), 3);
-  EXPECT_EQ(Count(out, "Receiving POINT data type."), 2);
-  EXPECT_EQ(Count(out, " Name      : C1 0.5 N"), 1) << out;
-  EXPECT_EQ(Count(out, " Name      : P1 k=1234.5 N/m"), 1) << out;
-  EXPECT_EQ(Count(out, " Position  : ( 10.000000, 20.000000, 30.000000 )"), 2) << out;
-  EXPECT_EQ(Count(out, " RGBA      : ( 255, 0, 0, 255 )"), 0);  // 1234.5 in [1000, 2000] is not red
-  EXPECT_EQ(Count(out, "Encoding: 3; String: mode palpation (from idle, request 7): ok"), 1) << out;
-  EXPECT_EQ(Count(out, "========== STATUS =========="), 1);
-  EXPECT_EQ(Count(out, " Code      : 1"), 1);
-  // ReceiveClient 1.11 has no POLYDATA case: it names the type and skips the body (PolyDataClient
-  // checks those below).
-  EXPECT_EQ(Count(out, "Receiving : POLYDATA"), 2);
-  const json c = Counters();
-  EXPECT_EQ(c["sent_transform"], 30);
-  EXPECT_EQ(c["sent_image"], 3);
-  EXPECT_EQ(c["sent_polydata"], 2);
-  EXPECT_EQ(c["sent_point"], 2);
+  ASSERT_EQ(first.Wait(20.0), 0) << "ReceiveClient did not exit when the bridge closed";
+  ASSERT_EQ(second.Wait(20.0), 0);
+  for (const std::string& out : {first.Output(), second.Output()}) {
+    // ReceiveClient prints a TRANSFORM's matrix, an IMAGE's geometry, a POINT's elements, a STRING's
+    // text and a STATUS block only when Unpack(1) passed the CRC-64 check.
+    EXPECT_EQ(Count(out, "Receiving TRANSFORM data type."), 30) << out;
+    EXPECT_EQ(Count(out, "1, 0, 0, 10\n0, 1, 0, 20\n0, 0, 1, 30\n0, 0, 0, 1\n"), 30) << out;  // (0.01, 0.02, 0.03) m
+    EXPECT_EQ(Count(out, "Receiving IMAGE data type."), 3);
+    EXPECT_EQ(Count(out, "Dimensions            : (64, 48, 1)"), 3) << out;
+    EXPECT_EQ(Count(out, "Scalar Type           : 3"), 2);  // rgb8, mono8: uint8
+    EXPECT_EQ(Count(out, "Scalar Type           : 5"), 1);  // mono16: uint16
+    EXPECT_EQ(Count(out, "Device Name           : Image"), 3);
+    EXPECT_EQ(Count(out, "Receiving POINT data type."), 2);
+    EXPECT_EQ(Count(out, " Name      : C1 0.5 N"), 1) << out;
+    EXPECT_EQ(Count(out, " Name      : P1 k=1234.5 N/m"), 1) << out;
+    EXPECT_EQ(Count(out, " Position  : ( 10.000000, 20.000000, 30.000000 )"), 2) << out;
+    EXPECT_EQ(Count(out, " RGBA      : ( 255, 0, 0, 255 )"), 0);  // 1234.5 in [1000, 2000] is not red
+    EXPECT_EQ(Count(out, "Encoding: 3; String: mode palpation (from idle, request 7): ok"), 1) << out;
+    EXPECT_EQ(Count(out, "========== STATUS =========="), 1);
+    EXPECT_EQ(Count(out, " Code      : 1"), 1);
+    // ReceiveClient 1.11 has no POLYDATA case: it names the type and skips the body (PolyDataClient
+    // checks those below).
+    EXPECT_EQ(Count(out, "Receiving : POLYDATA"), 2);
+  }
+  const json c = Counters();  // counted per peer
+  EXPECT_EQ(c["clients_connected"], 2);
+  EXPECT_EQ(c["sent_transform"], 60);
+  EXPECT_EQ(c["sent_image"], 6);
+  EXPECT_EQ(c["sent_polydata"], 4);
+  EXPECT_EQ(c["sent_point"], 4);
   EXPECT_EQ(c["image_drops"], 0);
   EXPECT_EQ(c["handoff_drops"], 0);
   EXPECT_EQ(c["warnings"], 0);
