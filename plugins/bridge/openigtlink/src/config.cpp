@@ -117,6 +117,8 @@ void OpenIgtLinkBridge::Report() {
                       {"message_drops", c.message_drops},
                       {"handoff_drops", c.handoff_drops},
                       {"incoming_drops", c.incoming_drops},
+                      {"unsent_images", c.unsent_images},
+                      {"unsent_messages", c.unsent_messages},
                       {"oversize_clouds", c.oversize_clouds},
                       {"bad_inputs", c.bad_inputs},
                       {"received_transform", c.received_transform},
@@ -133,7 +135,8 @@ void OpenIgtLinkBridge::Report() {
   for (const Row& r : rows)
     json += std::string(json.size() > 1 ? ", " : "") + "\"" + r.name + "\": " + std::to_string(r.value);
   json += "}";
-  const std::uint64_t drops = c.image_drops + c.message_drops + c.handoff_drops + c.incoming_drops;
+  const std::uint64_t drops =
+      c.image_drops + c.message_drops + c.handoff_drops + c.incoming_drops + c.unsent_images + c.unsent_messages;
   Log(drops > 0 ? LogLevel::kWarn : LogLevel::kInfo,
       std::to_string(c.clients_connected.load()) + " peer(s); sent " + std::to_string(c.sent_transform.load()) +
           " TRANSFORM, " + std::to_string(c.sent_image.load()) + " IMAGE, " + std::to_string(c.sent_polydata.load()) +

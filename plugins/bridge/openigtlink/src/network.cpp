@@ -203,6 +203,10 @@ void Network::Run() {
       if (p->fd >= 0 && !p->connecting && !p->queue.empty()) Flush(*p);
     }
   }
+  // What a peer still had queued when flush_s ran out (a half-sent message included).
+  for (auto& p : peers_list_) {
+    for (const Pending& q : p->queue) ++(q.type == Type::kImage ? c_.unsent_images : c_.unsent_messages);
+  }
 }
 
 void Network::Accept() {

@@ -53,7 +53,7 @@ void Network::Handle(const Outgoing& o) {
         return;
       }
       Outgoing& pending = pending_images_[o.device];
-      if (pending.pixels && peers() > 0) ++c_.image_drops;
+      if (pending.pixels) c_.image_drops += static_cast<std::uint64_t>(peers());  // no peer had room: each lost it
       pending = o;
       if (ImageRoom()) SendImage(pending);
       return;

@@ -86,7 +86,7 @@ struct Counters {
   std::atomic<std::uint64_t> sent_transform{0}, sent_image{0}, sent_polydata{0}, sent_point{0}, sent_string{0},
       sent_status{0}, bytes_sent{0};
   std::atomic<std::uint64_t> image_drops{0}, message_drops{0}, handoff_drops{0}, incoming_drops{0}, oversize_clouds{0},
-      bad_inputs{0};
+      bad_inputs{0}, unsent_images{0}, unsent_messages{0};
   std::atomic<std::uint64_t> received_transform{0}, received_string{0}, mode_commands{0}, unmapped_strings{0},
       queries{0};
   std::atomic<std::uint64_t> bad_crc{0}, oversize{0}, unknown_type{0}, truncated{0}, bad_body{0}, warnings{0};

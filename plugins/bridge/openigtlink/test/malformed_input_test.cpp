@@ -133,6 +133,30 @@ TEST_F(BridgeTest, PeersGetTheBridgeOnceABusyPortIsFreed) {
   EXPECT_EQ(Counters()["received_transform"], 2);
 }
 
+TEST_F(BridgeTest, APeerThatNeverReadsLosesImagesCountedAndHoldsUpNeitherTheTickNorOtherPeers) {
+  // 50 images of 640 x 384 rgb8 (37 MB) to a peer that reads nothing: the kernel's buffers take a
+  // few, its queue two, the rest are dropped oldest-first; a reading peer gets every pose.
+  json m = testing::DeploymentHarness::Manifest(0.05);
+  const json scene = {{"width", 640}, {"height", 384}, {"encoding", "rgb8"}, {"image_every", 1}};
+  m["instances"] = {{{"id", "scene"}, {"plugin", "test_igtl_scene"}, {"config", scene}},
+                    Bridge({{"wait_for_clients", 2}, {"flush_s", 0.2}})};
+  m["connections"] = {{{"from", "scene.image"}, {"to", "bridge.image"}},
+                      {{"from", "scene.pose"}, {"to", "bridge.pose"}}};
+  auto& d = h_.Create(m);
+  Start(d);
+  igtl_test::RawPeer stuck(port_);
+  Child reader({kExamples + "/ReceiveClient", Host(), Port()}, Log("receive_client"));
+  ASSERT_EQ(Join(), framework::ExitCode::kOk);
+  ASSERT_EQ(reader.Wait(60.0), 0);
+  const json c = Counters();
+  EXPECT_GT(c["image_drops"].get<int>(), 0);
+  EXPECT_EQ(c["handoff_drops"], 0);
+  // Every image handed over is accounted for, per peer: sent, dropped, or still queued at the end.
+  EXPECT_EQ(c["sent_image"].get<int>() + c["image_drops"].get<int>() + c["unsent_images"].get<int>(), 2 * 50);
+  EXPECT_EQ(Count(reader.Output(), "Receiving TRANSFORM data type."), 50);
+  EXPECT_EQ(c["message_drops"], 0);
+}
+
 TEST_F(BridgeTest, ANonRigidRobotToRasIsRefusedAtConfigureWithItsPointer) {
   json m = testing::DeploymentHarness::Manifest(0.01);
   m["instances"] = {Bridge({{"robot_to_ras", {{2, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}}})};
