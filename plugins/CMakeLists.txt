@@ -49,6 +49,8 @@ add_subdirectory(vision/tool_registration)
 add_subdirectory(overlay/stiffness_map)
 add_subdirectory(sink/image_writer)
 add_subdirectory(sink/cloud_writer)  # point clouds to PCD / PLY (PCL io)
+# OpenIGTLink bridge to 3D Slicer (issue 17; libopenigtlink-dev).
+add_subdirectory(bridge/openigtlink)
 add_subdirectory(sink/lump_evaluation)
 # Teleoperation with an estimated environment model (Yamamoto 2011 Ch. 3; libraries/teleoperation).
 add_subdirectory(controller/transparent_3ch)
