@@ -14,6 +14,7 @@
 #include "rsoi/msg/inspect.hpp"
 #include "rsoi/ros2/mapping.hpp"
 #include "rsoi/type.hpp"
+#include "transport/dds/dds_qos.hpp"
 #include "transport/ros2/raw_cdr.hpp"
 
 namespace rsoi::framework {
@@ -22,29 +23,13 @@ namespace {
 
 using ros2dds::Bytes;
 
-std::string Reason(dds_return_t rc) { return dds_strretcode(rc < 0 ? -rc : rc); }
+using dds::Qos;
+using dds::Reason;
 
-dds_duration_t Duration(double seconds) { return static_cast<dds_duration_t>(std::llround(seconds * 1e9)); }
-
-struct Qos {
-  dds_qos_t* q = dds_create_qos();
-  Qos() = default;
-  Qos(const Qos&) = delete;
-  Qos& operator=(const Qos&) = delete;
-  ~Qos() { dds_delete_qos(q); }
-};
-
-/// ROS 2's QoS as rmw_cyclonedds sets it (create_readwrite_qos): keep-last, the given
-/// reliability and durability, autodispose off, XCDR1.
-void Apply(const QosEnd& e, std::size_t history, Qos& qos) {
-  dds_qset_reliability(qos.q,
-                       e.reliability == Reliability::kReliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
-                       DDS_MSECS(100));
-  dds_qset_history(qos.q, DDS_HISTORY_KEEP_LAST, static_cast<std::int32_t>(history));
-  dds_qset_durability(
-      qos.q, e.durability == Durability::kTransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
-  if (e.deadline_s > 0) dds_qset_deadline(qos.q, Duration(e.deadline_s));
-  if (e.liveliness_lease_s > 0) dds_qset_liveliness(qos.q, DDS_LIVELINESS_AUTOMATIC, Duration(e.liveliness_lease_s));
+/// ROS 2's QoS as rmw_cyclonedds sets it (create_readwrite_qos): the end's policies, keep-last,
+/// autodispose off, XCDR1.
+void ApplyRos2(const QosEnd& e, std::size_t history, Qos& qos) {
+  dds::Apply(e, history, qos);
   dds_qset_writer_data_lifecycle(qos.q, false);
   const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
   dds_qset_data_representation(qos.q, 1, &xcdr1);
@@ -244,7 +229,7 @@ class Ros2TransportImpl final : public Ros2Transport {
     if (publish_clock) {
       QosDecl q;
       Qos qos;
-      Apply(q.writer, 1, qos);
+      ApplyRos2(q.writer, 1, qos);
       clock_.type = nullptr;
       const dds_entity_t topic = Topic("rt/clock", "rosgraph_msgs::msg::dds_::Clock_");
       clock_.writer = dds_create_writer(publisher_, topic, qos.q, nullptr);
@@ -267,7 +252,7 @@ class Ros2TransportImpl final : public Ros2Transport {
                                              const QosDecl& qos) override {
     const ros2::Mapping& m = MappingOf(topic, type_name, type_version);
     Qos q;
-    Apply(qos.writer, qos.history, q);
+    ApplyRos2(qos.writer, qos.history, q);
     std::vector<Ros2Writer::Part> parts;
     for (const auto& part : m.parts) {
       const std::string name = Ros2DdsTopic(topic + std::string(part.suffix));
@@ -285,7 +270,7 @@ class Ros2TransportImpl final : public Ros2Transport {
     if (ops == nullptr)
       throw std::runtime_error("ROS 2 topic '" + topic + "': " + type_name + " is not a standard type");
     Qos q;
-    Apply(qos.reader, qos.history, q);
+    ApplyRos2(qos.reader, qos.history, q);
     std::vector<dds_entity_t> readers;
     for (const auto& part : m.parts) {
       const std::string name = Ros2DdsTopic(topic + std::string(part.suffix));

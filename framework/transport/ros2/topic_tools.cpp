@@ -9,13 +9,14 @@
 
 #include <dds/dds.h>
 
+#include "transport/dds/dds_qos.hpp"
 #include "transport/ros2/raw_cdr.hpp"
 
 namespace rsoi::framework {
 
 namespace {
 
-std::string Reason(dds_return_t rc) { return dds_strretcode(rc < 0 ? -rc : rc); }
+using dds::Reason;
 
 class Participant {
  public:

@@ -2,7 +2,7 @@
 # tree. CYCLONEDDS_URI pins Cyclone to the loopback interface with unicast discovery, so the tests
 # need no network and never reach one.
 add_executable(rsoi_multiprocess_test multiprocess_test.cpp ../teleoperation/csv_table.cpp)
-target_include_directories(rsoi_multiprocess_test PRIVATE ../teleoperation ${PROJECT_SOURCE_DIR}/framework/transport/dds/test)
+target_include_directories(rsoi_multiprocess_test PRIVATE ../teleoperation ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/framework/transport/dds/test)
 target_link_libraries(rsoi_multiprocess_test PRIVATE rsoi_transport_dds nlohmann_json::nlohmann_json rsoi_build_flags
                       GTest::gtest_main)
 target_compile_definitions(rsoi_multiprocess_test PRIVATE RSOI_BINARY="$<TARGET_FILE:rsoi>"

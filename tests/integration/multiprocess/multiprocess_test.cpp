@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "child_process.hpp"
 #include "csv_table.hpp"
 #include "samples.hpp"
 #include "transport/dds/dds_transport.hpp"
@@ -38,41 +39,17 @@ fs::path Temp(const std::string& name) {
 std::string Partition(const std::string& test) { return "test." + test + "." + std::to_string(getpid()); }
 
 /// One `rsoi run` child; stdout and stderr go to `log`.
-class RsoiProcess {
+class RsoiProcess : public rsoi::testing::ChildProcess {
  public:
-  RsoiProcess(const std::vector<std::string>& args, const fs::path& log) {
+  RsoiProcess(const std::vector<std::string>& args, const fs::path& log) : ChildProcess(Argv(args), log) {}
+
+ private:
+  static std::vector<std::string> Argv(const std::vector<std::string>& args) {
     std::vector<std::string> all = {RSOI_BINARY, "run"};
     all.insert(all.end(), args.begin(), args.end());
     all.insert(all.end(), {"--plugin-path", RSOI_TEST_PLUGIN_DIR});
-    pid_ = fork();
-    if (pid_ == 0) {
-      if (!freopen(log.c_str(), "w", stdout) || dup2(fileno(stdout), fileno(stderr)) < 0) _exit(126);
-      std::vector<char*> argv;
-      for (auto& a : all) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
+    return all;
   }
-  RsoiProcess(const RsoiProcess&) = delete;
-  RsoiProcess& operator=(const RsoiProcess&) = delete;
-  ~RsoiProcess() {
-    if (pid_ > 0) {
-      kill(pid_, SIGKILL);
-      (void)Wait();
-    }
-  }
-  void Signal(int sig) const { kill(pid_, sig); }
-  /// Exit code, or 128 + signal number.
-  int Wait() {
-    int status = 0;
-    if (pid_ <= 0 || waitpid(pid_, &status, 0) != pid_) return -1;
-    pid_ = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
-
- private:
-  pid_t pid_ = -1;
 };
 
 std::vector<std::string> Args(const std::string& manifest, const std::string& process, const fs::path& out, int domain,
