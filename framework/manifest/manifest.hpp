@@ -112,8 +112,8 @@ struct Ros2EndpointDecl {
   std::string topic;        ///< as written ("/PSM1/measured_cp"; a relative name resolves against "/")
   std::string qos_profile;  ///< "default", "sensor_data", "latched" (as written), or "" when explicit
   bool qos_given_as_object = false;
-  QosDecl qos;              ///< resolved (writer and reader ends equal)
-  double max_age_s = 0.0;   ///< subscriptions: 0 = no limit
+  QosDecl qos;             ///< resolved (writer and reader ends equal)
+  double max_age_s = 0.0;  ///< subscriptions: 0 = no limit
   std::string Pointer() const { return "/ros2/" + std::to_string(index); }
   /// The fully qualified ROS name ("/" + a relative one).
   std::string RosName() const { return !topic.empty() && topic[0] == '/' ? topic : "/" + topic; }

@@ -15,11 +15,20 @@ class PositionPosition final : public rsoi::Component {
         master_cv_(DeclareInput<rsoi::msg::Twist>("master_cv", {.units = "m/s", .doc = "Master measured_cv."})),
         slave_cp_(DeclareInput<rsoi::msg::Pose>("slave_cp", {.units = "m", .doc = "Slave measured_cp."})),
         slave_cv_(DeclareInput<rsoi::msg::Twist>("slave_cv", {.units = "m/s", .doc = "Slave measured_cv."})),
-        slave_wrench_(DeclareInput<rsoi::msg::Wrench>("slave_wrench", {.units = "N", .doc = "Measured environment force on the slave tool (direct force channel).", .required = false})),
-        slave_cf_(DeclareOutput<rsoi::msg::Wrench>("slave_servo_cf", {.units = "N", .doc = "Force command to the slave (its servo_cf)."})),
-        master_cf_(DeclareOutput<rsoi::msg::Wrench>("master_servo_cf", {.units = "N", .doc = "Force feedback to the master (its servo_cf)."})),
-        error_(DeclareOutput<rsoi::msg::Vector3>("tracking_error", {.units = "m", .doc = "Slave set-point minus slave position."})),
-        slave_cp_out_(DeclareOutput<rsoi::msg::Pose>("slave_servo_cp", {.units = "m", .doc = "The slave's position set-point (scaled master position), for a position-controlled slave such as a dVRK PSM (its servo_cp)."})) {}
+        slave_wrench_(DeclareInput<rsoi::msg::Wrench>(
+            "slave_wrench", {.units = "N",
+                             .doc = "Measured environment force on the slave tool (direct force channel).",
+                             .required = false})),
+        slave_cf_(DeclareOutput<rsoi::msg::Wrench>(
+            "slave_servo_cf", {.units = "N", .doc = "Force command to the slave (its servo_cf)."})),
+        master_cf_(DeclareOutput<rsoi::msg::Wrench>(
+            "master_servo_cf", {.units = "N", .doc = "Force feedback to the master (its servo_cf)."})),
+        error_(DeclareOutput<rsoi::msg::Vector3>("tracking_error",
+                                                 {.units = "m", .doc = "Slave set-point minus slave position."})),
+        slave_cp_out_(DeclareOutput<rsoi::msg::Pose>(
+            "slave_servo_cp", {.units = "m",
+                               .doc = "The slave's position set-point (scaled master position), for a "
+                                      "position-controlled slave such as a dVRK PSM (its servo_cp)."})) {}
 
  protected:
   rsoi::CallbackReturn OnConfigure(const rsoi::Config& config) override {
@@ -45,8 +54,10 @@ class PositionPosition final : public rsoi::Component {
   rsoi::CallbackReturn OnDeactivate() override {
     if (stale_episodes_ > 0) {
       std::snprintf(line_, sizeof line_,
-                    "position inputs stale or absent in %llu episode(s), %llu step(s), the first at t=%.3f s: no commands sent then",
-                    static_cast<unsigned long long>(stale_episodes_), static_cast<unsigned long long>(stale_steps_), first_stale_s_);
+                    "position inputs stale or absent in %llu episode(s), %llu step(s), the first at t=%.3f s: no "
+                    "commands sent then",
+                    static_cast<unsigned long long>(stale_episodes_), static_cast<unsigned long long>(stale_steps_),
+                    first_stale_s_);
       Log(rsoi::LogLevel::kInfo, line_);
     }
     return rsoi::CallbackReturn::kSuccess;
