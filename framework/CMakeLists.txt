@@ -31,8 +31,8 @@ target_link_libraries(rsoi_record PUBLIC rsoi::sdk rsoi::ros2 rsoi::mcap nlohman
                       PRIVATE rsoi_build_flags)
 target_include_directories(rsoi_record PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-add_library(rsoi_exec STATIC exec/instance.cpp exec/deployment.cpp exec/scheduler.cpp exec/summary.cpp exec/progress.cpp
-            exec/ros2_endpoints.cpp)
+add_library(rsoi_exec STATIC exec/instance.cpp exec/local_instances.cpp exec/wiring.cpp exec/executor.cpp exec/modes.cpp
+            exec/recording.cpp exec/run_report.cpp exec/deployment.cpp exec/progress.cpp)
 target_link_libraries(rsoi_exec PUBLIC rsoi_transport_intra rsoi_transport_dds rsoi_transport_ros2 rsoi_manifest rsoi_record spdlog::spdlog fmt::fmt
                       Threads::Threads PRIVATE rsoi_build_flags)
 target_compile_definitions(rsoi_exec PRIVATE RSOI_VERSION="${PROJECT_VERSION}")

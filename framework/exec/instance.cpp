@@ -9,7 +9,11 @@ namespace rsoi::framework {
 using rsoi::detail::ComponentAccess;
 
 Instance::Instance(const InstanceDecl& decl, const PluginInfo& plugin, LoadedComponent loaded)
-    : id_(decl.id), plugin_name_(plugin.name), critical_(decl.critical), loaded_(std::move(loaded)) {}
+    : id_(decl.id),
+      index_(decl.index),
+      plugin_name_(plugin.name),
+      critical_(decl.critical),
+      loaded_(std::move(loaded)) {}
 
 Instance::~Instance() = default;
 

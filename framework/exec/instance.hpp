@@ -35,6 +35,8 @@ class Instance {
   Instance& operator=(const Instance&) = delete;
 
   const std::string& id() const { return id_; }
+  /// Index in the manifest's instances (also of ValidatedDeployment::plugin_of and trigger_of).
+  std::size_t index() const { return index_; }
   const std::string& plugin_name() const { return plugin_name_; }
   bool critical() const { return critical_; }
   LifecycleState state() const { return state_; }
@@ -64,6 +66,7 @@ class Instance {
   void Fail(const char* where, const std::string& what);
 
   std::string id_;
+  std::size_t index_;
   std::string plugin_name_;
   bool critical_;
   LoadedComponent loaded_;

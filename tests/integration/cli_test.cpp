@@ -132,10 +132,11 @@ TEST(Cli, SigintEndsARealClockRunCleanlyWithASummary) {
   ASSERT_EQ(kill(pid, SIGINT), 0);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "the runtime catches SIGINT and exits by itself after the clean shutdown";
+  EXPECT_EQ(WEXITSTATUS(status), 130);
   const json summary = json::parse(Slurp(out / "summary.json"));
-  EXPECT_EQ(summary["stop_reason"], "interrupted");
+  EXPECT_EQ(summary["stop_reason"], "interrupted (SIGINT)");
+  EXPECT_EQ(summary["exit_code"], 130);
   EXPECT_GT(summary["instances"][0]["steps"].get<int>(), 0);
   EXPECT_EQ(summary["instances"][1]["state"], "finalized");
 }
@@ -199,9 +200,20 @@ TEST(Cli, InspectRefusesAPluginBuiltForAnotherAbi) {
             std::string::npos);
 }
 
-TEST(Cli, UnknownArgumentsAndMissingFilesFail) {
-  EXPECT_NE(Rsoi("run").code, 0);
-  EXPECT_NE(Rsoi("frobnicate").code, 0);
+TEST(Cli, UsageErrorsExitTwoAsTheReadmeTableSays) {
+  // CLI11 has its own code per kind of mistake (105-109); a shell expects 2 for all of them.
+  EXPECT_EQ(Rsoi("run").code, 2) << "a required argument missing";
+  EXPECT_EQ(Rsoi("frobnicate").code, 2) << "an unknown subcommand";
+  EXPECT_EQ(Rsoi("run manifests/hello.json --frobnicate").code, 2) << "an unknown option";
+  EXPECT_EQ(Rsoi("run manifests/hello.json --duration -1").code, 2) << "a value out of range";
+  EXPECT_EQ(Rsoi("run manifests/hello.json --record-compression bzip2").code, 2) << "a value not among the choices";
+  EXPECT_EQ(Rsoi("").code, 2) << "no subcommand";
+  EXPECT_EQ(Rsoi("--help").code, 0);
+  EXPECT_EQ(Rsoi("run --help").code, 0);
+  EXPECT_EQ(Rsoi("--version").code, 0);
+}
+
+TEST(Cli, MissingFilesFailWithExitOne) {
   const std::string err = Temp("missing_err").string();
   EXPECT_EQ(Rsoi("validate manifests/nope.json", err).code, 1);
   EXPECT_EQ(Slurp(err), "manifests/nope.json: no such file\n");

@@ -167,6 +167,9 @@ TEST_F(DeploymentTest, AStaleInputMakesTheRobotHoldAndIsCounted) {
   EXPECT_EQ(st[55].value.z(), 1.0) << "holding";
   EXPECT_EQ(pos[99].value, pos[49].value) << "a robot whose input went stale holds still";
   EXPECT_EQ(d.Summary()["connections"][0]["stale_events"], 1);
+  // Stale inputs are the component's to handle (Read() says kStale; component.hpp, DESIGN §3):
+  // the runtime counts them and does not call OnSafeState for them.
+  EXPECT_EQ(d.Summary()["instances"][1]["safe_states"], 0);
 }
 
 TEST_F(DeploymentTest, AModeCommandSwitchesInstancesAndIsAcknowledged) {

@@ -76,8 +76,12 @@ class RSOI_EXPORT Component {
   virtual StepResult OnStep() = 0;
   virtual CallbackReturn OnDeactivate();
   virtual CallbackReturn OnCleanup();
-  /// Put the device in its safe state (hold position, zero force). Called on errors, stale
-  /// inputs detected by the runtime and deactivation of a critical deployment. Must not throw.
+  /// Put the device in its safe state (hold position, zero force). The runtime calls it when this
+  /// instance fails (a hook threw or returned kError) and, on every instance of the process, when
+  /// a critical instance fails. It is not called when inputs go stale: Read() reports kStale and
+  /// the component itself must then behave safely in OnStep (a robot holds still and commands no
+  /// force) — the conformance suite's `stale_inputs` check holds every robot to that. Must not
+  /// throw.
   virtual void OnSafeState();
 
   // ---- services -------------------------------------------------------------------------------

@@ -347,8 +347,9 @@ TEST(MultiProcess, SigtermStopsAProcessCleanlyWithItsSummary) {
                     out / "robot.log");
   Sleep(1.0);
   robot.Signal(SIGTERM);
-  EXPECT_EQ(robot.Wait(), 0);
-  EXPECT_EQ(Summary(out / "robot")["stop_reason"], "interrupted");
+  EXPECT_EQ(robot.Wait(), 143);
+  EXPECT_EQ(Summary(out / "robot")["stop_reason"], "terminated (SIGTERM)");
+  EXPECT_EQ(Summary(out / "robot")["exit_code"], 143);
 }
 
 // Large values between two processes through the transport itself: a forked writer process and
