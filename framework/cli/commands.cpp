@@ -65,8 +65,8 @@ std::vector<fs::path> SearchPath(const CommonOptions& common) {
 }
 
 Deployment* g_running = nullptr;
-extern "C" void OnSignal(int) {
-  if (g_running != nullptr) g_running->RequestStop();
+extern "C" void OnSignal(int signal_number) {
+  if (g_running != nullptr) g_running->RequestStop(signal_number);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "cli/commands.hpp"
 #include "exec/progress.hpp"
+#include "exec/run_options.hpp"
 #include "rsoi/abi.hpp"
 
 int main(int argc, char** argv) {
@@ -142,7 +143,14 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   add_common(conf_cmd);
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version end here too (exit code 0); a wrong command line exits 2, as shells'
+    // own tools do, whatever CLI11's code for the particular mistake.
+    const int code = app.exit(e);
+    return code == 0 ? 0 : static_cast<int>(rsoi::framework::ExitCode::kUsage);
+  }
   for (const auto& p : plugin_path) common.plugin_path.emplace_back(p);
   common.default_plugin_path = !no_default_path;
   // On a terminal `rsoi run` redraws its progress in place; log messages go above that line.
