@@ -87,7 +87,7 @@ add_subdirectory(sdk)
 add_subdirectory(libraries/ros2)  # the one ROS 2 mapping: type names, .msg texts, CDR (DESIGN §11)
 add_subdirectory(libraries/mcap)  # MCAP files: writer, indexed and streaming reader (Foxglove's format)
 add_subdirectory(framework)
-add_subdirectory(sdk/testing)
+add_subdirectory(framework/conformance)  # the conformance suite and the deployment test harness (rsoi::conformance): runtime-built, SDK-only headers
 add_subdirectory(libraries/phantom)  # domain library for plugins: the tissue phantom model
 add_subdirectory(libraries/tissue_models)  # the seven tissue models, batch fits, rsoi-tissue-validate
 add_subdirectory(libraries/estimation)  # online tissue estimators' shared code and models

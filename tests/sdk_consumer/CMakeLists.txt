@@ -17,3 +17,10 @@ add_executable(consumer_conformance src/conformance_main.cpp)
 target_link_libraries(consumer_conformance PRIVATE rsoi::conformance)
 target_compile_definitions(consumer_conformance PRIVATE PLUGIN_JSON="$<TARGET_FILE_DIR:vector_limiter>/plugin.json")
 add_dependencies(consumer_conformance vector_limiter)
+
+# A whole deployment of this plugin with an installed one, on the SDK's deployment test harness.
+add_executable(consumer_deployment src/deployment_main.cpp)
+target_link_libraries(consumer_deployment PRIVATE rsoi::conformance rsoi::sdk)
+target_compile_definitions(consumer_deployment PRIVATE PLUGIN_DIR="$<TARGET_FILE_DIR:vector_limiter>"
+                           INSTALLED_PLUGIN_DIR="$<TARGET_FILE_DIR:rsoi::sdk>/rsoi/plugins")
+add_dependencies(consumer_deployment vector_limiter)

@@ -14,6 +14,7 @@ echo "== sdk_consumer"
 cmake -S "$src/tests/sdk_consumer" -B "$work/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" "${launcher[@]}" >/dev/null
 cmake --build "$work/consumer"
 "$work/consumer/consumer_conformance"
+"$work/consumer/consumer_deployment"
 "$prefix/bin/rsoi" conformance "$work/consumer/rsoi_plugins/vector_limiter/plugin.json"
 
 echo "== template"

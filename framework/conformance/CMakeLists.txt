@@ -1,7 +1,10 @@
-# The conformance suite, as a library (rsoi::conformance) used by `rsoi conformance` and by plugin
-# authors' GoogleTests (rsoi/testing/conformance_gtest.hpp). It drives plugins through the
-# runtime's loader and lifecycle, so unlike the rest of sdk/ it is built on the framework.
-add_library(rsoi_conformance SHARED src/conformance.cpp src/rig.cpp src/samples.cpp)
+# The conformance suite and the deployment test harness, as a library (rsoi::conformance) used by
+# `rsoi conformance` and by plugin authors' GoogleTests (rsoi/testing/conformance_gtest.hpp,
+# rsoi/testing/deployment.hpp). It drives plugins through the runtime's loader, lifecycle and
+# deployments, so it is part of the runtime layer (framework/), not of the SDK (sdk/) that
+# plugins compile against — the SDK depends on nothing above it. Its installed headers name SDK
+# types only.
+add_library(rsoi_conformance SHARED src/conformance.cpp src/rig.cpp src/samples.cpp src/deployment.cpp)
 add_library(rsoi::conformance ALIAS rsoi_conformance)
 target_include_directories(rsoi_conformance PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

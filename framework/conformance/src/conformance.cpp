@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
@@ -80,9 +81,9 @@ struct Context {
 };
 
 std::string Join(const framework::Diagnostics& d) {
-  std::string all;
-  for (const auto& x : d) all += (all.empty() ? "" : "; ") + x.ToString();
-  return all;
+  std::vector<std::string> all;
+  for (const auto& x : d) all.push_back(x.ToString());
+  return fmt::format("{}", fmt::join(all, "; "));
 }
 
 /// Finds plugin.json (and so the library) from a name, a plugin.json or a library path.
@@ -95,8 +96,9 @@ fs::path Resolve(Context& ctx, std::string& problem) {
       ctx.options.search_default_paths ? framework::PluginSearchPath(ctx.options.plugin_path) : ctx.options.plugin_path;
   const auto registry = framework::PluginRegistry::Discover(dirs);
   if (const PluginInfo* found = registry.Find(target)) return found->manifest_path;
-  std::string searched;
-  for (const auto& d : dirs) searched += (searched.empty() ? "" : ", ") + d.string();
+  std::vector<std::string> shown;
+  for (const auto& d : dirs) shown.push_back(d.string());
+  const std::string searched = fmt::format("{}", fmt::join(shown, ", "));
   problem = "no plugin named " + framework::Quote(target) + framework::DidYouMean(target, registry.Names()) +
             " under " + searched;
   return {};
