@@ -10,7 +10,7 @@ configure_file(schema/embedded_schemas.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/genera
 
 add_library(rsoi_common STATIC common/diagnostic.cpp common/text.cpp schema/json_schema.cpp)
 target_include_directories(rsoi_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(rsoi_common PUBLIC nlohmann_json::nlohmann_json valijson PRIVATE rsoi_build_flags)
+target_link_libraries(rsoi_common PUBLIC nlohmann_json::nlohmann_json valijson fmt::fmt PRIVATE rsoi_build_flags)
 
 add_library(rsoi_loader STATIC loader/plugin_info.cpp loader/library.cpp)
 target_compile_definitions(rsoi_loader PRIVATE RSOI_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
@@ -27,7 +27,7 @@ add_subdirectory(transport/ros2)
 
 # The recorder: port streams to MCAP through the ROS 2 mapping, on a thread of its own.
 add_library(rsoi_record STATIC record/recorder.cpp)
-target_link_libraries(rsoi_record PUBLIC rsoi::sdk rsoi::ros2 rsoi::mcap nlohmann_json::nlohmann_json Threads::Threads
+target_link_libraries(rsoi_record PUBLIC rsoi::sdk rsoi::ros2 rsoi::mcap nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
                       PRIVATE rsoi_build_flags)
 target_include_directories(rsoi_record PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 

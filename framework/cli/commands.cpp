@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
@@ -77,11 +78,11 @@ std::optional<std::string> ResolveManifest(const std::string& arg, const std::ve
   if (fs::is_regular_file(arg, ec) || arg.find('/') != std::string::npos) return arg;
   const std::string name = fs::path(arg).extension() == ".json" ? fs::path(arg).stem().string() : arg;
   std::vector<std::string> names;
-  std::string searched;
+  std::vector<std::string> searched_dirs;
   for (const auto& dir : dirs) {
     const fs::path candidate = dir / (name + ".json");
     if (fs::is_regular_file(candidate, ec)) return candidate.string();
-    searched += (searched.empty() ? "" : ", ") + dir.string();
+    searched_dirs.push_back(dir.string());
     for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
       if (it->path().extension() == ".json" && it->is_regular_file(ec)) names.push_back(it->path().stem().string());
     }
@@ -90,7 +91,7 @@ std::optional<std::string> ResolveManifest(const std::string& arg, const std::ve
   names.erase(std::unique(names.begin(), names.end()), names.end());
   err << arg << ": no such file, and no manifest of that name" << DidYouMean(name, names) << "; "
       << (names.empty() ? std::string("none found") : "manifests by name: " + QuotedList(names, 50)) << " (searched "
-      << searched << ")\n";
+      << fmt::format("{}", fmt::join(searched_dirs, ", ")) << ")\n";
   return std::nullopt;
 }
 
@@ -209,8 +210,9 @@ int BagInfo(const std::string& file, const CommonOptions& common, std::ostream& 
     err << "error: " << e.what() << "\n";
     return static_cast<int>(ExitCode::kSetup);
   }
-  std::string compression;
-  for (const auto& c : info.compressions) compression += (compression.empty() ? "" : ", ") + (c.empty() ? "none" : c);
+  std::vector<std::string> compressions;
+  for (const auto& c : info.compressions) compressions.push_back(c.empty() ? "none" : c);
+  const std::string compression = fmt::format("{}", fmt::join(compressions, ", "));
   const double duration_s = info.message_count > 0 ? static_cast<double>(info.end_time - info.start_time) * 1e-9 : 0.0;
   if (common.json) {
     nlohmann::ordered_json j{{"file", file},
@@ -258,8 +260,9 @@ int BagInfo(const std::string& file, const CommonOptions& common, std::ostream& 
                        c.schema_name, c.message_count, c.message_encoding);
     label = "                   ";
   }
-  std::string meta;
-  for (const auto& [name, m] : info.metadata) meta += (meta.empty() ? "" : ", ") + name;
+  std::vector<std::string> names;
+  for (const auto& [name, m] : info.metadata) names.push_back(name);
+  const std::string meta = fmt::format("{}", fmt::join(names, ", "));
   if (!meta.empty()) out << "Metadata:          " << meta << "\n";
   return 0;
 }

@@ -4,6 +4,7 @@
 #include <csignal>
 #include <filesystem>
 
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include "common/text.hpp"
@@ -30,10 +31,11 @@ void CheckProcess(const Manifest& m, const RunOptions& options) {
   for (const auto& n : names) shown.push_back(n.empty() ? "(default)" : n);
   if (options.process.empty()) {
     if (names.size() > 1) {
-      std::string hint;
+      std::vector<std::string> commands;
       for (const auto& n : names) {
-        if (!n.empty()) hint += (hint.empty() ? "" : "; ") + ("rsoi run " + m.file + " --process " + n);
+        if (!n.empty()) commands.push_back("rsoi run " + m.file + " --process " + n);
       }
+      const std::string hint = fmt::format("{}", fmt::join(commands, "; "));
       throw SetupError(Error(m.file, "",
                              "the deployment is split over " + std::to_string(names.size()) + " processes (" +
                                  QuotedList(shown) + "); start one rsoi per process: " + hint +

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <functional>
 
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include "common/text.hpp"
@@ -111,17 +112,18 @@ void ModeCoordinator::Exchange(TimeNs now) {
     ack.success = missing.empty();
     const auto own = it->reports.find(process_);
     ack.previous_mode = own != it->reports.end() ? own->second.previous_mode : mode_;
+    std::vector<std::string> messages;
     for (const auto& [proc, r] : it->reports) {
       ack.success = ack.success && r.success;
       ack.activated.insert(ack.activated.end(), r.activated.begin(), r.activated.end());
       ack.deactivated.insert(ack.deactivated.end(), r.deactivated.begin(), r.deactivated.end());
-      if (!r.message.empty()) ack.message += (ack.message.empty() ? "" : "; ") + proc + ": " + r.message;
+      if (!r.message.empty()) messages.push_back(proc + ": " + r.message);
     }
     if (!missing.empty()) {
-      ack.message += (ack.message.empty() ? "" : "; ") + std::string("no report from process(es) ") +
-                     QuotedList(missing) + " within 2 s";
+      messages.push_back("no report from process(es) " + QuotedList(missing) + " within 2 s");
       spdlog::warn("mode change to '{}': no report from {}", ack.mode, QuotedList(missing));
     }
+    ack.message = fmt::format("{}", fmt::join(messages, "; "));
     ports_.mode_ack.Write(ack);
     it = pending_.erase(it);
   }
@@ -145,6 +147,7 @@ msg::ModeAck ModeCoordinator::Apply(const std::string& mode, std::uint64_t reque
     spdlog::warn("mode change to '{}' refused: unknown mode", mode);
   } else {
     ack.success = true;
+    std::vector<std::string> failures;
     // Deactivate in reverse manifest order, then activate in execution order.
     const auto& list = local_.list();
     for (auto it = list.rbegin(); it != list.rend(); ++it) {
@@ -159,10 +162,10 @@ msg::ModeAck ModeCoordinator::Apply(const std::string& mode, std::uint64_t reque
         ack.activated.push_back(inst->id());
       } else {
         ack.success = false;
-        ack.message += (ack.message.empty() ? "" : "; ") +
-                       ("'" + inst->id() + "' did not activate (" + std::string(ToString(inst->state())) + ")");
+        failures.push_back("'" + inst->id() + "' did not activate (" + std::string(ToString(inst->state())) + ")");
       }
     }
+    ack.message = fmt::format("{}", fmt::join(failures, "; "));
     mode_ = mode;
     spdlog::info("mode {} -> {} at t={:.3f} s: {} activated, {} deactivated{}", ack.previous_mode, mode, ToSeconds(now),
                  ack.activated.size(), ack.deactivated.size(), ack.success ? "" : "; " + ack.message);

@@ -3,6 +3,8 @@
 #include <map>
 #include <set>
 
+#include <fmt/ranges.h>
+
 #include "common/text.hpp"
 #include "graph/graph.hpp"
 #include "manifest/manifest.hpp"
@@ -330,12 +332,14 @@ struct Checker {
     }
     const auto cycle = FindCycle(m.instances.size(), edges);
     if (cycle.empty()) return;
-    std::string loop;
-    std::string where;
+    std::vector<std::string> labels;
+    std::vector<std::string> pointers;
     for (std::size_t id : cycle) {
-      loop += (loop.empty() ? "" : ", ") + m.connections[id].Label();
-      where += (where.empty() ? "" : ", ") + m.connections[id].Pointer();
+      labels.push_back(m.connections[id].Label());
+      pointers.push_back(m.connections[id].Pointer());
     }
+    const std::string loop = fmt::format("{}", fmt::join(labels, ", "));
+    const std::string where = fmt::format("{}", fmt::join(pointers, ", "));
     Fail("/connections",
          "cycle without a unit delay: " + loop + " (" + where + "); mark one of these connections \"delay\": 1");
   }

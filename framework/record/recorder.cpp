@@ -7,6 +7,8 @@
 #include <mutex>
 #include <stdexcept>
 
+#include <fmt/ranges.h>
+
 #include "rsoi/msg/text.hpp"
 
 namespace rsoi::framework {
@@ -252,7 +254,9 @@ std::vector<StreamStats> Recorder::Streams() const {
     s.topic = tap->topic();
     s.type = FullTypeName(tap->type().name, tap->type().version);
     if (tap->mapping()) {
-      for (const auto& p : tap->mapping()->parts) s.ros_type += (s.ros_type.empty() ? "" : ",") + std::string(p.type);
+      std::vector<std::string_view> parts;
+      for (const auto& p : tap->mapping()->parts) parts.push_back(p.type);
+      s.ros_type = fmt::format("{}", fmt::join(parts, ","));
     } else {
       s.ros_type = "json";
     }

@@ -4,6 +4,7 @@
 #include <set>
 #include <sstream>
 
+#include <fmt/ranges.h>
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
 #include <valijson/schema_parser.hpp>
@@ -61,11 +62,11 @@ std::string SyntaxMessage(std::string_view text, const json::parse_error& e) {
     if (what.find("object key") != std::string::npos) return "invalid JSON: object keys must be double-quoted strings";
   }
   std::string message = "invalid JSON: " + detail;
-  const bool value_start = what.find("unexpected string literal") != std::string::npos ||
-                           what.find("unexpected '{'") != std::string::npos ||
-                           what.find("unexpected '['") != std::string::npos ||
-                           what.find("unexpected number literal") != std::string::npos;
-  if (value_start && (what.find("expected '}'") != std::string::npos || what.find("expected ']'") != std::string::npos)) {
+  const bool value_start =
+      what.find("unexpected string literal") != std::string::npos || what.find("unexpected '{'") != std::string::npos ||
+      what.find("unexpected '['") != std::string::npos || what.find("unexpected number literal") != std::string::npos;
+  if (value_start &&
+      (what.find("expected '}'") != std::string::npos || what.find("expected ']'") != std::string::npos)) {
     message += "; is a ',' missing before it?";
   }
   // The mistake users make most: a comma before a closing bracket.
@@ -74,7 +75,8 @@ std::string SyntaxMessage(std::string_view text, const json::parse_error& e) {
     if (closing == '}' || closing == ']') {
       std::size_t i = pos - 1;
       while (i > 0 && std::isspace(static_cast<unsigned char>(text[i - 1]))) --i;
-      if (i > 0 && text[i - 1] == ',') message += "; remove the trailing comma before '" + std::string(1, closing) + "'";
+      if (i > 0 && text[i - 1] == ',')
+        message += "; remove the trailing comma before '" + std::string(1, closing) + "'";
     }
   }
   if (e.byte > text.size()) message += "; the document ends early (an unclosed bracket or string?)";
@@ -101,8 +103,7 @@ std::optional<json> ParseJson(std::string_view text, const std::string& file, Di
 std::optional<json> ReadJsonFile(const std::filesystem::path& path, const std::string& file, Diagnostics& out) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    out.push_back(Error(file, "", std::filesystem::exists(path) ? "cannot read the file"
-                                                                : "no such file"));
+    out.push_back(Error(file, "", std::filesystem::exists(path) ? "cannot read the file" : "no such file"));
     return std::nullopt;
   }
   std::ostringstream buf;
@@ -114,9 +115,12 @@ std::optional<json> ReadJsonFile(const std::filesystem::path& path, const std::s
 
 std::string DescribeValue(const json& v) {
   switch (v.type()) {
-    case json::value_t::object: return "an object";
-    case json::value_t::array: return "an array";
-    case json::value_t::null: return "null";
+    case json::value_t::object:
+      return "an object";
+    case json::value_t::array:
+      return "an array";
+    case json::value_t::null:
+      return "null";
     default: {
       std::string s = v.dump();
       return s.size() > 48 ? s.substr(0, 45) + "..." : s;
@@ -138,7 +142,9 @@ std::string TypePhrase(const std::string& t) {
 }
 
 bool HasType(const json& v, const std::string& t) {
-  if (t == "integer") return v.is_number_integer() || (v.is_number_float() && v.get<double>() == static_cast<double>(static_cast<long long>(v.get<double>())));
+  if (t == "integer")
+    return v.is_number_integer() ||
+           (v.is_number_float() && v.get<double>() == static_cast<double>(static_cast<long long>(v.get<double>())));
   if (t == "number") return v.is_number();
   if (t == "string") return v.is_string();
   if (t == "boolean") return v.is_boolean();
@@ -189,8 +195,7 @@ std::vector<std::string> TypesOf(const json& s) {
 std::string Number(const json& n) { return n.dump(); }
 
 /// Explains why `v` at `pointer` fails the keywords of `s` that apply to it directly.
-void Explain(const json& v, const json& s, const std::string& file, const std::string& pointer,
-             Diagnostics& out) {
+void Explain(const json& v, const json& s, const std::string& file, const std::string& pointer, Diagnostics& out) {
   const std::size_t before = out.size();
   auto add = [&](const std::string& p, const std::string& m) { out.push_back(Error(file, p, m)); };
 
@@ -209,12 +214,13 @@ void Explain(const json& v, const json& s, const std::string& file, const std::s
   if (auto e = s.find("enum"); e != s.end() && e->is_array()) {
     bool found = false;
     std::vector<std::string> names;
-    std::string listed;
+    std::vector<std::string> shown;
     for (const auto& x : *e) {
       found = found || x == v;
       if (x.is_string()) names.push_back(x.get<std::string>());
-      listed += (listed.empty() ? "" : ", ") + x.dump();
+      shown.push_back(x.dump());
     }
+    const std::string listed = fmt::format("{}", fmt::join(shown, ", "));
     if (!found) {
       std::string m = e->size() == 1 ? "expected " + listed : "expected one of " + listed;
       m += ", got " + DescribeValue(v);
@@ -261,7 +267,10 @@ void Explain(const json& v, const json& s, const std::string& file, const std::s
         add(pointer, "expected a number " + std::string(op) + " " + Number(*b) + ", got " + Number(v));
       }
     };
-    auto num = [&](const char* kw) { auto b = s.find(kw); return b != s.end() && b->is_number() ? b->get<double>() : 0.0; };
+    auto num = [&](const char* kw) {
+      auto b = s.find(kw);
+      return b != s.end() && b->is_number() ? b->get<double>() : 0.0;
+    };
     bound("minimum", ">=", x < num("minimum"));
     bound("exclusiveMinimum", ">", x <= num("exclusiveMinimum"));
     bound("maximum", "<=", x > num("maximum"));
@@ -270,23 +279,24 @@ void Explain(const json& v, const json& s, const std::string& file, const std::s
   if (v.is_string()) {
     const auto len = v.get<std::string>().size();
     if (auto mn = s.find("minLength"); mn != s.end() && len < mn->get<std::size_t>()) {
-      add(pointer, mn->get<std::size_t>() == 1 ? "expected a non-empty string"
-                                               : "expected at least " + Number(*mn) + " characters, got " + DescribeValue(v));
+      add(pointer, mn->get<std::size_t>() == 1
+                       ? "expected a non-empty string"
+                       : "expected at least " + Number(*mn) + " characters, got " + DescribeValue(v));
     }
     if (auto p = s.find("pattern"); p != s.end() && out.size() == before) {
       // Only reached when valijson flagged this value; the pattern is the remaining candidate.
-      add(pointer, "expected " + Expected(s, "a string matching /" + p->get<std::string>() + "/") + ", got " +
-                       DescribeValue(v));
+      add(pointer,
+          "expected " + Expected(s, "a string matching /" + p->get<std::string>() + "/") + ", got " + DescribeValue(v));
     }
   }
   if (v.is_array()) {
     if (auto mn = s.find("minItems"); mn != s.end() && v.size() < mn->get<std::size_t>()) {
-      add(pointer, "expected " + Expected(s, "at least " + Number(*mn) + " item(s)") + ", got " +
-                       std::to_string(v.size()));
+      add(pointer,
+          "expected " + Expected(s, "at least " + Number(*mn) + " item(s)") + ", got " + std::to_string(v.size()));
     }
     if (auto mx = s.find("maxItems"); mx != s.end() && v.size() > mx->get<std::size_t>()) {
-      add(pointer, "expected " + Expected(s, "at most " + Number(*mx) + " item(s)") + ", got " +
-                       std::to_string(v.size()));
+      add(pointer,
+          "expected " + Expected(s, "at most " + Number(*mx) + " item(s)") + ", got " + std::to_string(v.size()));
     }
   }
 }
@@ -317,10 +327,10 @@ bool PointerLess(const std::string& a, const std::string& b) {
   return a.size() - i < b.size() - j;
 }
 
-
 // ---- validation -----------------------------------------------------------------------------
 
-SchemaValidator::SchemaValidator(json schema) : schema_(std::move(schema)), compiled_(std::make_unique<valijson::Schema>()) {
+SchemaValidator::SchemaValidator(json schema)
+    : schema_(std::move(schema)), compiled_(std::make_unique<valijson::Schema>()) {
   try {
     valijson::SchemaParser parser;
     valijson::adapters::NlohmannJsonAdapter adapter(schema_);
