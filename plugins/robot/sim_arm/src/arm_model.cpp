@@ -1,6 +1,6 @@
 #include "arm_model.hpp"
 
-namespace rsoi::detail {
+namespace rsoi::sim_arm {
 
 LimitReport ArmModel::Step(const Eigen::Vector3d& f_cmd, const Eigen::Vector3d& f_ext, double dt) {
   LimitReport r;
@@ -36,4 +36,4 @@ LimitReport ArmModel::Step(const Eigen::Vector3d& f_cmd, const Eigen::Vector3d& 
   return r;
 }
 
-}  // namespace rsoi::detail
+}  // namespace rsoi::sim_arm

@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-namespace rsoi::detail {
+namespace rsoi::sim_arm {
 
 struct ArmParameters {
   double mass_kg = 0.136;
@@ -51,4 +51,4 @@ class ArmModel {
   Eigen::Vector3d v_ = Eigen::Vector3d::Zero();
 };
 
-}  // namespace rsoi::detail
+}  // namespace rsoi::sim_arm

@@ -31,20 +31,35 @@ struct LimitEpisodes {
 class SimArm final : public rsoi::Component {
  public:
   SimArm()
-      : servo_cp_(DeclareInput<rsoi::msg::Pose>("servo_cp", {.units = "m", .doc = "Position set-point, tracked by the internal PD (CRTK servo_cp).", .required = false})),
-        servo_cf_(DeclareInput<rsoi::msg::Wrench>("servo_cf", {.units = "N", .doc = "Commanded force (CRTK servo_cf).", .required = false})),
-        state_command_(DeclareInput<StateCommand>("state_command", {.units = "", .doc = "enable / disable / pause / resume (CRTK state_command).", .required = false})),
-        external_wrench_(DeclareInput<rsoi::msg::Wrench>("external_wrench", {.units = "N", .doc = "Force of the environment (or the operator's hand) on the tool.", .required = false})),
+      : servo_cp_(DeclareInput<rsoi::msg::Pose>(
+            "servo_cp", {.units = "m",
+                         .doc = "Position set-point, tracked by the internal PD (CRTK servo_cp).",
+                         .required = false})),
+        servo_cf_(DeclareInput<rsoi::msg::Wrench>(
+            "servo_cf", {.units = "N", .doc = "Commanded force (CRTK servo_cf).", .required = false})),
+        state_command_(DeclareInput<StateCommand>(
+            "state_command",
+            {.units = "", .doc = "enable / disable / pause / resume (CRTK state_command).", .required = false})),
+        external_wrench_(DeclareInput<rsoi::msg::Wrench>(
+            "external_wrench", {.units = "N",
+                                .doc = "Force of the environment (or the operator's hand) on the tool.",
+                                .required = false})),
         measured_cp_(DeclareOutput<rsoi::msg::Pose>("measured_cp", {.units = "m", .doc = "Measured tool position."})),
-        measured_cv_(DeclareOutput<rsoi::msg::Twist>("measured_cv", {.units = "m/s", .doc = "Measured tool velocity."})),
-        measured_cf_(DeclareOutput<rsoi::msg::Wrench>("measured_cf", {.units = "N", .doc = "Force the device applies (after the force limit)."})),
-        requested_cf_(DeclareOutput<rsoi::msg::Wrench>("requested_cf", {.units = "N", .doc = "Force the device was asked to apply (before the force limit)."})),
-        workspace_contact_(DeclareOutput<rsoi::msg::ContactEvent>("workspace_contact", {.units = "N", .doc = "At a workspace stop: where the episode began and the stop's force."})),
-        operating_state_(DeclareOutput<OperatingState>("operating_state", {.units = "", .doc = "CRTK operating state."})) {}
+        measured_cv_(
+            DeclareOutput<rsoi::msg::Twist>("measured_cv", {.units = "m/s", .doc = "Measured tool velocity."})),
+        measured_cf_(DeclareOutput<rsoi::msg::Wrench>(
+            "measured_cf", {.units = "N", .doc = "Force the device applies (after the force limit)."})),
+        requested_cf_(DeclareOutput<rsoi::msg::Wrench>(
+            "requested_cf", {.units = "N", .doc = "Force the device was asked to apply (before the force limit)."})),
+        workspace_contact_(DeclareOutput<rsoi::msg::ContactEvent>(
+            "workspace_contact",
+            {.units = "N", .doc = "At a workspace stop: where the episode began and the stop's force."})),
+        operating_state_(
+            DeclareOutput<OperatingState>("operating_state", {.units = "", .doc = "CRTK operating state."})) {}
 
  protected:
   rsoi::CallbackReturn OnConfigure(const rsoi::Config& config) override {
-    rsoi::detail::ArmParameters p;
+    rsoi::sim_arm::ArmParameters p;
     p.mass_kg = config.Get<double>("mass_kg");
     p.damping_ns_per_m = config.Get<double>("damping_ns_per_m");
     p.max_force_n = config.Get<double>("max_force_n");
@@ -53,7 +68,7 @@ class SimArm final : public rsoi::Component {
     if (!(p.workspace_min.array() < p.workspace_max.array()).all()) {
       config.Fail("workspace_max", "must exceed workspace_min on every axis");
     }
-    model_ = rsoi::detail::ArmModel(p);
+    model_ = rsoi::sim_arm::ArmModel(p);
     initial_ = config.Get<Eigen::Vector3d>("initial_position");
     if (!model_.Inside(initial_)) config.Fail("initial_position", "lies outside the workspace box");
     kp_ = config.Get<double>("kp_n_per_m");
@@ -91,7 +106,8 @@ class SimArm final : public rsoi::Component {
       if (cp) f_cmd += kp_ * (servo_cp_.value().position - model_.position()) - kd_ * model_.velocity();
       if (cf) f_cmd += servo_cf_.value().force;
       Eigen::Vector3d f_ext = Eigen::Vector3d::Zero();
-      if (external_wrench_.connected() && rsoi::IsFresh(external_wrench_.Read())) f_ext = external_wrench_.value().force;
+      if (external_wrench_.connected() && rsoi::IsFresh(external_wrench_.Read()))
+        f_ext = external_wrench_.value().force;
       const Eigen::Vector3d before = model_.position();
       report_ = model_.Step(f_cmd, f_ext, dt());
       Track(force_, report_.force_limited, report_.requested_force.norm());
@@ -129,7 +145,8 @@ class SimArm final : public rsoi::Component {
   void Track(LimitEpisodes& e, bool limited, double magnitude_n) {
     const double now = rsoi::ToSeconds(Now());
     if (limited && !e.active) ++e.episodes;
-    LimitEpisodes::Episode* ep = e.episodes > 0 && e.episodes <= LimitEpisodes::kMaxKept ? &e.kept[e.episodes - 1] : nullptr;
+    LimitEpisodes::Episode* ep =
+        e.episodes > 0 && e.episodes <= LimitEpisodes::kMaxKept ? &e.kept[e.episodes - 1] : nullptr;
     if (limited) {
       ++e.steps;
       if (ep != nullptr && !e.active) *ep = {now, now, magnitude_n};
@@ -143,8 +160,8 @@ class SimArm final : public rsoi::Component {
   void LogEpisodes(const LimitEpisodes& e, const char* what) {
     const std::size_t n = std::min<std::uint64_t>(e.episodes, LimitEpisodes::kMaxKept);
     for (std::size_t k = 0; k < n; ++k) {
-      std::snprintf(line_, sizeof line_, "%s episode %zu: t=%.3f..%.3f s, peak %.3f N", what, k + 1,
-                    e.kept[k].begin_s, e.kept[k].end_s, e.kept[k].peak_n);
+      std::snprintf(line_, sizeof line_, "%s episode %zu: t=%.3f..%.3f s, peak %.3f N", what, k + 1, e.kept[k].begin_s,
+                    e.kept[k].end_s, e.kept[k].peak_n);
       Log(rsoi::LogLevel::kWarn, line_);
     }
     std::snprintf(line_, sizeof line_, "%s: %llu episode(s), %llu step(s) this activation%s", what,
@@ -195,13 +212,13 @@ class SimArm final : public rsoi::Component {
   rsoi::OutputPort<rsoi::msg::Wrench>& requested_cf_;
   rsoi::OutputPort<rsoi::msg::ContactEvent>& workspace_contact_;
   rsoi::OutputPort<OperatingState>& operating_state_;
-  rsoi::detail::ArmModel model_;
+  rsoi::sim_arm::ArmModel model_;
   Eigen::Vector3d initial_ = Eigen::Vector3d::Zero();
   double kp_ = 0.0;
   double kd_ = 0.0;
   bool start_enabled_ = true;
   std::uint64_t seq_ = 0;
-  rsoi::detail::LimitReport report_;
+  rsoi::sim_arm::LimitReport report_;
   LimitEpisodes force_;
   LimitEpisodes wall_;
   char line_[200] = {};
