@@ -89,6 +89,7 @@ add_subdirectory(libraries/mcap)  # MCAP files: writer, indexed and streaming re
 add_subdirectory(framework)
 add_subdirectory(sdk/testing)
 add_subdirectory(libraries/phantom)  # domain library for plugins: the tissue phantom model
+add_subdirectory(libraries/camera_sim)  # the simulated stereo head's pinhole model (stereo_camera_sim, scene tests)
 add_subdirectory(libraries/tissue_models)  # the seven tissue models, batch fits, rsoi-tissue-validate
 add_subdirectory(libraries/estimation)  # online tissue estimators' shared code and models
 add_subdirectory(libraries/frvf)  # domain library: the point-cloud forbidden-region virtual fixture

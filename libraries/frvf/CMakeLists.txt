@@ -31,11 +31,9 @@ if(RSOI_BUILD_TESTS)
 
   # The dissertation's studies (4.3.4) on the phantom seen by the simulated camera: CSV + PNG here.
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-  add_executable(rsoi_frvf_study_test test/frvf_study_test.cpp
-                 ${PROJECT_SOURCE_DIR}/plugins/sensor/stereo_camera_sim/src/camera.cpp)
-  target_include_directories(rsoi_frvf_study_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/sensor/stereo_camera_sim/src)
+  add_executable(rsoi_frvf_study_test test/frvf_study_test.cpp)
   target_include_directories(rsoi_frvf_study_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-  target_link_libraries(rsoi_frvf_study_test PRIVATE rsoi_frvf rsoi_phantom rsoi_test_harness opencv_core opencv_imgproc
+  target_link_libraries(rsoi_frvf_study_test PRIVATE rsoi_frvf rsoi_phantom rsoi_camera_sim rsoi_test_harness opencv_core opencv_imgproc
                         opencv_imgcodecs rsoi_build_flags GTest::gtest_main)
   target_compile_definitions(rsoi_frvf_study_test PRIVATE RSOI_PHANTOM_DIR="${PROJECT_SOURCE_DIR}/manifests/phantoms"
                              RSOI_STUDY_DIR="${CMAKE_CURRENT_BINARY_DIR}" RSOI_PLUGIN_DIR="${RSOI_PLUGIN_OUTPUT_DIR}")

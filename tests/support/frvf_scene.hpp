@@ -1,15 +1,15 @@
 #pragma once
 /// @file
-/// The virtual-fixture test scene: the simulated camera (stereo_camera_sim's own pinhole model)
+/// The virtual-fixture test scene: the simulated camera (rsoi_camera_sim, stereo_camera_sim's model)
 /// and forbidden polygons drawn in its left image from robot-frame rectangles, as a person would
-/// draw them with the mouse. Header-only; link stereo_camera_sim's src/camera.cpp.
+/// draw them with the mouse. Header-only; link rsoi_camera_sim.
 
 #include <algorithm>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
-#include "camera.hpp"
+#include "rsoi/camera_sim/pinhole.hpp"
 #include "rsoi/phantom/phantom.hpp"
 
 namespace rsoi::testing {
@@ -18,29 +18,36 @@ struct FrvfScene {
   int width = 320;
   int height = 192;
   double hfov_deg = 66.0;
-  Eigen::Vector3d eye{0.07, -0.34, 0.5};       // stereo_camera_sim's defaults (phantom frame)
+  Eigen::Vector3d eye{0.07, -0.34, 0.5};  // stereo_camera_sim's defaults (phantom frame)
   Eigen::Vector3d target{0.07, 0.06, 0.015};
   Eigen::Vector3d up{0.0, 0.0, 1.0};
   Eigen::Vector3d origin{-0.07, -0.06, -0.04};  // phantom frame origin in the robot frame
 
-  stereo_camera_sim::Pinhole Left() const {
-    return stereo_camera_sim::MakePinhole(width, height, stereo_camera_sim::FocalFromFov(width, hfov_deg),
-                                          stereo_camera_sim::LookAt(eye, target, up));
+  camera_sim::Pinhole Left() const {
+    return camera_sim::MakePinhole(width, height, camera_sim::FocalFromFov(width, hfov_deg),
+                                   camera_sim::LookAt(eye, target, up));
   }
   /// The camera config for stereo_camera_sim.
   nlohmann::json CameraConfig() const {
-    return {{"width", width}, {"height", height}, {"horizontal_fov_deg", hfov_deg},
-            {"eye", {eye.x(), eye.y(), eye.z()}}, {"target", {target.x(), target.y(), target.z()}},
-            {"up", {up.x(), up.y(), up.z()}}, {"phantom_origin_m", {origin.x(), origin.y(), origin.z()}}};
+    return {{"width", width},
+            {"height", height},
+            {"horizontal_fov_deg", hfov_deg},
+            {"eye", {eye.x(), eye.y(), eye.z()}},
+            {"target", {target.x(), target.y(), target.z()}},
+            {"up", {up.x(), up.y(), up.z()}},
+            {"phantom_origin_m", {origin.x(), origin.y(), origin.z()}}};
   }
   /// forbidden_region's camera_pose in the look-at form.
   nlohmann::json CameraPose() const {
-    return {{"eye", {eye.x(), eye.y(), eye.z()}}, {"target", {target.x(), target.y(), target.z()}},
-            {"up", {up.x(), up.y(), up.z()}}, {"phantom_origin_m", {origin.x(), origin.y(), origin.z()}}};
+    return {{"eye", {eye.x(), eye.y(), eye.z()}},
+            {"target", {target.x(), target.y(), target.z()}},
+            {"up", {up.x(), up.y(), up.z()}},
+            {"phantom_origin_m", {origin.x(), origin.y(), origin.z()}}};
   }
   /// Pixel polygon of a robot-frame rectangle [x0, x1] x [y0, y1] on the phantom's surface,
   /// `per_side` vertices per side.
-  nlohmann::json Polygon(const phantom::Phantom& p, double x0, double x1, double y0, double y1, int per_side = 4) const {
+  nlohmann::json Polygon(const phantom::Phantom& p, double x0, double x1, double y0, double y1,
+                         int per_side = 4) const {
     const auto cam = Left();
     nlohmann::json poly = nlohmann::json::array();
     const auto add = [&](double x, double y) {

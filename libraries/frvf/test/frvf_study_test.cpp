@@ -14,16 +14,16 @@
 #include <map>
 #include <random>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "camera.hpp"
 #include "frvf_scene.hpp"
 #include "harness.hpp"
-#include "rsoi/msg/all.hpp"
+#include "rsoi/camera_sim/pinhole.hpp"
 #include "rsoi/frvf/fixture.hpp"
+#include "rsoi/msg/all.hpp"
 #include "rsoi/phantom/phantom.hpp"
 
 namespace rsoi::frvf {
@@ -38,9 +38,8 @@ struct Study {
   std::vector<Eigen::Vector3d> cloud;  // robot frame
 
   Study() {
-    const auto cam = stereo_camera_sim::MakePinhole(
-        1280, 768, stereo_camera_sim::FocalFromFov(1280, 66.0),
-        stereo_camera_sim::LookAt({0.07, -0.34, 0.5}, {0.07, 0.06, 0.015}, {0, 0, 1}));
+    const auto cam = camera_sim::MakePinhole(1280, 768, camera_sim::FocalFromFov(1280, 66.0),
+                                             camera_sim::LookAt({0.07, -0.34, 0.5}, {0.07, 0.06, 0.015}, {0, 0, 1}));
     std::mt19937_64 rng(2011);
     std::normal_distribution<double> g(0.0, kDepthNoiseM);
     for (int v = 0; v < cam.height; ++v) {
@@ -55,7 +54,9 @@ struct Study {
     }
   }
   double TrueZ(double x, double y) const { return phantom.Height(x - kOrigin.x(), y - kOrigin.y()) + kOrigin.z(); }
-  Eigen::Vector3d TrueNormal(const Eigen::Vector3d& p) const { return phantom.Normal(p.x() - kOrigin.x(), p.y() - kOrigin.y()); }
+  Eigen::Vector3d TrueNormal(const Eigen::Vector3d& p) const {
+    return phantom.Normal(p.x() - kOrigin.x(), p.y() - kOrigin.y());
+  }
 };
 
 const Study& TheStudy() {
@@ -128,8 +129,8 @@ void FilterStudy(const Study& s, const std::vector<Eigen::Vector3d>& cloud, cons
   std::ofstream csv(std::string(RSOI_STUDY_DIR) + "/frvf_filter_study_" + tag + ".csv");
   csv << "points,cloud_points_before_downsampling,depth_noise_m,r2_without_position_filter,r2_with_position_filter,"
          "rms_height_error_without_m,rms_height_error_with_m\n"
-      << pts.size() << "," << cloud.size() << "," << (tag == "ray_cast" ? kDepthNoiseM : 0.0) << "," << r2_raw << "," << r2_filtered << ","
-      << rms_raw << "," << rms_filtered << "\n";
+      << pts.size() << "," << cloud.size() << "," << (tag == "ray_cast" ? kDepthNoiseM : 0.0) << "," << r2_raw << ","
+      << r2_filtered << "," << rms_raw << "," << rms_filtered << "\n";
   csv << "weighting,case,normal_error_deg_mean,normal_error_deg_max\n";
   std::cout << "[" << tag << "] cloud " << cloud.size() << " points, downsampled to " << pts.size() << "\n"
             << "slice R^2: without position filter " << r2_raw << ", with " << r2_filtered
@@ -144,7 +145,8 @@ void FilterStudy(const Study& s, const std::vector<Eigen::Vector3d>& cloud, cons
     for (const auto& [name, e] : {std::pair{"no_normal_filter", none}, std::pair{"position_and_normal_filter", both},
                                   std::pair{"normal_filter_only", normal_only}}) {
       csv << w << "," << name << "," << e.first << "," << e.second << "\n";
-      std::cout << "normals (" << w << "-weighted) " << name << ": mean " << e.first << " deg, max " << e.second << " deg\n";
+      std::cout << "normals (" << w << "-weighted) " << name << ": mean " << e.first << " deg, max " << e.second
+                << " deg\n";
     }
     // The dissertation's ordering: both filters < normal filter alone < no filter.
     EXPECT_LT(both.first, normal_only.first) << w;
@@ -186,10 +188,12 @@ std::vector<Eigen::Vector3d> RunStereo() {
   cam["phantom"] = std::string(RSOI_PHANTOM_DIR) + "/prostate.json";
   cam["seed"] = 7;
   nlohmann::json m = testing::DeploymentHarness::Manifest(0.01);
-  m["instances"] = {{{"id", "cam"}, {"plugin", "stereo_camera_sim"}, {"config", cam}},
-                    {{"id", "rec"}, {"plugin", "stereo_reconstruction"}, {"config", {{"roi", scene.Roi(poly, 16.0)}}}},
-                    {{"id", "fr"}, {"plugin", "forbidden_region"},
-                     {"config", {{"roi", scene.Roi(poly, 16.0)}, {"polygon", poly}, {"camera_pose", scene.CameraPose()}}}}};
+  m["instances"] = {
+      {{"id", "cam"}, {"plugin", "stereo_camera_sim"}, {"config", cam}},
+      {{"id", "rec"}, {"plugin", "stereo_reconstruction"}, {"config", {{"roi", scene.Roi(poly, 16.0)}}}},
+      {{"id", "fr"},
+       {"plugin", "forbidden_region"},
+       {"config", {{"roi", scene.Roi(poly, 16.0)}, {"polygon", poly}, {"camera_pose", scene.CameraPose()}}}}};
   m["connections"] = {{{"from", "cam.stereo"}, {"to", "rec.stereo"}},
                       {{"from", "cam.camera_info"}, {"to", "rec.camera_info"}},
                       {{"from", "rec.cloud"}, {"to", "fr.cloud"}}};
@@ -250,8 +254,8 @@ void ForceSmoothness(const Study& s, const std::vector<Eigen::Vector3d>& cloud, 
     ASSERT_GT(steps, 400);
     rows.push_back({static_cast<double>(fixture.size()), dmag / steps, dang / steps});
     csv << n << "," << fixture.size() << "," << dmag / steps << "," << dang / steps << "\n";
-    std::cout << "[" << tag << "] N = " << fixture.size() << ": mean |d|f|| = " << dmag / steps << " N, mean d angle = " << dang / steps
-              << " deg per 0.5 mm step\n";
+    std::cout << "[" << tag << "] N = " << fixture.size() << ": mean |d|f|| = " << dmag / steps
+              << " N, mean d angle = " << dang / steps << " deg per 0.5 mm step\n";
   }
   // Plot (log N): magnitude on top, angle below, like Fig. 4.14.
   const int w = 800, h = 300;
@@ -267,15 +271,18 @@ void ForceSmoothness(const Study& s, const std::vector<Eigen::Vector3d>& cloud, 
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const cv::Point p = px(rows[i][0], rows[i][static_cast<std::size_t>(1 + panel)]);
       cv::circle(img, p, 4, cv::Scalar(200, 0, 0), -1);
-      if (i > 0) cv::line(img, px(rows[i - 1][0], rows[i - 1][static_cast<std::size_t>(1 + panel)]), p, cv::Scalar(200, 0, 0), 2);
+      if (i > 0)
+        cv::line(img, px(rows[i - 1][0], rows[i - 1][static_cast<std::size_t>(1 + panel)]), p, cv::Scalar(200, 0, 0),
+                 2);
     }
     for (const double n : {10.0, 100.0, 1000.0}) {
-      cv::putText(img, std::to_string(static_cast<int>(n)), px(n, 0) + cv::Point(-10, 18), cv::FONT_HERSHEY_SIMPLEX, 0.45,
-                  cv::Scalar(0, 0, 0));
+      cv::putText(img, std::to_string(static_cast<int>(n)), px(n, 0) + cv::Point(-10, 18), cv::FONT_HERSHEY_SIMPLEX,
+                  0.45, cv::Scalar(0, 0, 0));
     }
-    const std::string label = panel == 0 ? "mean change of force magnitude per 0.5 mm step, N (max " : "mean change of force angle per step, deg (max ";
-    cv::putText(img, label + std::to_string(top).substr(0, 6) + ")  vs number of points (log)", cv::Point(60, panel * h + 25),
-                cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0));
+    const std::string label = panel == 0 ? "mean change of force magnitude per 0.5 mm step, N (max "
+                                         : "mean change of force angle per step, deg (max ";
+    cv::putText(img, label + std::to_string(top).substr(0, 6) + ")  vs number of points (log)",
+                cv::Point(60, panel * h + 25), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0));
   }
   cv::imwrite(std::string(RSOI_STUDY_DIR) + "/frvf_force_smoothness_" + tag + ".png", img);
   // Past the few-point regime the noise of close neighbours dominates: more points, rougher
@@ -284,7 +291,9 @@ void ForceSmoothness(const Study& s, const std::vector<Eigen::Vector3d>& cloud, 
   EXPECT_GT(rows.back()[1], rows[3][1]);
 }
 
-TEST(FrvfStudy, BeyondAFewDozenPointsMorePointsMakeARougherForce) { ForceSmoothness(TheStudy(), TheStudy().cloud, "ray_cast"); }
+TEST(FrvfStudy, BeyondAFewDozenPointsMorePointsMakeARougherForce) {
+  ForceSmoothness(TheStudy(), TheStudy().cloud, "ray_cast");
+}
 
 TEST(FrvfStudy, OnTheStereoReconstructionMorePointsMakeARougherForceToo) {
   ASSERT_GT(StereoCloud().size(), 3000u);

@@ -6,11 +6,9 @@ target_compile_options(point_cloud_frvf PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-gn
 target_link_options(point_cloud_frvf PRIVATE -Wl,--exclude-libs,ALL)
 
 # The tests drive the chain camera -> depth_to_cloud -> forbidden_region -> point_cloud_frvf.
-rsoi_add_plugin_test(point_cloud_frvf test/point_cloud_frvf_test.cpp
-                     ${PROJECT_SOURCE_DIR}/plugins/sensor/stereo_camera_sim/src/camera.cpp)
+rsoi_add_plugin_test(point_cloud_frvf test/point_cloud_frvf_test.cpp)
 if(TARGET point_cloud_frvf_test)
-  target_include_directories(point_cloud_frvf_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/sensor/stereo_camera_sim/src)
-  target_link_libraries(point_cloud_frvf_test PRIVATE rsoi_frvf rsoi_phantom)
+  target_link_libraries(point_cloud_frvf_test PRIVATE rsoi_frvf rsoi_phantom rsoi_camera_sim)
   target_compile_definitions(point_cloud_frvf_test PRIVATE RSOI_PHANTOM_DIR="${PROJECT_SOURCE_DIR}/manifests/phantoms")
   add_dependencies(point_cloud_frvf_test stereo_camera_sim depth_to_cloud forbidden_region mock_robot)
 endif()

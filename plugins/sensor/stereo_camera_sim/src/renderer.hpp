@@ -17,9 +17,12 @@
 
 #include <rsoi/phantom/phantom.hpp>
 
-#include "camera.hpp"
+#include "rsoi/camera_sim/pinhole.hpp"
 
 namespace rsoi::stereo_camera_sim {
+
+using camera_sim::Pinhole;
+using camera_sim::RightOf;
 
 /// Lambert shading with an ambient term under one directional white light.
 struct Lighting {

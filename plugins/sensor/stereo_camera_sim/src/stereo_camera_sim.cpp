@@ -7,12 +7,12 @@
 
 #include <rsoi/rsoi.hpp>
 
-#include "camera.hpp"
 #include "renderer.hpp"
+#include "rsoi/camera_sim/pinhole.hpp"
 
 namespace {
 
-using rsoi::stereo_camera_sim::Pinhole;
+using rsoi::camera_sim::Pinhole;
 using rsoi::stereo_camera_sim::StereoRenderer;
 
 Eigen::Vector3d Rgb(const rsoi::Config& c, std::string_view key) {
@@ -51,10 +51,11 @@ class StereoCameraSim final : public rsoi::Component {
     const int height = config.Get<int>("height");
     const double focal = config.Has("focal_px")
                              ? config.Get<double>("focal_px")
-                             : rsoi::stereo_camera_sim::FocalFromFov(width, config.Get<double>("horizontal_fov_deg"));
+                             : rsoi::camera_sim::FocalFromFov(width, config.Get<double>("horizontal_fov_deg"));
     Eigen::Isometry3d pose;
     try {
-      pose = rsoi::stereo_camera_sim::LookAt(config.Get<Eigen::Vector3d>("eye"), config.Get<Eigen::Vector3d>("target"), config.Get<Eigen::Vector3d>("up"));
+      pose = rsoi::camera_sim::LookAt(config.Get<Eigen::Vector3d>("eye"), config.Get<Eigen::Vector3d>("target"),
+                                      config.Get<Eigen::Vector3d>("up"));
     } catch (const std::invalid_argument& e) {
       config.Fail("eye", std::string("no camera pose from eye, target and up: ") + e.what());
     }
@@ -71,13 +72,13 @@ class StereoCameraSim final : public rsoi::Component {
     tool_.radius = config.Get<double>("tool_radius_m");
     tool_.rgb = Rgb(config, "tool_rgb");
     phantom_origin_ = config.Get<Eigen::Vector3d>("phantom_origin_m");
-    const Pinhole left = rsoi::stereo_camera_sim::MakePinhole(width, height, focal, pose);
+    const Pinhole left = rsoi::camera_sim::MakePinhole(width, height, focal, pose);
     const double baseline = config.Get<double>("baseline_m");
     renderer_ = std::make_unique<StereoRenderer>(phantom, left, baseline, scene, noise);
 
     const std::string left_frame = config.Get<std::string>("frame_id");
     const std::string right_frame = config.Get<std::string>("right_frame_id");
-    info_ = rsoi::stereo_camera_sim::MakeCameraInfo(left, baseline);
+    info_ = rsoi::camera_sim::MakeCameraInfo(left, baseline);
     info_.header.frame_id = left_frame;
     stereo_msg_ = {};
     stereo_msg_.header.frame_id = left_frame;

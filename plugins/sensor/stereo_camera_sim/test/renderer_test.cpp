@@ -1,4 +1,4 @@
-// The camera model and the renderer called directly: geometry, timing and sample PNGs.
+// The renderer called directly: geometry, timing and sample PNGs.
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -9,11 +9,15 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "camera.hpp"
 #include "renderer.hpp"
+#include "rsoi/camera_sim/pinhole.hpp"
 
 namespace rsoi::stereo_camera_sim {
 namespace {
+
+using camera_sim::FocalFromFov;
+using camera_sim::LookAt;
+using camera_sim::MakePinhole;
 
 const std::string kPhantom = std::string(RSOI_PHANTOM_DIR) + "/prostate.json";
 
@@ -27,30 +31,6 @@ SceneOptions DefaultScene() {
   SceneOptions s;
   s.lighting.direction = Eigen::Vector3d(-0.3, -0.4, 1.0).normalized();
   return s;
-}
-
-TEST(StereoSimCamera, LookAtGivesAnOpticalFrameWithUpAtTheTopOfTheImage) {
-  const auto pose = LookAt({0, 0, 1}, {0, 0, 0}, {0, 1, 0});
-  EXPECT_TRUE(pose.linear().col(2).isApprox(Eigen::Vector3d(0, 0, -1)));  // forward
-  EXPECT_TRUE(pose.linear().col(0).isApprox(Eigen::Vector3d(1, 0, 0)));   // right
-  EXPECT_TRUE(pose.linear().col(1).isApprox(Eigen::Vector3d(0, -1, 0)));  // down
-  EXPECT_THROW(LookAt({0, 0, 1}, {0, 0, 0}, {0, 0, 1}), std::invalid_argument);
-  EXPECT_THROW(LookAt({0, 0, 1}, {0, 0, 1}, {0, 1, 0}), std::invalid_argument);
-}
-
-TEST(StereoSimCamera, ProjectAndBackProjectAreInverseAndTheRightCameraIsShiftedAlongX) {
-  const Pinhole left = DefaultLeft(640, 384);
-  const Eigen::Vector3d p(0.05, 0.07, 0.02);
-  const auto uvz = left.Project(p);
-  ASSERT_TRUE(uvz);
-  EXPECT_TRUE(left.BackProject((*uvz)[0], (*uvz)[1], (*uvz)[2]).isApprox(p, 1e-12));
-  EXPECT_TRUE(left.RayDirection((*uvz)[0], (*uvz)[1]).isApprox((p - left.origin()).normalized(), 1e-12));
-  const Pinhole right = RightOf(left, 0.12);
-  const auto r = right.Project(p);
-  ASSERT_TRUE(r);
-  EXPECT_NEAR((*uvz)[0] - (*r)[0], left.fx * 0.12 / (*uvz)[2], 1e-9) << "disparity = f B / Z";
-  EXPECT_NEAR((*uvz)[1], (*r)[1], 1e-9) << "rectified: same row";
-  EXPECT_NEAR(FocalFromFov(1280, 90.0), 640.0, 1e-9);
 }
 
 TEST(StereoSimRenderer, TheSphereBoxHoldsEveryPixelTheSphereCovers) {

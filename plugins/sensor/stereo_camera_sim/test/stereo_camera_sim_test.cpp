@@ -4,16 +4,16 @@
 
 #include <gtest/gtest.h>
 
-#include "camera.hpp"
 #include "harness.hpp"
+#include "rsoi/camera_sim/pinhole.hpp"
 #include "rsoi/msg/all.hpp"
 #include "rsoi/phantom/phantom.hpp"
 
 namespace rsoi {
 namespace {
 
+using camera_sim::Pinhole;
 using nlohmann::json;
-using stereo_camera_sim::Pinhole;
 
 const std::string kPhantom = std::string(RSOI_PHANTOM_DIR) + "/prostate.json";
 
@@ -36,8 +36,7 @@ Pinhole LeftCamera(const msg::CameraInfo& info, const json& config) {
   cam.fy = info.k[4];
   cam.cx = info.k[2];
   cam.cy = info.k[5];
-  cam.pose =
-      stereo_camera_sim::LookAt(v("eye", {0.07, -0.34, 0.5}), v("target", {0.07, 0.06, 0.015}), v("up", {0, 0, 1}));
+  cam.pose = camera_sim::LookAt(v("eye", {0.07, -0.34, 0.5}), v("target", {0.07, 0.06, 0.015}), v("up", {0, 0, 1}));
   return cam;
 }
 
@@ -202,7 +201,7 @@ TEST_F(StereoCameraSimTest, TheToolTipAppearsWhereItShould) {
   const auto with = Run(config, 0.04, origin + tip);
   const auto without = Run(config, 0.04);
   const Pinhole left = LeftCamera(with.info.back(), config);
-  const Pinhole right = stereo_camera_sim::RightOf(left, with.info.back().baseline_m);
+  const Pinhole right = camera_sim::RightOf(left, with.info.back().baseline_m);
   const auto depth_with = Floats(with.depth.back());
   const auto depth_without = Floats(without.depth.back());
   for (const Pinhole* cam : {&left, &right}) {

@@ -10,7 +10,7 @@
 
 #include <rsoi/msg/vision.hpp>
 
-namespace rsoi::stereo_camera_sim {
+namespace rsoi::camera_sim {
 
 /// One pinhole camera. Optical frame as in OpenCV and ROS: x right, y down, z forward. Pixel
 /// (u = column, v = row) has its centre at integer coordinates, so the image centre is
@@ -53,4 +53,4 @@ Pinhole RightOf(const Pinhole& left, double baseline_m);
 /// the baseline. The right camera's projection is the same with P[3] = -fx * baseline.
 msg::CameraInfo MakeCameraInfo(const Pinhole& left, double baseline_m);
 
-}  // namespace rsoi::stereo_camera_sim
+}  // namespace rsoi::camera_sim

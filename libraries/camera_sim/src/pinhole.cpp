@@ -1,10 +1,10 @@
-#include "camera.hpp"
+#include "rsoi/camera_sim/pinhole.hpp"
 
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-namespace rsoi::stereo_camera_sim {
+namespace rsoi::camera_sim {
 
 Eigen::Vector3d Pinhole::RayDirection(double u, double v) const {
   const Eigen::Vector3d d_cam((u - cx) / fx, (v - cy) / fy, 1.0);
@@ -73,4 +73,4 @@ msg::CameraInfo MakeCameraInfo(const Pinhole& left, double baseline_m) {
   return info;
 }
 
-}  // namespace rsoi::stereo_camera_sim
+}  // namespace rsoi::camera_sim
