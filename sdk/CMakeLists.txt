@@ -16,7 +16,8 @@ install(TARGETS rsoi_sdk EXPORT rsoiTargets LIBRARY DESTINATION ${CMAKE_INSTALL_
 install(DIRECTORY include/rsoi DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 if(RSOI_BUILD_TESTS)
-  add_executable(rsoi_sdk_test test/ports_test.cpp test/config_test.cpp test/component_test.cpp test/describe_test.cpp)
+  add_executable(rsoi_sdk_test test/ports_test.cpp test/config_test.cpp test/component_test.cpp test/describe_test.cpp
+                               test/camera_model_test.cpp)
   target_link_libraries(rsoi_sdk_test PRIVATE rsoi::sdk rsoi_build_flags GTest::gtest_main)
   gtest_discover_tests(rsoi_sdk_test DISCOVERY_MODE PRE_TEST)
 endif()

@@ -78,17 +78,25 @@ std::array<double, 9> Array9(const cv::Matx33d& m) {
 
 }  // namespace
 
-msg::CameraInfo StereoCalibration::LeftCameraInfo() const {
+namespace {
+
+msg::CameraInfo CameraInfoOf(const CameraModel& m, cv::Size size, double baseline_m) {
   msg::CameraInfo info;
-  info.width = static_cast<std::uint32_t>(image_size.width);
-  info.height = static_cast<std::uint32_t>(image_size.height);
-  info.d = left.d;
-  info.k = Array9(left.k);
-  info.r = Array9(left.r);
-  for (int i = 0; i < 12; ++i) info.p[static_cast<std::size_t>(i)] = left.p.val[i];
+  info.width = static_cast<std::uint32_t>(size.width);
+  info.height = static_cast<std::uint32_t>(size.height);
+  info.d = m.d;
+  info.k = Array9(m.k);
+  info.r = Array9(m.r);
+  for (int i = 0; i < 12; ++i) info.p[static_cast<std::size_t>(i)] = m.p.val[i];
   info.baseline_m = baseline_m;
   return info;
 }
+
+}  // namespace
+
+msg::CameraInfo StereoCalibration::LeftCameraInfo() const { return CameraInfoOf(left, image_size, baseline_m); }
+
+msg::CameraInfo StereoCalibration::RightCameraInfo() const { return CameraInfoOf(right, image_size, baseline_m); }
 
 void SaveCalibration(const StereoCalibration& c, const std::filesystem::path& file) {
   const json j = {{"format", "rsoi.stereo_calibration/1"},

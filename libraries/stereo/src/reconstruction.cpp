@@ -24,37 +24,27 @@ int CountValid(const cv::Mat& disparity, const cv::Mat& mask, const cv::Rect& bo
 
 }  // namespace
 
-RectifiedCamera RectifiedCamera::FromCameraInfo(const msg::CameraInfo& info) {
+RectifiedCamera RectifiedCamera::FromModel(const msg::StereoCameraModel& m) {
   RectifiedCamera c;
-  c.fx = info.p[0];
-  c.cx = info.p[2];
-  c.fy = info.p[5];
-  c.cy = info.p[6];
-  c.baseline_m = info.baseline_m;
-  if (!(c.fx > 0.0) || !(c.fy > 0.0) || !std::isfinite(c.cx) || !std::isfinite(c.cy)) {
-    throw std::invalid_argument("camera_info: expected a projection p with fx, fy > 0, got fx " + std::to_string(c.fx) +
-                                ", fy " + std::to_string(c.fy));
+  c.fx = m.left().fx();
+  c.cx = m.left().cx();
+  c.fy = m.left().fy();
+  c.cy = m.left().cy();
+  c.baseline_m = m.baseline();
+  const Eigen::Matrix3d rt = m.left().R().transpose();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) c.rect_to_camera(i, j) = rt(i, j);
   }
-  if (!(c.baseline_m > 0.0) || !std::isfinite(c.baseline_m)) {
-    throw std::invalid_argument("camera_info: expected baseline_m > 0, got " + std::to_string(c.baseline_m));
-  }
-  cv::Matx33d r;
-  for (int i = 0; i < 9; ++i) r.val[i] = info.r[static_cast<std::size_t>(i)];
-  c.rect_to_camera = r.t();
   return c;
 }
 
+RectifiedCamera RectifiedCamera::FromCameraInfo(const msg::CameraInfo& info) {
+  return FromModel(msg::StereoCameraModel::FromLeft(info));
+}
+
 RectifiedCamera RectifiedCamera::FromCalibration(const StereoCalibration& cal) {
-  RectifiedCamera c;
-  c.fx = cal.left.p(0, 0);
-  c.cx = cal.left.p(0, 2);
-  c.fy = cal.left.p(1, 1);
-  c.cy = cal.left.p(1, 2);
-  // With CALIB_ZERO_DISPARITY both rectified cameras share cx; P_right(0,3) = -fx * B.
-  c.baseline_m = cal.right.p(0, 0) > 0.0 ? -cal.right.p(0, 3) / cal.right.p(0, 0) : cal.baseline_m;
-  if (!(c.baseline_m > 0.0)) c.baseline_m = cal.baseline_m;
-  c.rect_to_camera = cal.left.r.t();
-  return c;
+  // Baseline from P_right: -P2(0,3) / P2(0,0) (cv::stereoRectify with CALIB_ZERO_DISPARITY).
+  return FromModel(msg::StereoCameraModel(cal.LeftCameraInfo(), cal.RightCameraInfo()));
 }
 
 Reconstruction::Reconstruction(const ReconstructionOptions& options, std::optional<StereoCalibration> calibration)

@@ -174,10 +174,4 @@ cv::Mat RenderMap(const Accumulator& acc, const Style& style, int scale, const s
   return canvas;
 }
 
-std::optional<Eigen::Vector2d> StereoModel::Project(const Eigen::Vector3d& p, bool right) const {
-  if (!(p.z() > 1e-9) || !p.allFinite()) return std::nullopt;
-  const double x = right ? p.x() - baseline : p.x();
-  return Eigen::Vector2d(fx * x / p.z() + cx, fy * p.y() / p.z() + cy);
-}
-
 }  // namespace rsoi::stiffness_map

@@ -99,20 +99,6 @@ TEST(Composite, PixelsOutsideEveryCircleAreExactlyTheCameraImage) {
   EXPECT_GT(outside, 10000);
 }
 
-TEST(Projection, AKnownPointLandsWhereThePinholeModelSays) {
-  StereoModel m{.fx = 500, .fy = 500, .cx = 319.5, .cy = 191.5, .baseline = 0.12, .width = 640, .height = 384};
-  const Eigen::Vector3d p(0.05, -0.02, 0.6);
-  const auto l = m.Project(p, false);
-  const auto r = m.Project(p, true);
-  ASSERT_TRUE(l && r);
-  EXPECT_NEAR(l->x(), 500 * 0.05 / 0.6 + 319.5, 1e-12);
-  EXPECT_NEAR(l->y(), 500 * -0.02 / 0.6 + 191.5, 1e-12);
-  EXPECT_NEAR(l->x() - r->x(), 500 * 0.12 / 0.6, 1e-12);  // disparity f B / Z
-  EXPECT_DOUBLE_EQ(l->y(), r->y());                        // rectified: same row
-  EXPECT_FALSE(m.Project({0, 0, -1}, false));
-  EXPECT_NEAR(m.RadiusPx(0.005, 0.6), 500 * 0.005 / 0.6, 1e-12);
-}
-
 TEST(Map, RendersWithAColourBar) {
   Accumulator acc(40, 30, 1e-3);
   acc.Add({20, 15, SigmaForRadius(5), 9500});

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <rsoi/msg/camera_model.hpp>
 #include <rsoi/rsoi.hpp>
 #include <rsoi/stiffness_map/stiffness_map.hpp>
 
@@ -52,7 +53,7 @@ class StiffnessMapOverlay final : public rsoi::Component {
             "estimate", {.units = "N/m^n, m", .doc = "Online tissue estimate: stiffness, contact, palpated point (robot frame)."})),
         stereo_(DeclareInput<rsoi::msg::StereoImage>("stereo", {.units = "", .doc = "Rectified stereo video, rgb8."})),
         camera_info_(DeclareInput<rsoi::msg::CameraInfo>(
-            "camera_info", {.units = "px, m", .doc = "The left camera's model and the stereo baseline."})),
+            "camera_info", {.units = "px, m", .doc = "The left camera (R, P) and the stereo baseline."})),
         camera_to_robot_(DeclareInput<rsoi::msg::Transform>(
             "camera_to_robot", {.units = "m", .doc = "Pose of the left camera in the robot frame (registration)."})),
         local_to_robot_(DeclareInput<rsoi::msg::Transform>(
@@ -183,25 +184,34 @@ class StiffnessMapOverlay final : public rsoi::Component {
     }
     if (IsFresh(camera_info_.Read())) {
       const auto& c = camera_info_.value();
-      sm::StereoModel m{.fx = c.k[0], .fy = c.k[4], .cx = c.k[2], .cy = c.k[5], .baseline = c.baseline_m,
-                        .width = static_cast<int>(c.width), .height = static_cast<int>(c.height)};
-      const bool valid = m.fx > 0 && m.fy > 0 && m.width > 0 && m.height > 0 && std::isfinite(m.cx) &&
-                         std::isfinite(m.cy) && std::isfinite(m.baseline);
-      if (valid && (!have_info_ || m.fx != model_.fx || m.fy != model_.fy || m.cx != model_.cx || m.cy != model_.cy ||
-                    m.baseline != model_.baseline || m.width != model_.width || m.height != model_.height)) {
-        model_ = m;
-        have_info_ = true;
-        changed = true;
+      // Rebuilt when the camera changes; a CameraInfo the model refuses is said once and ignored.
+      if (!have_info_ || c.width != info_.width || c.height != info_.height || c.k != info_.k || c.d != info_.d ||
+          c.r != info_.r || c.p != info_.p || c.baseline_m != info_.baseline_m) {
+        std::string why = rsoi::msg::StereoCameraModel::CheckLeft(c);
+        if (why.empty() && (c.width == 0 || c.height == 0)) why = "camera_info: width, height: expected > 0";
+        if (why.empty()) {
+          model_ = rsoi::msg::StereoCameraModel::FromLeft(c);
+          info_ = c;
+          have_info_ = true;
+          changed = true;
+        } else if (why != refused_info_) {
+          refused_info_ = why;
+          Log(rsoi::LogLevel::kWarn, "camera_info ignored: " + why);
+        }
       }
     }
     return changed;
   }
 
+  // The palpated point in the left camera frame, projected with P after R into the rectified
+  // image (the overlay draws on rectified video; K describes the raw image).
   std::optional<sm::Splat> ImageSplat(const Palpation& p, bool right) const {
     const Eigen::Vector3d c = camera_in_robot_.inverse() * p.location;
-    const auto uv = model_.Project(c, right);
-    if (!uv) return std::nullopt;
-    return sm::Splat{uv->x(), uv->y(), sm::SigmaForRadius(model_.RadiusPx(disc_radius_, c.z())), p.stiffness};
+    const Eigen::Vector3d rect = model_.left().CameraToRectified(c);
+    if (!(rect.z() > 1e-9) || !rect.allFinite()) return std::nullopt;
+    const Eigen::Vector2d uv = model_.ProjectCameraPoint(c, right);
+    const double radius_px = model_.left().fx() * disc_radius_ / rect.z();
+    return sm::Splat{uv.x(), uv.y(), sm::SigmaForRadius(radius_px), p.stiffness};
   }
 
   sm::Splat MapSplat(const Palpation& p) const {
@@ -222,8 +232,10 @@ class StiffnessMapOverlay final : public rsoi::Component {
     left_acc_.reset();
     right_acc_.reset();
     if (!have_camera_ || !have_info_) return;
-    left_acc_.emplace(model_.width, model_.height, floor_);
-    right_acc_.emplace(model_.width, model_.height, floor_);
+    const int width = static_cast<int>(info_.width);
+    const int height = static_cast<int>(info_.height);
+    left_acc_.emplace(width, height, floor_);
+    right_acc_.emplace(width, height, floor_);
     for (const Palpation& p : finished_) {
       if (const auto s = ImageSplat(p, false)) left_acc_->Add(*s);
       if (const auto s = ImageSplat(p, true)) right_acc_->Add(*s);
@@ -342,7 +354,9 @@ class StiffnessMapOverlay final : public rsoi::Component {
   rsoi::msg::Transform local_msg_;
   Eigen::Isometry3d camera_in_robot_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d local_in_robot_ = Eigen::Isometry3d::Identity();
-  sm::StereoModel model_;
+  rsoi::msg::StereoCameraModel model_;
+  rsoi::msg::CameraInfo info_;  // what model_ was built from
+  std::string refused_info_;   // the last refusal logged
   std::optional<sm::Accumulator> left_acc_;
   std::optional<sm::Accumulator> right_acc_;
   std::optional<sm::Accumulator> map_acc_;

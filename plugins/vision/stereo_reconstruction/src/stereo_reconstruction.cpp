@@ -8,6 +8,7 @@
 #include <string>
 
 #include <opencv2/imgproc.hpp>
+#include <rsoi/msg/camera_model.hpp>
 #include <rsoi/rsoi.hpp>
 
 #include "rsoi/stereo/reconstruction.hpp"
@@ -124,11 +125,9 @@ class StereoReconstruction final : public rsoi::Component {
       for (double k : info.d) {
         if (k != 0.0) return Skip("camera_info has distortion: the pair is not rectified; configure \"calibration\"");
       }
-      try {
-        camera = RectifiedCamera::FromCameraInfo(info);
-      } catch (const std::invalid_argument& e) {
-        return Skip(e.what());
-      }
+      // P (not K) and the baseline of the SDK's stereo model; R^T back to the left camera frame.
+      if (auto why = rsoi::msg::StereoCameraModel::CheckLeft(info); !why.empty()) return Skip(why);
+      camera = RectifiedCamera::FromModel(rsoi::msg::StereoCameraModel::FromLeft(info));
     }
     cv::Mat left, right;
     if (auto why = Wrap(pair.left, left); !why.empty()) return Skip("left image: " + why);

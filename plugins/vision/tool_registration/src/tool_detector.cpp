@@ -50,13 +50,4 @@ std::optional<Blob> DetectTool(const cv::Mat& rgb, const DetectorOptions& o) {
   return b;
 }
 
-std::optional<Eigen::Vector3d> Triangulate(const Eigen::Vector2d& left, const Eigen::Vector2d& right, double fx,
-                                           double fy, double cx, double cy, double baseline) {
-  const double d = left.x() - right.x();
-  if (!(d > 0.0) || !(fx > 0.0) || !(fy > 0.0) || !(baseline > 0.0)) return std::nullopt;
-  const double z = fx * baseline / d;
-  const double v = 0.5 * (left.y() + right.y());
-  return Eigen::Vector3d((left.x() - cx) * z / fx, (v - cy) * z / fy, z);
-}
-
 }  // namespace rsoi::tool_registration

@@ -28,9 +28,4 @@ struct Blob {
 /// or nullopt. `scratch` holds reusable buffers.
 std::optional<Blob> DetectTool(const cv::Mat& rgb, const DetectorOptions& options);
 
-/// Left-camera point of a feature seen at `left` and `right` in a rectified pair (fx, fy, cx, cy,
-/// baseline): Z = fx B / (u_l - u_r). nullopt for a non-positive disparity.
-std::optional<Eigen::Vector3d> Triangulate(const Eigen::Vector2d& left, const Eigen::Vector2d& right, double fx,
-                                           double fy, double cx, double cy, double baseline);
-
 }  // namespace rsoi::tool_registration

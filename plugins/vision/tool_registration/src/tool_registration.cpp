@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <rsoi/msg/camera_model.hpp>
 #include <rsoi/registration/registration.hpp>
 #include <rsoi/rsoi.hpp>
 
@@ -25,7 +26,7 @@ class ToolRegistration final : public rsoi::Component {
  public:
   ToolRegistration()
       : stereo_(DeclareInput<rsoi::msg::StereoImage>("stereo", {.units = "", .doc = "Rectified stereo video, rgb8."})),
-        camera_info_(DeclareInput<rsoi::msg::CameraInfo>("camera_info", {.units = "px, m", .doc = "Left camera model and baseline."})),
+        camera_info_(DeclareInput<rsoi::msg::CameraInfo>("camera_info", {.units = "px, m", .doc = "Left camera (R, P) and baseline."})),
         tool_pose_(DeclareInput<rsoi::msg::Pose>("tool_pose", {.units = "m", .doc = "Tool tip in the robot frame (measured_cp)."})),
         contact_(DeclareInput<rsoi::msg::ContactEvent>(
             "contact", {.units = "m", .doc = "Contact events; the first three onsets are the local frame's points.", .required = false})),
@@ -69,7 +70,7 @@ class ToolRegistration final : public rsoi::Component {
 
   rsoi::StepResult OnStep() override {
     ReadContacts();
-    if (IsFresh(camera_info_.Read())) info_ = camera_info_.value();
+    if (IsFresh(camera_info_.Read())) ReadCamera(camera_info_.value());
     const bool pose_fresh = IsFresh(tool_pose_.Read()) && tool_pose_.value().position.allFinite();
     if (stereo_.Read() == rsoi::ReadStatus::kNew && pose_fresh) Sample(tool_pose_.value().position);
     if (!pose_fresh) last_pose_.reset();
@@ -129,10 +130,25 @@ class ToolRegistration final : public rsoi::Component {
     return true;
   }
 
+  // The stereo model of the newest CameraInfo; a refused one is logged once and not used.
+  void ReadCamera(const rsoi::msg::CameraInfo& c) {
+    if (model_ && c.k == info_.k && c.d == info_.d && c.r == info_.r && c.p == info_.p && c.baseline_m == info_.baseline_m) {
+      return;
+    }
+    const std::string why = rsoi::msg::StereoCameraModel::CheckLeft(c);
+    if (!why.empty()) {
+      if (why != refused_info_) Log(rsoi::LogLevel::kWarn, "camera_info ignored: " + why);
+      refused_info_ = why;
+      return;
+    }
+    info_ = c;
+    model_ = rsoi::msg::StereoCameraModel::FromLeft(c);
+  }
+
   void Sample(const Eigen::Vector3d& tip) {
     const bool still = last_pose_ && (tip - *last_pose_).norm() <= max_motion_;
     last_pose_ = tip;
-    if (!still || in_contact_ || static_cast<int>(camera_points_.size()) >= max_samples_ || info_.k[0] <= 0.0) return;
+    if (!still || in_contact_ || static_cast<int>(camera_points_.size()) >= max_samples_ || !model_) return;
     for (const auto& p : robot_points_) {
       if ((p - tip).norm() < min_spacing_) return;
     }
@@ -143,7 +159,9 @@ class ToolRegistration final : public rsoi::Component {
       ++rejected_;
       return;
     }
-    const auto p = tr::Triangulate(l->centroid, r->centroid, info_.k[0], info_.k[4], info_.k[2], info_.k[5], info_.baseline_m);
+    // The tip's centroids are rectified pixels: triangulated with P (not K), then rotated into
+    // the left camera frame, the frame camera_to_robot maps from.
+    const auto p = model_->TriangulateToCamera(l->centroid, r->centroid);
     if (!p) {
       ++rejected_;
       return;
@@ -215,7 +233,9 @@ class ToolRegistration final : public rsoi::Component {
   std::string local_frame_;
   std::string report_;
 
-  rsoi::msg::CameraInfo info_;
+  rsoi::msg::CameraInfo info_;  // what model_ was built from
+  std::optional<rsoi::msg::StereoCameraModel> model_;
+  std::string refused_info_;
   std::vector<Eigen::Vector3d> camera_points_;
   std::vector<Eigen::Vector3d> robot_points_;
   std::vector<Eigen::Vector3d> touched_;

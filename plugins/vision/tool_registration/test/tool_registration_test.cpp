@@ -114,15 +114,6 @@ TEST_F(ToolRegistrationTest, TheLocalFrameComesFromTheFirstThreeDistinctContacts
   EXPECT_EQ(out.local.back().child_frame_id, "local");
 }
 
-TEST(ToolDetector, TriangulatesARectifiedPairAsZEqualsFBOverD) {
-  const auto p = tool_registration::Triangulate({400, 200}, {300, 200}, 500, 500, 320, 192, 0.12);
-  ASSERT_TRUE(p);
-  EXPECT_NEAR(p->z(), 500 * 0.12 / 100, 1e-12);
-  EXPECT_NEAR(p->x(), 80 * 0.6 / 500, 1e-12);
-  EXPECT_NEAR(p->y(), 8 * 0.6 / 500, 1e-12);
-  EXPECT_FALSE(tool_registration::Triangulate({300, 200}, {300, 200}, 500, 500, 320, 192, 0.12));
-}
-
 TEST(ToolDetector, FindsAGreyDiscAndIgnoresColouredBackground) {
   cv::Mat img(120, 160, CV_8UC3, cv::Scalar(200, 140, 120));
   cv::circle(img, {70, 50}, 8, cv::Scalar(190, 190, 196), cv::FILLED);

@@ -37,6 +37,8 @@ struct StereoCalibration {
 
   /// The left camera as a CameraInfo message (raw intrinsics and distortion, R1, P1, baseline).
   msg::CameraInfo LeftCameraInfo() const;
+  /// The right camera likewise (R2, P2 with P2(0,3) = -fx B).
+  msg::CameraInfo RightCameraInfo() const;
 };
 
 /// Writes `c` as JSON. Throws std::runtime_error when the file cannot be written.

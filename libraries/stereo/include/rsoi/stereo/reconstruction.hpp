@@ -10,6 +10,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "rsoi/msg/camera_model.hpp"
 #include "rsoi/msg/vision.hpp"
 #include "rsoi/stereo/calibration.hpp"
 #include "rsoi/stereo/disparity.hpp"
@@ -24,9 +25,12 @@ struct RectifiedCamera {
   /// a pair that was rectified already.
   cv::Matx33d rect_to_camera = cv::Matx33d::eye();
 
-  /// From a CameraInfo of a rectified pair (P for the intrinsics, r for the rotation).
-  /// Throws std::invalid_argument when P or the baseline is unusable.
+  /// The numbers of the SDK's stereo model (rsoi/msg/camera_model.hpp: P, baseline, R^T).
+  static RectifiedCamera FromModel(const msg::StereoCameraModel& model);
+  /// From an RSOI CameraInfo (StereoCameraModel::FromLeft). Throws std::invalid_argument with the
+  /// model's message when P or the baseline is unusable.
   static RectifiedCamera FromCameraInfo(const msg::CameraInfo& info);
+  /// From both cameras of a calibration; the baseline is -P_right(0,3) / P_right(0,0).
   static RectifiedCamera FromCalibration(const StereoCalibration& c);
 };
 

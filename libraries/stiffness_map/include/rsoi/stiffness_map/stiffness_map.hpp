@@ -100,21 +100,4 @@ cv::Mat RenderMap(const Accumulator& acc, const Style& style, int scale, const s
 /// of the rgb8 image, with the two values written beside it.
 void DrawColourBar(cv::Mat& rgb, const cv::Rect& rect, const Style& style, const std::string& units);
 
-/// A rectified pinhole stereo pair (the left camera's intrinsics; the right one moved
-/// `baseline` along the left camera's +x), as in rsoi.msg.CameraInfo.
-struct StereoModel {
-  double fx = 1.0;
-  double fy = 1.0;
-  double cx = 0.0;
-  double cy = 0.0;
-  double baseline = 0.0;
-  int width = 0;
-  int height = 0;
-  /// Pixel (u, v) of a left-camera-frame point in the left (right = false) or right image;
-  /// nullopt behind the camera.
-  std::optional<Eigen::Vector2d> Project(const Eigen::Vector3d& p_left, bool right) const;
-  /// Image radius (px) of a disc of `radius` m at depth z.
-  double RadiusPx(double radius, double z) const { return fx * radius / z; }
-};
-
 }  // namespace rsoi::stiffness_map
