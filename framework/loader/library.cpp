@@ -33,8 +33,9 @@ std::shared_ptr<PluginLibrary> PluginLibrary::LoadFile(const fs::path& library) 
   if (ec) throw LoadError(where + ": cannot be loaded: " + ec.message());
   auto& lib = self->impl_->lib;
   if (!lib.has("rsoi_plugin_abi_version") || !lib.has("rsoi_plugin_descriptor")) {
-    throw LoadError(where + " is not an RSOI plugin: it exports no rsoi_plugin_abi_version/rsoi_plugin_descriptor "
-                            "(use RSOI_PLUGIN once in its sources)");
+    throw LoadError(where +
+                    " is not an RSOI plugin: it exports no rsoi_plugin_abi_version/rsoi_plugin_descriptor "
+                    "(use RSOI_PLUGIN once in its sources)");
   }
   // The ABI version is read before anything else in the library is called.
   const std::uint32_t abi = lib.get<const std::uint32_t>("rsoi_plugin_abi_version");
@@ -80,7 +81,8 @@ std::unique_ptr<Component> PluginLibrary::Create() const {
   } catch (const std::exception& e) {
     throw LoadError(path_.string() + ": the constructor of plugin " + Quote(impl_->name) + " threw: " + e.what());
   } catch (...) {
-    throw LoadError(path_.string() + ": the constructor of plugin " + Quote(impl_->name) + " threw a non-standard exception");
+    throw LoadError(path_.string() + ": the constructor of plugin " + Quote(impl_->name) +
+                    " threw a non-standard exception");
   }
   if (!c) throw LoadError(path_.string() + ": the factory of plugin " + Quote(impl_->name) + " returned null");
   return c;
@@ -104,6 +106,8 @@ std::vector<PortInfo> PluginLibrary::CompiledPorts() const {
   return ports;
 }
 
+// Direction, type, units (exact strings; a unit mismatch is named by its JSON pointer in
+// `declared`, which is plugin.json's "ports" in order) and whether an input is required.
 std::vector<std::string> ComparePorts(const std::vector<PortInfo>& compiled, const std::vector<PortInfo>& declared) {
   std::vector<std::string> diffs;
   auto find = [](const std::vector<PortInfo>& v, const std::string& n) -> const PortInfo* {
@@ -119,6 +123,7 @@ std::vector<std::string> ComparePorts(const std::vector<PortInfo>& compiled, con
                       ") is compiled in but missing from plugin.json");
       continue;
     }
+    const auto index = static_cast<std::size_t>(d - declared.data());  // its place in plugin.json's "ports"
     if (d->direction != c.direction) {
       diffs.push_back("port " + Quote(c.name) + " is an " + std::string(ToString(c.direction)) +
                       " in the library but an " + std::string(ToString(d->direction)) + " in plugin.json");
@@ -126,6 +131,10 @@ std::vector<std::string> ComparePorts(const std::vector<PortInfo>& compiled, con
     if (d->type != c.type) {
       diffs.push_back("port " + Quote(c.name) + " has type " + c.type + " in the library but " + d->type +
                       " in plugin.json");
+    }
+    if (d->units != c.units) {
+      diffs.push_back("/ports/" + std::to_string(index) + "/units: expected " + Quote(c.units) + " (port " +
+                      Quote(c.name) + "'s units in the library), got " + Quote(d->units));
     }
     if (d->required != c.required) {
       diffs.push_back("port " + Quote(c.name) + " is " + (c.required ? "required" : "optional") +

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include "loader/plugin_info.hpp"
 #include "rsoi/abi.hpp"
@@ -83,6 +84,30 @@ TEST(PluginLibrary, RefusesCompiledPortsThatDifferFromPluginJson) {
   }
 }
 
+TEST(PluginLibrary, RefusesUnitsThatDifferFromPluginJsonNamingTheJsonPointer) {
+  // test_relay's library under a plugin.json that gives its "wrench" output units it does not declare.
+  const auto test_plugins = TestPlugins();
+  const PluginInfo& relay = *test_plugins.Find("test_relay");
+  nlohmann::json doc = nlohmann::json::parse(std::ifstream(relay.manifest_path));
+  doc["library"] = relay.library_path.string();
+  doc["ports"][2]["units"] = "N, N m";
+  const fs::path dir = fs::path(::testing::TempDir()) / ("rsoi_unit_mismatch_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "plugin.json") << doc.dump(2);
+  const auto reg = PluginRegistry::Discover({dir});
+  ASSERT_NE(reg.Find("test_relay"), nullptr);
+  const PluginInfo& info = *reg.Find("test_relay");
+  try {
+    (void)PluginLibrary::Load(info);
+    FAIL() << "expected LoadError";
+  } catch (const LoadError& e) {
+    EXPECT_EQ(std::string(e.what()), relay.library_path.string() + ": compiled-in ports differ from " +
+                                         (dir / "plugin.json").string() +
+                                         ": /ports/2/units: expected \"\" (port \"wrench\"'s units in the library), "
+                                         "got \"N, N m\"");
+  }
+}
+
 TEST(PluginLibrary, RefusesAMissingLibraryAndANonPlugin) {
   PluginInfo info = *TestPlugins().Find("test_relay");
   info.library_path = "/nonexistent/libnothing.so";
@@ -127,6 +152,16 @@ TEST(ComparePorts, NamesEveryDifference) {
       (std::vector<std::string>{"port \"a\" is required in the library but optional in plugin.json",
                                 "port \"b\" (output, rsoi.msg.Pose/1) is compiled in but missing from plugin.json",
                                 "port \"c\" is in plugin.json but the library does not declare it"}));
+}
+
+TEST(ComparePorts, NamesAUnitMismatchByItsJsonPointerInPluginJson) {
+  const std::vector<PortInfo> compiled = {{"a", PortDirection::kInput, "rsoi.msg.Wrench/1", "N", "", true},
+                                          {"b", PortDirection::kOutput, "rsoi.msg.Pose/1", "m", "", false}};
+  const std::vector<PortInfo> declared = {{"b", PortDirection::kOutput, "rsoi.msg.Pose/1", "mm", "", false},
+                                          {"a", PortDirection::kInput, "rsoi.msg.Wrench/1", "N", "", true}};
+  EXPECT_EQ(
+      ComparePorts(compiled, declared),
+      (std::vector<std::string>{"/ports/0/units: expected \"m\" (port \"b\"'s units in the library), got \"mm\""}));
 }
 
 }  // namespace

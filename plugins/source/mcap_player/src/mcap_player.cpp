@@ -43,14 +43,14 @@ struct Sample {
 class McapPlayer final : public rsoi::Component {
  public:
   McapPlayer() {
-    Add(DeclareOutput<rsoi::msg::Pose>("pose", {.units = "m"}));
-    Add(DeclareOutput<rsoi::msg::Pose>("pose_2", {.units = "m"}));
+    Add(DeclareOutput<rsoi::msg::Pose>("pose", {.units = "m, unit quaternion"}));
+    Add(DeclareOutput<rsoi::msg::Pose>("pose_2", {.units = "m, unit quaternion"}));
     Add(DeclareOutput<rsoi::msg::Twist>("twist", {.units = "m/s, rad/s"}));
     Add(DeclareOutput<rsoi::msg::Twist>("twist_2", {.units = "m/s, rad/s"}));
     Add(DeclareOutput<rsoi::msg::Wrench>("wrench", {.units = "N, N m"}));
     Add(DeclareOutput<rsoi::msg::Wrench>("wrench_2", {.units = "N, N m"}));
-    Add(DeclareOutput<rsoi::msg::Transform>("transform", {.units = "m"}));
-    Add(DeclareOutput<rsoi::msg::Transform>("transform_2", {.units = "m"}));
+    Add(DeclareOutput<rsoi::msg::Transform>("transform", {.units = "m, unit quaternion"}));
+    Add(DeclareOutput<rsoi::msg::Transform>("transform_2", {.units = "m, unit quaternion"}));
     Add(DeclareOutput<rsoi::msg::Vector3>("vector3", {.units = "as recorded"}));
     Add(DeclareOutput<rsoi::msg::JointState>("joint_state", {.units = "rad, rad/s, N m"}));
     Add(DeclareOutput<rsoi::msg::OperatingState>("operating_state", {}));

@@ -7,11 +7,11 @@ using namespace rsoi;
 class IgtlScene final : public Component {
  public:
   IgtlScene()
-      : pose_(DeclareOutput<msg::Pose>("pose")),
-        image_(DeclareOutput<msg::Image>("image")),
-        cloud_(DeclareOutput<msg::PointCloud>("cloud")),
-        contact_(DeclareOutput<msg::ContactEvent>("contact")),
-        estimate_(DeclareOutput<msg::TissueEstimate>("estimate")),
+      : pose_(DeclareOutput<msg::Pose>("pose", {.units = "m"})),
+        image_(DeclareOutput<msg::Image>("image", {.units = "px"})),
+        cloud_(DeclareOutput<msg::PointCloud>("cloud", {.units = "m"})),
+        contact_(DeclareOutput<msg::ContactEvent>("contact", {.units = "m, N"})),
+        estimate_(DeclareOutput<msg::TissueEstimate>("estimate", {.units = "N/m"})),
         ack_(DeclareOutput<msg::ModeAck>("mode_ack")) {}
 
  protected:
