@@ -7,6 +7,7 @@ if(RSOI_BUILD_TESTS)
   add_subdirectory(manifests)
   add_subdirectory(integration)
   add_subdirectory(conformance)
+  add_subdirectory(docs)  # plugin READMEs' port tables against plugin.json
   add_subdirectory(interop)
 endif()
 if(RSOI_BUILD_BENCHMARKS)
