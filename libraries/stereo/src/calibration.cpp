@@ -21,9 +21,9 @@ json ToJson(const cv::Matx<double, M, N>& m) {
 }
 
 json ToJson(const CameraModel& c, cv::Size size) {
-  return {{"width", size.width}, {"height", size.height}, {"distortion_model", "plumb_bob"},
-          {"d", c.d},           {"k", ToJson(c.k)},       {"r", ToJson(c.r)},
-          {"p", ToJson(c.p)}};
+  return {
+      {"width", size.width}, {"height", size.height}, {"distortion_model", "plumb_bob"}, {"d", c.d}, {"k", ToJson(c.k)},
+      {"r", ToJson(c.r)},    {"p", ToJson(c.p)}};
 }
 
 // Reads a fixed-size numeric array at `pointer`, failing with the file and pointer.
@@ -62,7 +62,8 @@ CameraModel ReadCamera(const json& root, const std::string& base, const std::str
   c.r = Matrix<3, 3>(root, base + "/r", file);
   c.p = Matrix<3, 4>(root, base + "/p", file);
   const json::json_pointer dptr(base + "/d");
-  if (!root.contains(dptr) || !root.at(dptr).is_array()) throw std::runtime_error(file + ": " + base + "/d: expected an array");
+  if (!root.contains(dptr) || !root.at(dptr).is_array())
+    throw std::runtime_error(file + ": " + base + "/d: expected an array");
   for (const auto& x : root.at(dptr)) {
     if (!x.is_number()) throw std::runtime_error(file + ": " + base + "/d: expected numbers, got " + x.dump());
     c.d.push_back(x.get<double>());
@@ -129,14 +130,16 @@ StereoCalibration LoadCalibration(const std::filesystem::path& path) {
   StereoCalibration c;
   const auto size = Matrix<1, 2>(root, "/image_size", file);
   c.image_size = {static_cast<int>(size(0)), static_cast<int>(size(1))};
-  if (c.image_size.width < 2 || c.image_size.height < 2) throw std::runtime_error(file + ": /image_size: expected >= 2 pixels");
+  if (c.image_size.width < 2 || c.image_size.height < 2)
+    throw std::runtime_error(file + ": /image_size: expected >= 2 pixels");
   c.left = ReadCamera(root, "/left", file);
   c.right = ReadCamera(root, "/right", file);
   c.rotation = Matrix<3, 3>(root, "/rotation", file);
   const auto t = Matrix<1, 3>(root, "/translation_m", file);
   c.translation = {t(0), t(1), t(2)};
   c.baseline_m = Number(root, "/baseline_m", file);
-  if (!(c.baseline_m > 0.0)) throw std::runtime_error(file + ": /baseline_m: expected a number > 0, got " + std::to_string(c.baseline_m));
+  if (!(c.baseline_m > 0.0))
+    throw std::runtime_error(file + ": /baseline_m: expected a number > 0, got " + std::to_string(c.baseline_m));
   if (!(c.left.p(0, 0) > 0.0)) throw std::runtime_error(file + ": /left/p/0: expected a focal length > 0");
   c.rms_px = root.value("rms_px", 0.0);
   c.left_rms_px = root.value("left_rms_px", 0.0);
@@ -193,7 +196,8 @@ StereoCalibration CalibrateStereo(const ChessboardDetection& det, const Chessboa
   std::vector<cv::Point3f> board;
   for (int r = 0; r < options.inner_corners.height; ++r) {
     for (int c = 0; c < options.inner_corners.width; ++c) {
-      board.emplace_back(static_cast<float>(c * options.square_size_m), static_cast<float>(r * options.square_size_m), 0.0f);
+      board.emplace_back(static_cast<float>(c * options.square_size_m), static_cast<float>(r * options.square_size_m),
+                         0.0f);
     }
   }
   const std::vector<std::vector<cv::Point3f>> object(det.left.size(), board);

@@ -57,7 +57,8 @@ Reconstruction::Reconstruction(const ReconstructionOptions& options, std::option
                                 std::to_string(options.interpolation_distance));
   }
   if (!options.roi.empty() && options.roi.size() < 3) {
-    throw std::invalid_argument("roi: expected at least 3 points (a polygon), got " + std::to_string(options.roi.size()));
+    throw std::invalid_argument("roi: expected at least 3 points (a polygon), got " +
+                                std::to_string(options.roi.size()));
   }
   if (calibration_) Prepare(calibration_->image_size);
 }
@@ -78,8 +79,8 @@ void Reconstruction::Prepare(cv::Size size) {
   interp_box_ = cv::Rect(roi_box_.x - grow, roi_box_.y - grow, roi_box_.width + 2 * grow, roi_box_.height + 2 * grow) &
                 cv::Rect(0, 0, size.width, size.height);
   // The left margin OpenCV cannot match matters only when the ROI reaches into it.
-  const int margin = options_.matcher.min_disparity +
-                     NumDisparities(options_.matcher.min_disparity, options_.matcher.max_disparity);
+  const int margin =
+      options_.matcher.min_disparity + NumDisparities(options_.matcher.min_disparity, options_.matcher.max_disparity);
   matcher_.set_full_width(options_.matcher.full_width && roi_box_.x < margin + options_.matcher.block_size);
   if (calibration_) {
     const auto& c = *calibration_;

@@ -50,7 +50,8 @@ class StiffnessMapOverlay final : public rsoi::Component {
  public:
   StiffnessMapOverlay()
       : estimate_(DeclareInput<rsoi::msg::TissueEstimate>(
-            "estimate", {.units = "N/m^n, m", .doc = "Online tissue estimate: stiffness, contact, palpated point (robot frame)."})),
+            "estimate",
+            {.units = "N/m^n, m", .doc = "Online tissue estimate: stiffness, contact, palpated point (robot frame)."})),
         stereo_(DeclareInput<rsoi::msg::StereoImage>("stereo", {.units = "", .doc = "Rectified stereo video, rgb8."})),
         camera_info_(DeclareInput<rsoi::msg::CameraInfo>(
             "camera_info", {.units = "px, m", .doc = "The left camera (R, P) and the stereo baseline."})),
@@ -58,15 +59,19 @@ class StiffnessMapOverlay final : public rsoi::Component {
             "camera_to_robot", {.units = "m", .doc = "Pose of the left camera in the robot frame (registration)."})),
         local_to_robot_(DeclareInput<rsoi::msg::Transform>(
             "local_to_robot",
-            {.units = "m", .doc = "Pose of the local tissue frame in the robot frame; the map lies in its x-y plane.",
+            {.units = "m",
+             .doc = "Pose of the local tissue frame in the robot frame; the map lies in its x-y plane.",
              .required = false})),
-        overlay_left_(DeclareOutput<rsoi::msg::Image>("overlay_left", {.units = "", .doc = "Left video with the overlay, rgb8."})),
-        overlay_right_(
-            DeclareOutput<rsoi::msg::Image>("overlay_right", {.units = "", .doc = "Right video with the overlay, rgb8."})),
-        map_(DeclareOutput<rsoi::msg::Image>("map", {.units = "", .doc = "The map texture alone with a colour bar, rgb8, +y up."})),
-        map_values_(DeclareOutput<rsoi::msg::Image>(
-            "map_values", {.units = "N/m^n, 1",
-                           .doc = "Per texel of the region of interest: blended stiffness and summed saturation, 32FC2, row 0 = smallest y."})) {}
+        overlay_left_(DeclareOutput<rsoi::msg::Image>("overlay_left",
+                                                      {.units = "", .doc = "Left video with the overlay, rgb8."})),
+        overlay_right_(DeclareOutput<rsoi::msg::Image>("overlay_right",
+                                                       {.units = "", .doc = "Right video with the overlay, rgb8."})),
+        map_(DeclareOutput<rsoi::msg::Image>(
+            "map", {.units = "", .doc = "The map texture alone with a colour bar, rgb8, +y up."})),
+        map_values_(DeclareOutput<rsoi::msg::Image>("map_values",
+                                                    {.units = "N/m^n, 1",
+                                                     .doc = "Per texel of the region of interest: blended stiffness "
+                                                            "and summed saturation, 32FC2, row 0 = smallest y."})) {}
 
  protected:
   rsoi::CallbackReturn OnConfigure(const rsoi::Config& config) override {
@@ -136,7 +141,8 @@ class StiffnessMapOverlay final : public rsoi::Component {
     bool finished = false;
     while (estimate_.Read() == rsoi::ReadStatus::kNew) {
       const rsoi::msg::TissueEstimate& e = estimate_.value();
-      if (e.in_contact && !current_ && e.contact_location.allFinite()) current_ = Palpation{e.contact_location, 0.0, false};
+      if (e.in_contact && !current_ && e.contact_location.allFinite())
+        current_ = Palpation{e.contact_location, 0.0, false};
       if (e.in_contact && current_) {
         const double k = ValueOf(e);
         if (std::isfinite(k) && (!wait_converged_ || e.converged)) {
@@ -356,7 +362,7 @@ class StiffnessMapOverlay final : public rsoi::Component {
   Eigen::Isometry3d local_in_robot_ = Eigen::Isometry3d::Identity();
   rsoi::msg::StereoCameraModel model_;
   rsoi::msg::CameraInfo info_;  // what model_ was built from
-  std::string refused_info_;   // the last refusal logged
+  std::string refused_info_;    // the last refusal logged
   std::optional<sm::Accumulator> left_acc_;
   std::optional<sm::Accumulator> right_acc_;
   std::optional<sm::Accumulator> map_acc_;

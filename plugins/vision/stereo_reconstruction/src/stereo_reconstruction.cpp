@@ -16,9 +16,9 @@
 namespace {
 
 using rsoi::stereo::MatcherKind;
-using rsoi::stereo::RectifiedCamera;
 using rsoi::stereo::Reconstruction;
 using rsoi::stereo::ReconstructionOptions;
+using rsoi::stereo::RectifiedCamera;
 
 int SgbmMode(const std::string& name) {
   if (name == "hh") return cv::StereoSGBM::MODE_HH;
@@ -42,7 +42,8 @@ ReconstructionOptions ReadOptions(const rsoi::Config& c) {
   m.lowpass_sigma = c.Get<double>("lowpass_sigma");
   m.prefilter_xsobel = c.Get<std::string>("prefilter") == "xsobel";
   m.prefilter_size = c.Get<int>("prefilter_size");
-  if (m.prefilter_size % 2 == 0) c.Fail("prefilter_size", "expected an odd number, got " + std::to_string(m.prefilter_size));
+  if (m.prefilter_size % 2 == 0)
+    c.Fail("prefilter_size", "expected an odd number, got " + std::to_string(m.prefilter_size));
   m.prefilter_cap = c.Get<int>("prefilter_cap");
   m.texture_threshold = c.Get<int>("texture_threshold");
   m.uniqueness_ratio = c.Get<int>("uniqueness_ratio");
@@ -83,7 +84,8 @@ class StereoReconstruction final : public rsoi::Component {
       : stereo_(DeclareInput<rsoi::msg::StereoImage>(
             "stereo", {.units = "", .doc = "Left/right images, rectified unless a calibration is configured."})),
         camera_info_(DeclareInput<rsoi::msg::CameraInfo>(
-            "camera_info", {.units = "px, m", .doc = "The rectified left camera and the baseline.", .required = false})),
+            "camera_info",
+            {.units = "px, m", .doc = "The rectified left camera and the baseline.", .required = false})),
         cloud_(DeclareOutput<rsoi::msg::PointCloud>(
             "cloud", {.units = "m", .doc = "ROI points in the left camera frame with rgb, row and col."})),
         disparity_(DeclareOutput<rsoi::msg::Image>(

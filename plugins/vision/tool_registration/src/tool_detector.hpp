@@ -11,11 +11,11 @@
 namespace rsoi::tool_registration {
 
 struct DetectorOptions {
-  int max_chroma = 24;        ///< max(r,g,b) - min(r,g,b) of a tool pixel, grey levels
-  int min_value = 40;         ///< max(r,g,b) of a tool pixel
-  int min_area_px = 12;       ///< smallest blob accepted
-  double min_fill = 0.7;      ///< blob area / area of the ellipse inscribed in its bounding box
-  double max_aspect = 1.3;    ///< bounding box width/height (or height/width)
+  int max_chroma = 24;      ///< max(r,g,b) - min(r,g,b) of a tool pixel, grey levels
+  int min_value = 40;       ///< max(r,g,b) of a tool pixel
+  int min_area_px = 12;     ///< smallest blob accepted
+  double min_fill = 0.7;    ///< blob area / area of the ellipse inscribed in its bounding box
+  double max_aspect = 1.3;  ///< bounding box width/height (or height/width)
 };
 
 struct Blob {

@@ -26,14 +26,19 @@ class ToolRegistration final : public rsoi::Component {
  public:
   ToolRegistration()
       : stereo_(DeclareInput<rsoi::msg::StereoImage>("stereo", {.units = "", .doc = "Rectified stereo video, rgb8."})),
-        camera_info_(DeclareInput<rsoi::msg::CameraInfo>("camera_info", {.units = "px, m", .doc = "Left camera (R, P) and baseline."})),
-        tool_pose_(DeclareInput<rsoi::msg::Pose>("tool_pose", {.units = "m", .doc = "Tool tip in the robot frame (measured_cp)."})),
+        camera_info_(DeclareInput<rsoi::msg::CameraInfo>(
+            "camera_info", {.units = "px, m", .doc = "Left camera (R, P) and baseline."})),
+        tool_pose_(DeclareInput<rsoi::msg::Pose>("tool_pose",
+                                                 {.units = "m", .doc = "Tool tip in the robot frame (measured_cp)."})),
         contact_(DeclareInput<rsoi::msg::ContactEvent>(
-            "contact", {.units = "m", .doc = "Contact events; the first three onsets are the local frame's points.", .required = false})),
+            "contact", {.units = "m",
+                        .doc = "Contact events; the first three onsets are the local frame's points.",
+                        .required = false})),
         camera_to_robot_(DeclareOutput<rsoi::msg::Transform>(
             "camera_to_robot", {.units = "m", .doc = "Pose of the left camera in the robot frame, once fitted."})),
         local_to_robot_(DeclareOutput<rsoi::msg::Transform>(
-            "local_to_robot", {.units = "m", .doc = "Pose of the local tissue frame in the robot frame, once measured."})) {}
+            "local_to_robot",
+            {.units = "m", .doc = "Pose of the local tissue frame in the robot frame, once measured."})) {}
 
  protected:
   rsoi::CallbackReturn OnConfigure(const rsoi::Config& config) override {
@@ -132,7 +137,8 @@ class ToolRegistration final : public rsoi::Component {
 
   // The stereo model of the newest CameraInfo; a refused one is logged once and not used.
   void ReadCamera(const rsoi::msg::CameraInfo& c) {
-    if (model_ && c.k == info_.k && c.d == info_.d && c.r == info_.r && c.p == info_.p && c.baseline_m == info_.baseline_m) {
+    if (model_ && c.k == info_.k && c.d == info_.d && c.r == info_.r && c.p == info_.p &&
+        c.baseline_m == info_.baseline_m) {
       return;
     }
     const std::string why = rsoi::msg::StereoCameraModel::CheckLeft(c);
@@ -199,15 +205,18 @@ class ToolRegistration final : public rsoi::Component {
       const Eigen::Quaterniond q(fit_->transform.rotation());
       const Eigen::Vector3d t = fit_->transform.translation();
       std::fprintf(f,
-                   ",\n  \"camera_to_robot\": {\"translation\": [%.9g, %.9g, %.9g], \"rotation_xyzw\": [%.9g, %.9g, %.9g, %.9g]},"
+                   ",\n  \"camera_to_robot\": {\"translation\": [%.9g, %.9g, %.9g], \"rotation_xyzw\": [%.9g, %.9g, "
+                   "%.9g, %.9g]},"
                    "\n  \"rms_m\": %.6g,\n  \"max_m\": %.6g",
                    t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w(), fit_->rms_m, fit_->max_m);
     }
     if (local_) {
       const Eigen::Quaterniond q(local_->rotation());
       const Eigen::Vector3d t = local_->translation();
-      std::fprintf(f, ",\n  \"local_to_robot\": {\"translation\": [%.9g, %.9g, %.9g], \"rotation_xyzw\": [%.9g, %.9g, %.9g, %.9g]}",
-                   t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+      std::fprintf(
+          f,
+          ",\n  \"local_to_robot\": {\"translation\": [%.9g, %.9g, %.9g], \"rotation_xyzw\": [%.9g, %.9g, %.9g, %.9g]}",
+          t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
     }
     std::fprintf(f, "\n}\n");
     std::fclose(f);

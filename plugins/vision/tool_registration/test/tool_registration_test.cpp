@@ -34,14 +34,22 @@ class ToolRegistrationTest : public ::testing::Test {
     std::vector<msg::Transform> camera;
     std::vector<msg::Transform> local;
   };
-  Out Run(const json& waypoints, double duration, const json& palpations, const Eigen::Vector3d& origin, int width = 640) {
+  Out Run(const json& waypoints, double duration, const json& palpations, const Eigen::Vector3d& origin,
+          int width = 640) {
     json m = testing::DeploymentHarness::Manifest(duration);
     m["instances"] = {
-        {{"id", "camera"}, {"plugin", "stereo_camera_sim"},
-         {"config", {{"width", width}, {"height", width * 3 / 5}, {"phantom_origin_m", {origin.x(), origin.y(), origin.z()}}}}},
-        {{"id", "script"}, {"plugin", "test_palpation_script"},
-         {"config", {{"palpations", palpations}, {"waypoints", waypoints}, {"hold_s", 0.2},
-                     {"camera_translation", {0, 0, 0}}, {"camera_rotation_xyzw", {0, 0, 0, 1}}}}},
+        {{"id", "camera"},
+         {"plugin", "stereo_camera_sim"},
+         {"config",
+          {{"width", width}, {"height", width * 3 / 5}, {"phantom_origin_m", {origin.x(), origin.y(), origin.z()}}}}},
+        {{"id", "script"},
+         {"plugin", "test_palpation_script"},
+         {"config",
+          {{"palpations", palpations},
+           {"waypoints", waypoints},
+           {"hold_s", 0.2},
+           {"camera_translation", {0, 0, 0}},
+           {"camera_rotation_xyzw", {0, 0, 0, 1}}}}},
         {{"id", "reg"}, {"plugin", "tool_registration"}, {"config", json::object()}}};
     m["connections"] = {{{"from", "script.tool_pose"}, {"to", "camera.tool_pose"}},
                         {{"from", "script.tool_pose"}, {"to", "reg.tool_pose"}},
@@ -68,7 +76,8 @@ class ToolRegistrationTest : public ::testing::Test {
     }
     return w;
   }
-  testing::DeploymentHarness h_{{RSOI_PLUGIN_DIR, RSOI_TEST_PLUGIN_DIR, RSOI_SCRIPT_PLUGIN_DIR}, testing::CurrentTestName()};
+  testing::DeploymentHarness h_{{RSOI_PLUGIN_DIR, RSOI_TEST_PLUGIN_DIR, RSOI_SCRIPT_PLUGIN_DIR},
+                                testing::CurrentTestName()};
 };
 
 TEST_F(ToolRegistrationTest, RecoversTheCameraPoseFromTheTipSeenInTheStereoPair) {
@@ -100,10 +109,13 @@ TEST_F(ToolRegistrationTest, RecoversTheCameraPoseFromTheTipSeenInTheStereoPair)
 TEST_F(ToolRegistrationTest, TheLocalFrameComesFromTheFirstThreeDistinctContacts) {
   json p = json::array();
   // The second contact is a bounce on the first point: skipped.
-  const std::vector<Eigen::Vector3d> at = {{0.01, 0.02, 0.0}, {0.0102, 0.0201, 0.0}, {0.11, 0.02, 0.0}, {0.01, 0.1, 0.0},
-                                           {0.05, 0.05, 0.0}};
+  const std::vector<Eigen::Vector3d> at = {
+      {0.01, 0.02, 0.0}, {0.0102, 0.0201, 0.0}, {0.11, 0.02, 0.0}, {0.01, 0.1, 0.0}, {0.05, 0.05, 0.0}};
   for (std::size_t i = 0; i < at.size(); ++i) {
-    p.push_back({{"at", {at[i].x(), at[i].y(), at[i].z()}}, {"k", 5000}, {"from_s", 0.01 + 0.1 * static_cast<double>(i)}, {"to_s", 0.06 + 0.1 * static_cast<double>(i)}});
+    p.push_back({{"at", {at[i].x(), at[i].y(), at[i].z()}},
+                 {"k", 5000},
+                 {"from_s", 0.01 + 0.1 * static_cast<double>(i)},
+                 {"to_s", 0.06 + 0.1 * static_cast<double>(i)}});
   }
   const Out out = Run(json::array(), 0.6, p, Eigen::Vector3d::Zero(), 160);
   EXPECT_TRUE(out.camera.empty());  // no tool positions: no camera registration

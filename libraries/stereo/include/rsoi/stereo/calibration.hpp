@@ -16,9 +16,9 @@ namespace rsoi::stereo {
 
 /// One camera as ROS sensor_msgs/CameraInfo describes it (row-major arrays).
 struct CameraModel {
-  cv::Matx33d k = cv::Matx33d::eye();  ///< intrinsics of the raw image
-  std::vector<double> d;               ///< plumb_bob distortion (k1 k2 p1 p2 k3)
-  cv::Matx33d r = cv::Matx33d::eye();  ///< rectification rotation (raw camera -> rectified)
+  cv::Matx33d k = cv::Matx33d::eye();    ///< intrinsics of the raw image
+  std::vector<double> d;                 ///< plumb_bob distortion (k1 k2 p1 p2 k3)
+  cv::Matx33d r = cv::Matx33d::eye();    ///< rectification rotation (raw camera -> rectified)
   cv::Matx34d p = cv::Matx34d::zeros();  ///< projection of the rectified camera
 };
 
