@@ -8,6 +8,7 @@
 #include <string>
 
 #include <opencv2/imgproc.hpp>
+#include <rsoi/msg/camera_model.hpp>
 #include <rsoi/rsoi.hpp>
 
 #include "rsoi/stereo/reconstruction.hpp"
@@ -15,9 +16,9 @@
 namespace {
 
 using rsoi::stereo::MatcherKind;
-using rsoi::stereo::RectifiedCamera;
 using rsoi::stereo::Reconstruction;
 using rsoi::stereo::ReconstructionOptions;
+using rsoi::stereo::RectifiedCamera;
 
 int SgbmMode(const std::string& name) {
   if (name == "hh") return cv::StereoSGBM::MODE_HH;
@@ -41,7 +42,8 @@ ReconstructionOptions ReadOptions(const rsoi::Config& c) {
   m.lowpass_sigma = c.Get<double>("lowpass_sigma");
   m.prefilter_xsobel = c.Get<std::string>("prefilter") == "xsobel";
   m.prefilter_size = c.Get<int>("prefilter_size");
-  if (m.prefilter_size % 2 == 0) c.Fail("prefilter_size", "expected an odd number, got " + std::to_string(m.prefilter_size));
+  if (m.prefilter_size % 2 == 0)
+    c.Fail("prefilter_size", "expected an odd number, got " + std::to_string(m.prefilter_size));
   m.prefilter_cap = c.Get<int>("prefilter_cap");
   m.texture_threshold = c.Get<int>("texture_threshold");
   m.uniqueness_ratio = c.Get<int>("uniqueness_ratio");
@@ -82,7 +84,8 @@ class StereoReconstruction final : public rsoi::Component {
       : stereo_(DeclareInput<rsoi::msg::StereoImage>(
             "stereo", {.units = "", .doc = "Left/right images, rectified unless a calibration is configured."})),
         camera_info_(DeclareInput<rsoi::msg::CameraInfo>(
-            "camera_info", {.units = "px, m", .doc = "The rectified left camera and the baseline.", .required = false})),
+            "camera_info",
+            {.units = "px, m", .doc = "The rectified left camera and the baseline.", .required = false})),
         cloud_(DeclareOutput<rsoi::msg::PointCloud>(
             "cloud", {.units = "m", .doc = "ROI points in the left camera frame with rgb, row and col."})),
         disparity_(DeclareOutput<rsoi::msg::Image>(
@@ -124,11 +127,9 @@ class StereoReconstruction final : public rsoi::Component {
       for (double k : info.d) {
         if (k != 0.0) return Skip("camera_info has distortion: the pair is not rectified; configure \"calibration\"");
       }
-      try {
-        camera = RectifiedCamera::FromCameraInfo(info);
-      } catch (const std::invalid_argument& e) {
-        return Skip(e.what());
-      }
+      // P (not K) and the baseline of the SDK's stereo model; R^T back to the left camera frame.
+      if (auto why = rsoi::msg::StereoCameraModel::CheckLeft(info); !why.empty()) return Skip(why);
+      camera = RectifiedCamera::FromModel(rsoi::msg::StereoCameraModel::FromLeft(info));
     }
     cv::Mat left, right;
     if (auto why = Wrap(pair.left, left); !why.empty()) return Skip("left image: " + why);

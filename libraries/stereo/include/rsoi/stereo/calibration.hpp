@@ -16,9 +16,9 @@ namespace rsoi::stereo {
 
 /// One camera as ROS sensor_msgs/CameraInfo describes it (row-major arrays).
 struct CameraModel {
-  cv::Matx33d k = cv::Matx33d::eye();  ///< intrinsics of the raw image
-  std::vector<double> d;               ///< plumb_bob distortion (k1 k2 p1 p2 k3)
-  cv::Matx33d r = cv::Matx33d::eye();  ///< rectification rotation (raw camera -> rectified)
+  cv::Matx33d k = cv::Matx33d::eye();    ///< intrinsics of the raw image
+  std::vector<double> d;                 ///< plumb_bob distortion (k1 k2 p1 p2 k3)
+  cv::Matx33d r = cv::Matx33d::eye();    ///< rectification rotation (raw camera -> rectified)
   cv::Matx34d p = cv::Matx34d::zeros();  ///< projection of the rectified camera
 };
 
@@ -37,6 +37,8 @@ struct StereoCalibration {
 
   /// The left camera as a CameraInfo message (raw intrinsics and distortion, R1, P1, baseline).
   msg::CameraInfo LeftCameraInfo() const;
+  /// The right camera likewise (R2, P2 with P2(0,3) = -fx B).
+  msg::CameraInfo RightCameraInfo() const;
 };
 
 /// Writes `c` as JSON. Throws std::runtime_error when the file cannot be written.
