@@ -1,5 +1,5 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
-rsoi_add_plugin(lump_evaluation MANIFEST plugin.json SOURCES src/lump_evaluation.cpp
+rsoi_add_plugin(lump_evaluation MANIFEST plugin.json SOURCES src/lump_evaluation.cpp src/palpation_scores.cpp
                 LINK rsoi_phantom opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(lump_evaluation SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 add_dependencies(lump_evaluation rsoi_data)

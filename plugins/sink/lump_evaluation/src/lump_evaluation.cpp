@@ -16,6 +16,8 @@
 #include <rsoi/phantom/phantom.hpp>
 #include <rsoi/rsoi.hpp>
 
+#include "palpation_scores.hpp"
+
 namespace {
 
 struct Row {
@@ -38,9 +40,11 @@ class LumpEvaluation final : public rsoi::Component {
  public:
   LumpEvaluation()
       : map_values_(DeclareInput<rsoi::msg::Image>(
-            "map_values", {.units = "N/m^n, 1", .doc = "The stiffness map's texels (stiffness_map.map_values, 32FC2)."})),
+            "map_values",
+            {.units = "N/m^n, 1", .doc = "The stiffness map's texels (stiffness_map.map_values, 32FC2)."})),
         local_to_robot_(DeclareInput<rsoi::msg::Transform>(
-            "local_to_robot", {.units = "m", .doc = "Pose of the map's local frame in the robot frame.", .required = false})),
+            "local_to_robot",
+            {.units = "m", .doc = "Pose of the map's local frame in the robot frame.", .required = false})),
         estimate_(DeclareInput<rsoi::msg::TissueEstimate>(
             "estimate", {.units = "", .doc = "Tissue estimates (a queue), to count palpations.", .required = false})) {}
 
@@ -73,6 +77,13 @@ class LumpEvaluation final : public rsoi::Component {
     plot_file_ = config.Get<std::string>("plot_file");
     metrics_file_ = config.Get<std::string>("metrics_file");
     units_ = config.Get<std::string>("units");
+    fixed_threshold_ =
+        config.Has("fixed_threshold") ? std::optional<double>(config.Get<double>("fixed_threshold")) : std::nullopt;
+    palpations_file_ = config.Get<std::string>("palpations_file");
+    convergence_plot_file_ = config.Get<std::string>("convergence_plot_file");
+    const double x_c = config.Get<double>("stiffness_index_depth_m");
+    const double tolerance = config.Get<double>("settle_tolerance");
+    scores_.Configure(&*phantom_, origin_, sample_depth_, x_c, tolerance, level_);
     return rsoi::CallbackReturn::kSuccess;
   }
 
@@ -80,6 +91,7 @@ class LumpEvaluation final : public rsoi::Component {
     last_.reset();
     palpations_ = 0;
     in_contact_ = false;
+    scores_.Reset();
     local_ = Eigen::Isometry3d::Identity();
     return rsoi::CallbackReturn::kSuccess;
   }
@@ -97,6 +109,7 @@ class LumpEvaluation final : public rsoi::Component {
       while (estimate_.Read() == rsoi::ReadStatus::kNew) {
         const bool c = estimate_.value().in_contact;
         if (c && !in_contact_) ++palpations_;
+        scores_.Add(estimate_.value());
         in_contact_ = c;
       }
     }
@@ -146,11 +159,9 @@ class LumpEvaluation final : public rsoi::Component {
       }
     }
     const Eigen::Vector2d centre = phantom_->lump_center();
-    std::vector<Row> rows;
-    const int n = static_cast<int>(sweep_[2]);
-    for (int i = 0; i < n; ++i) {
+    auto row_at = [&](double threshold) {
       Row row;
-      row.threshold = sweep_[0] + (sweep_[1] - sweep_[0]) * i / (n - 1);
+      row.threshold = threshold;
       std::size_t a = 0;
       Eigen::Vector2d sum = Eigen::Vector2d::Zero();
       for (std::size_t t = 0; t < stiffness.size(); ++t) {
@@ -165,18 +176,29 @@ class LumpEvaluation final : public rsoi::Component {
         row.centroid = sum / static_cast<double>(row.detected);
         row.centroid_error = (*row.centroid - centre).norm();
       }
-      rows.push_back(row);
-    }
+      return row;
+    };
+    std::vector<Row> rows;
+    const int n = static_cast<int>(sweep_[2]);
+    for (int i = 0; i < n; ++i) rows.push_back(row_at(sweep_[0] + (sweep_[1] - sweep_[0]) * i / (n - 1)));
     std::size_t best = 0;
     for (std::size_t i = 1; i < rows.size(); ++i) {
       if (rows[i].tpr + rows[i].ppv > rows[best].tpr + rows[best].ppv) best = i;
     }
+    const std::optional<Row> fixed = fixed_threshold_ ? std::optional<Row>(row_at(*fixed_threshold_)) : std::nullopt;
     WriteCsv(rows);
     WritePlot(rows, best);
-    WriteMetrics(rows[best], lump_count, centre);
-    Log(rsoi::LogLevel::kInfo, "best threshold " + Num(rows[best].threshold) + ": TPR " + Num(rows[best].tpr) + ", PPV " +
-                                   Num(rows[best].ppv) + ", centroid error " + Num(rows[best].centroid_error) + " m over " +
-                                   std::to_string(palpations_) + " palpations");
+    scores_.WriteCsv(OutputPath(palpations_file_));
+    scores_.WritePlot(OutputPath(convergence_plot_file_));
+    WriteMetrics(rows[best], fixed, lump_count, centre);
+    Log(rsoi::LogLevel::kInfo, "best threshold " + Num(rows[best].threshold) + ": TPR " + Num(rows[best].tpr) +
+                                   ", PPV " + Num(rows[best].ppv) + ", centroid error " +
+                                   Num(rows[best].centroid_error) + " m over " + std::to_string(palpations_) +
+                                   " palpations");
+    if (fixed) {
+      Log(rsoi::LogLevel::kInfo, "fixed threshold " + Num(fixed->threshold) + ": TPR " + Num(fixed->tpr) + ", PPV " +
+                                     Num(fixed->ppv) + ", centroid error " + Num(fixed->centroid_error) + " m");
+    }
   }
 
   std::FILE* Open(const std::string& name, std::string* path) const {
@@ -197,16 +219,53 @@ class LumpEvaluation final : public rsoi::Component {
     std::fclose(f);
   }
 
-  void WriteMetrics(const Row& best, std::size_t lump_texels, const Eigen::Vector2d& centre) const {
+  static std::string RowJson(const Row& r) {
+    return "{\"threshold\": " + Num(r.threshold) + ", \"tpr\": " + Num(r.tpr) + ", \"ppv\": " + Num(r.ppv) +
+           ", \"centroid_error_m\": " + Num(r.centroid_error) + ", \"detected_texels\": " + std::to_string(r.detected) +
+           "}";
+  }
+
+  static std::string SpreadJson(const rsoi::lump_evaluation::Spread& soft, const rsoi::lump_evaluation::Spread& lump) {
+    return "{\"soft_median\": " + Num(Finite(soft.median)) + ", \"soft_max\": " + Num(Finite(soft.max)) +
+           ", \"lump_median\": " + Num(Finite(lump.median)) + ", \"lump_max\": " + Num(Finite(lump.max)) + "}";
+  }
+
+  static std::optional<double> Finite(double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; }
+
+  // The scores of every mapped palpation against the truth at its point (palpation_scores.hpp).
+  std::string PalpationJson() const {
+    using rsoi::lump_evaluation::Spread;
+    std::size_t soft_unsettled = 0;
+    std::size_t lump_unsettled = 0;
+    const Spread soft_k = scores_.Settled(false, false, &soft_unsettled);
+    const Spread lump_k = scores_.Settled(true, false, &lump_unsettled);
+    std::size_t ignored = 0;
+    const Spread soft_index = scores_.Settled(false, true, &ignored);
+    const Spread lump_index = scores_.Settled(true, true, &ignored);
+    return "  \"stiffness_index_error\": " + SpreadJson(scores_.IndexError(false), scores_.IndexError(true)) +
+           ",\n  \"stiffness_error\": " + SpreadJson(scores_.StiffnessError(false), scores_.StiffnessError(true)) +
+           ",\n  \"settle_tolerance\": " + Num(scores_.tolerance()) +
+           ",\n  \"stiffness_settled_s\": " + SpreadJson(soft_k, lump_k) +
+           ",\n  \"stiffness_index_settled_s\": " + SpreadJson(soft_index, lump_index) +
+           ",\n  \"mapped_palpations\": {\"soft\": " + std::to_string(soft_k.count) +
+           ", \"lump\": " + std::to_string(lump_k.count) + ", \"soft_unsettled\": " + std::to_string(soft_unsettled) +
+           ", \"lump_unsettled\": " + std::to_string(lump_unsettled) + "}";
+  }
+
+  void WriteMetrics(const Row& best, const std::optional<Row>& fixed, std::size_t lump_texels,
+                    const Eigen::Vector2d& centre) const {
     std::string path;
     std::FILE* f = Open(metrics_file_, &path);
-    std::fprintf(f,
-                 "{\n  \"tpr\": %.9g,\n  \"ppv\": %.9g,\n  \"centroid_error_m\": %s,\n  \"threshold\": %.9g,\n"
-                 "  \"palpations\": %llu,\n  \"lump_texels\": %zu,\n  \"detected_texels\": %zu,\n"
-                 "  \"texel_m\": %.9g,\n  \"lump_center_m\": [%.9g, %.9g],\n  \"detected_centroid_m\": %s\n}\n",
-                 best.tpr, best.ppv, Num(best.centroid_error).c_str(), best.threshold,
-                 static_cast<unsigned long long>(palpations_), lump_texels, best.detected, texel_, centre.x(), centre.y(),
-                 best.centroid ? ("[" + Num(best.centroid->x()) + ", " + Num(best.centroid->y()) + "]").c_str() : "null");
+    std::fprintf(
+        f,
+        "{\n  \"tpr\": %.9g,\n  \"ppv\": %.9g,\n  \"centroid_error_m\": %s,\n  \"threshold\": %.9g,\n"
+        "  \"palpations\": %llu,\n  \"lump_texels\": %zu,\n  \"detected_texels\": %zu,\n"
+        "  \"texel_m\": %.9g,\n  \"lump_center_m\": [%.9g, %.9g],\n  \"detected_centroid_m\": %s,\n"
+        "  \"best\": %s,\n  \"fixed\": %s,\n%s\n}\n",
+        best.tpr, best.ppv, Num(best.centroid_error).c_str(), best.threshold,
+        static_cast<unsigned long long>(palpations_), lump_texels, best.detected, texel_, centre.x(), centre.y(),
+        best.centroid ? ("[" + Num(best.centroid->x()) + ", " + Num(best.centroid->y()) + "]").c_str() : "null",
+        RowJson(best).c_str(), fixed ? RowJson(*fixed).c_str() : "null", PalpationJson().c_str());
     std::fclose(f);
   }
 
@@ -252,14 +311,14 @@ class LumpEvaluation final : public rsoi::Component {
       cv::line(img, {X(p.threshold), Y(p.tpr)}, {X(q.threshold), Y(q.tpr)}, tpr_c, 2, cv::LINE_AA);
       cv::line(img, {X(p.threshold), Y(p.ppv)}, {X(q.threshold), Y(q.ppv)}, ppv_c, 2, cv::LINE_AA);
       if (p.centroid_error && q.centroid_error) {
-        cv::line(img, {X(p.threshold), Y(*p.centroid_error / e_max)}, {X(q.threshold), Y(*q.centroid_error / e_max)}, err_c,
-                 1, cv::LINE_AA);
+        cv::line(img, {X(p.threshold), Y(*p.centroid_error / e_max)}, {X(q.threshold), Y(*q.centroid_error / e_max)},
+                 err_c, 1, cv::LINE_AA);
       }
     }
     cv::line(img, {X(rows[best].threshold), t}, {X(rows[best].threshold), h - b}, cv::Scalar(0, 160, 0), 1);
     char legend[160];
-    std::snprintf(legend, sizeof legend, "best %.4g: TPR %.2f  PPV %.2f  error %s mm", rows[best].threshold, rows[best].tpr,
-                  rows[best].ppv,
+    std::snprintf(legend, sizeof legend, "best %.4g: TPR %.2f  PPV %.2f  error %s mm", rows[best].threshold,
+                  rows[best].tpr, rows[best].ppv,
                   rows[best].centroid_error ? Num(*rows[best].centroid_error * 1000.0).substr(0, 5).c_str() : "-");
     text(legend, {l + 10, t + 20}, 0.5);
     cv::putText(img, "TPR", {l + 10, t + 42}, cv::FONT_HERSHEY_SIMPLEX, 0.5, tpr_c, 2);
@@ -287,6 +346,10 @@ class LumpEvaluation final : public rsoi::Component {
   std::string plot_file_;
   std::string metrics_file_;
   std::string units_;
+  std::optional<double> fixed_threshold_;
+  std::string palpations_file_;
+  std::string convergence_plot_file_;
+  rsoi::lump_evaluation::PalpationScores scores_;
 
   std::optional<rsoi::msg::Image> last_;
   Eigen::Isometry3d local_ = Eigen::Isometry3d::Identity();
