@@ -14,6 +14,7 @@ void ContactSession::Configure(const AxisConfig& config) {
 void ContactSession::Reset() {
   in_contact_ = false;
   direction_ = config_.push_direction;
+  force_sum_.setZero();
   sample_ = {};
 }
 
@@ -24,13 +25,19 @@ SessionEvent ContactSession::Update(bool contact, const Eigen::Vector3d& p, cons
     location_ = p;
     const double magnitude = force.norm();
     direction_ = config_.from_force_at_contact && magnitude >= config_.min_force_n ? Eigen::Vector3d(-force / magnitude)
-                                                                                    : config_.push_direction;
+                                                                                   : config_.push_direction;
     in_contact_ = true;
+    force_sum_.setZero();
     event = SessionEvent::kOnset;
   } else if (!contact && in_contact_) {
     return Release();
   }
   if (!in_contact_) return event;
+  if (config_.follow_force) {
+    force_sum_ += force;
+    const double magnitude = force_sum_.norm();
+    if (magnitude >= config_.min_force_n) direction_ = -force_sum_ / magnitude;
+  }
   sample_.x = (p - location_).dot(direction_);
   sample_.xdot = v.dot(direction_);
   sample_.f = -force.dot(direction_);

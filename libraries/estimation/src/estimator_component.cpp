@@ -11,7 +11,8 @@ EstimatorComponent::EstimatorComponent(std::string model, std::vector<std::strin
       velocity_(DeclareInput<msg::Twist>("velocity", {.units = "m/s", .doc = "Tool-tip velocity in the robot frame."})),
       force_(DeclareInput<msg::Wrench>("force", {.units = "N", .doc = "Measured force on the tool."})),
       contact_(DeclareInput<msg::ContactEvent>("contact", {.units = "m", .doc = "Contact onset and release."})),
-      estimate_(DeclareOutput<msg::TissueEstimate>("estimate", {.units = "SI", .doc = "Tissue parameters, every tick."})) {
+      estimate_(
+          DeclareOutput<msg::TissueEstimate>("estimate", {.units = "SI", .doc = "Tissue parameters, every tick."})) {
   msg_.model = std::move(model);
   msg_.parameters.assign(parameter_names.size(), 0.0);
   msg_.parameter_names = std::move(parameter_names);
@@ -22,11 +23,13 @@ CallbackReturn EstimatorComponent::OnConfigure(const Config& config) {
   axis.push_direction = config.Get<Eigen::Vector3d>("palpation_axis");
   if (!(axis.push_direction.norm() > 1e-9)) config.Fail("palpation_axis", "expected a non-zero vector, got [0, 0, 0]");
   axis.from_force_at_contact = config.Get<bool>("axis_from_force_at_contact");
+  axis.follow_force = config.Get<bool>("axis_follows_force");
   session_.Configure(axis);
   x_c_ = config.Get<double>("stiffness_index_depth_m");
   if (!(x_c_ > 0.0)) config.Fail("stiffness_index_depth_m", "expected a depth > 0 m, got " + std::to_string(x_c_));
   const double threshold = config.Get<double>("convergence_threshold");
-  if (!(threshold > 0.0)) config.Fail("convergence_threshold", "expected a number > 0, got " + std::to_string(threshold));
+  if (!(threshold > 0.0))
+    config.Fail("convergence_threshold", "expected a number > 0, got " + std::to_string(threshold));
   const double window = config.Get<double>("convergence_window_s");
   if (!(window > 0.0)) config.Fail("convergence_window_s", "expected a duration > 0 s, got " + std::to_string(window));
   convergence_.Configure(threshold, static_cast<std::uint64_t>(std::ceil(window / dt() - 1e-9)));
@@ -51,8 +54,8 @@ CallbackReturn EstimatorComponent::OnActivate() {
 }
 
 StepResult EstimatorComponent::OnStep() {
-  const bool fresh = IsFresh(position_.Read()) & IsFresh(velocity_.Read()) & IsFresh(force_.Read()) &
-                     IsFresh(contact_.Read());
+  const bool fresh =
+      IsFresh(position_.Read()) & IsFresh(velocity_.Read()) & IsFresh(force_.Read()) & IsFresh(contact_.Read());
   if (!fresh) {
     if (session_.in_contact()) ++counters_.lost_inputs;
     Release();

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -42,6 +43,26 @@ TEST(ContactSession, TheAxisCanComeFromTheForceAtContact) {
   s.Release();
   s.Update(true, V::Zero(), V::Zero(), V(0, 0, 0.001));  // too small: the fixed axis
   EXPECT_EQ(s.direction(), V(0, 0, -1));
+}
+
+TEST(ContactSession, TheAxisCanFollowTheSummedForceAlongASlope) {
+  // A surface tilted by 30 degrees about y (normal (sin 30, 0, cos 30)); the tool is pushed
+  // straight down and slides 1 mm down the slope. Along the normal the indentation is what the
+  // tissue feels; the vertical axis would read cos 30 of it and less than the normal force.
+  ContactSession s;
+  AxisConfig a;
+  a.follow_force = true;
+  s.Configure(a);
+  const V normal(0.5, 0, std::sqrt(3.0) / 2.0);
+  EXPECT_EQ(s.Update(true, V::Zero(), V::Zero(), 0.05 * normal + V(0.004, -0.003, 0)), SessionEvent::kOnset);
+  EXPECT_GT((s.direction() + normal).norm(), 1e-3) << "onset noise tilts the first estimate";
+  const V slide = V(std::sqrt(3.0) / 2.0, 0, -0.5) * 0.001;  // along the surface, downhill
+  const V indent = -normal * 0.002;
+  for (int k = 1; k <= 200; ++k)
+    s.Update(true, indent * (k / 200.0) + slide * (k / 200.0), V::Zero(), normal * (0.005 * k));
+  EXPECT_LT((s.direction() + normal).norm(), 1e-3);
+  EXPECT_NEAR(s.indentation().x, 0.002, 2e-6) << "sliding along the surface is not indentation";
+  EXPECT_NEAR(s.indentation().f, 1.0, 1e-3);
 }
 
 TEST(ContactSession, AZeroDirectionIsRefused) {
