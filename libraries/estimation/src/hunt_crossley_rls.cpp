@@ -15,6 +15,8 @@ void HuntCrossleyRls::Configure(const HuntCrossleySettings& s) {
   require(s.p0_1.minCoeff() > 0.0 && s.p0_2 > 0.0, "p0: expected a number > 0");
   require(s.unit_m > 0.0, "working_unit_m: expected a length > 0");
   require(s.offset_samples >= 1, "offset_samples: expected an integer >= 1");
+  require(!s.warm_start || s.compensate_contact_offset, "warm_start: needs compensate_contact_offset");
+  require(!s.warm_start || s.k > 0.0, "warm_start: needs an initial k > 0");
   require(s.n_min > 0.0 && s.n_min < s.n_max, "n_range: expected 0 < min < max");
   require(s.n >= s.n_min && s.n <= s.n_max, "initial n: expected a value inside n_range");
   require(std::isfinite(s.a0) && std::isfinite(s.k) && std::isfinite(s.lambda), "initial: expected finite numbers");
@@ -23,6 +25,7 @@ void HuntCrossleyRls::Configure(const HuntCrossleySettings& s) {
   const double lambda_w = s.lambda * std::pow(s.unit_m, s.n + 1.0);
   gamma1_.Configure(s.beta1, Eigen::Vector3d(s.a0, k_w, lambda_w), s.p0_1);
   gamma1_.BoundCovariance(s.p0_1.sum());
+  damping_ratio_ = s.k > 0.0 ? lambda_w / k_w : 0.0;
   gamma2_.Configure(s.beta2, Eigen::Matrix<double, 1, 1>(s.n), s.p0_2);
   Reset();
 }
@@ -43,17 +46,28 @@ void HuntCrossleyRls::UpdateOffset(const Indentation& s) {
   const double pushing = s.f - t[0];
   if (!(resistance > 0.0) || !(pushing > 0.0)) return;
   const double x = s.x / s_.unit_m;
+  const double x_dot = s.xdot / s_.unit_m;
   const double implied = std::pow(pushing / resistance, 1.0 / gamma2_.theta()[0]) - x;
   offset_sum_ += implied > 0.0 ? implied : 0.0;
   ++offset_count_;
   x0_ = offset_sum_ / offset_count_;
-  const double g = std::pow(std::max(s.f - s_.a0, 0.0), 1.0 / s_.n);
+  // The damping factor (1 + r xdot), r = lambda / k of the initial values, is divided out: the
+  // slave decelerates after impact, and a slope falling with xdot overestimated x0 (k ~5 % low).
+  const double damping = 1.0 + damping_ratio_ * x_dot;
+  const double g = damping > 0.0 ? std::pow(std::max(s.f - s_.a0, 0.0) / damping, 1.0 / s_.n) : 0.0;
   fit_ += Eigen::Vector4d(x, g, x * g, x * x);
   if (offset_count_ < s_.offset_samples) return;
   const double m = offset_count_;
   const double slope = (m * fit_[2] - fit_[0] * fit_[1]) / (m * fit_[3] - fit_[0] * fit_[0]);
   const double intercept = (fit_[1] - slope * fit_[0]) / m;
-  if (slope > 0.0 && intercept >= 0.0 && std::isfinite(intercept / slope)) x0_ = intercept / slope;
+  if (!(slope > 0.0 && intercept >= 0.0 && std::isfinite(intercept / slope))) return;
+  x0_ = intercept / slope;
+  if (!s_.warm_start) return;
+  // slope^n = k, the damping factor having been divided out; lambda = r k.
+  const double k = std::pow(slope, s_.n);
+  if (!(k > 0.0) || !std::isfinite(k)) return;
+  gamma1_.Restart(Eigen::Vector3d(gamma1_.initial()[0], k, damping_ratio_ * k));
+  ++skips_.warm_starts;
 }
 
 ModelUpdate HuntCrossleyRls::Update(const Indentation& s) {

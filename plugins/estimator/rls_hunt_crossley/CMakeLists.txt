@@ -8,7 +8,7 @@ if(TARGET rls_hunt_crossley_test)
                    force_sensor)
   target_include_directories(rls_hunt_crossley_test PRIVATE ${PROJECT_SOURCE_DIR}/libraries/estimation/test)
   target_include_directories(rls_hunt_crossley_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-  target_link_libraries(rls_hunt_crossley_test PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+  target_link_libraries(rls_hunt_crossley_test PRIVATE opencv_core opencv_imgproc opencv_imgcodecs rsoi_phantom)
   target_compile_definitions(rls_hunt_crossley_test PRIVATE RSOI_PHANTOM_DIR="${PROJECT_SOURCE_DIR}/manifests/phantoms"
                              RSOI_FIGURE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 endif()

@@ -40,6 +40,7 @@ class RlsHuntCrossley final : public rsoi::estimation::ModelEstimator<HuntCrossl
     s.min_log_depth_m = config.Get<double>("min_log_depth_m");
     s.compensate_contact_offset = config.Get<bool>("compensate_contact_offset");
     s.offset_samples = config.Get<int>("offset_samples");
+    s.warm_start = config.Get<bool>("warm_start");
     if (!(s.n >= s.n_min && s.n <= s.n_max)) {
       config.Fail("initial", "expected n inside n_range [" + std::to_string(s.n_min) + ", " + std::to_string(s.n_max) +
                                  "], got " + std::to_string(s.n));
@@ -53,7 +54,8 @@ class RlsHuntCrossley final : public rsoi::estimation::ModelEstimator<HuntCrossl
   std::string Summary() const override {
     const auto& k = model_.skips();
     return std::to_string(k.not_indented) + " update(s) skipped at x <= 0, " + std::to_string(k.log_guard) +
-           " Gamma2 update(s) skipped by the log guard, " + std::to_string(k.n_clamped) + " n clamp(s)";
+           " Gamma2 update(s) skipped by the log guard, " + std::to_string(k.n_clamped) + " n clamp(s), " +
+           std::to_string(k.warm_starts) + " warm start(s)";
   }
 };
 

@@ -13,9 +13,10 @@
 /// Contact offset: the contact detector fires only once the force has risen above its threshold,
 /// so the tool is already x0 into the tissue at "contact". With `compensate_contact_offset` the
 /// indentation used is x + x0. x0 comes from the first `offset_samples` samples of the palpation:
-/// with the initial n, g = (f - a0)^(1/n) = (k + lambda xdot)^(1/n) (x + x0) is linear in x, so a
-/// straight-line fit g = c (x + x0) gives x0 = intercept / slope without knowing k (the damping
-/// factor is constant while the approach speed is). Until the window is full, x0 is the mean of
+/// with the initial n and the initial ratio r = lambda / k (the tissue's damping time scale, the
+/// same for soft tissue and lump in the phantom), g = ((f - a0) / (1 + r xdot))^(1/n) = k^(1/n)
+/// (x + x0) is linear in x, so a straight-line fit g = c (x + x0) gives x0 = intercept / slope
+/// without knowing k, even while the tool decelerates after the impact. Until the window is full, x0 is the mean of
 /// the depths the samples imply with the current estimates, ((f - a0)/(k + lambda xdot))^(1/n) - x;
 /// if the fit fails (slope <= 0 or x0 < 0) that mean is kept. x0 is then held for the palpation.
 /// (The onset sample alone is biased: the contact rule fires preferentially on a positive noise
@@ -23,6 +24,9 @@
 ///
 /// Gamma1's covariance is bounded to trace(P0): while the tool is held still the lambda direction
 /// is not excited, and forgetting would otherwise wind P up until noise throws k about.
+///
+/// Warm start (`warm_start`): the x0 fit's slope also gives the effective stiffness over its
+/// window, from which Gamma1 restarts (near the truth, whatever the initial k), see the setting.
 ///
 /// Guards: x + x0 <= 0 skips both updates (nothing indented); Gamma2 is skipped while
 /// x + x0 <= `min_log_depth` or (f - a0) / (k + lambda xdot) <= 0; n is clamped to `n_range`.
@@ -43,8 +47,9 @@ struct HuntCrossleySettings {
   double n = 1.5;
   double beta1 = 0.98;
   double beta2 = 0.98;
-  Eigen::Vector3d p0_1 = Eigen::Vector3d::Constant(100.0);  ///< diagonal of P0 of Gamma1 [a0, k, lambda] (working units)
-  double p0_2 = 100.0;  ///< P0 of Gamma2
+  Eigen::Vector3d p0_1 =
+      Eigen::Vector3d::Constant(100.0);  ///< diagonal of P0 of Gamma1 [a0, k, lambda] (working units)
+  double p0_2 = 100.0;                   ///< P0 of Gamma2
   double unit_m = 0.01;
   /// Gamma2 waits until the indentation exceeds this: over a shallow, narrow range of log x a
   /// wrong initial k is absorbed into n (the pair then never recovers, see the tests); until then
@@ -54,6 +59,9 @@ struct HuntCrossleySettings {
   double n_max = 3.0;
   bool compensate_contact_offset = true;
   int offset_samples = 50;
+  /// Warm start (needs compensate_contact_offset): when the x0 fit completes, its slope c gives
+  /// k = c^n; Gamma1 restarts from that k, lambda = r k (r = the initial lambda / k) and P0.
+  bool warm_start = false;
 };
 
 class HuntCrossleyRls {
@@ -63,6 +71,7 @@ class HuntCrossleyRls {
     std::uint64_t not_indented = 0;  ///< both estimators skipped
     std::uint64_t log_guard = 0;     ///< Gamma2 skipped
     std::uint64_t n_clamped = 0;
+    std::uint64_t warm_starts = 0;
   };
 
   /// Throws std::invalid_argument naming the bad setting.
@@ -86,6 +95,7 @@ class HuntCrossleyRls {
   double offset_sum_ = 0.0;
   int offset_count_ = 0;
   Eigen::Vector4d fit_ = Eigen::Vector4d::Zero();  // sums of x, g, x g, x^2 for the x0 fit
+  double damping_ratio_ = 0.0;                     // initial lambda / k (working units, s per unit)
   Skips skips_;
 };
 

@@ -53,6 +53,12 @@ class Rls {
   }
   /// Bounds trace(P) (default: unbounded, as the dissertation's RLS).
   void BoundCovariance(double max_trace) { max_trace_ = max_trace; }
+  /// Restarts from `theta` with P = P0 (a warm start).
+  void Restart(const Vector& theta) {
+    theta_ = theta;
+    p_ = p0_.asDiagonal();
+  }
+  const Vector& initial() const { return theta0_; }
   /// Overwrites one parameter (the coupled Hunt-Crossley estimators clamp theirs).
   void Set(int i, double value) { theta_[i] = value; }
 
