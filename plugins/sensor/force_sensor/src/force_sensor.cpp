@@ -1,9 +1,12 @@
 // force_sensor: an ATI Nano17-like force sensor on the true wrench (bias, seeded Gaussian noise,
-// quantisation, saturation) and the dissertation's contact rule (2.3): contact while the product
-// of the previous and current force along the palpation axis exceeds 0.002 N^2.
+// quantisation, saturation) and contact detection: by default debounced with hysteresis (onset
+// once the force along the palpation axis stays above contact_on_n, release once it stays below
+// contact_off_n, each for contact_debounce_samples samples); or the dissertation's rule (2.3),
+// contact while the product of the previous and current force exceeds 0.002 N^2.
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 
 #include <rsoi/rsoi.hpp>
 
@@ -30,6 +33,18 @@ class ForceSensor final : public rsoi::Component {
     if (!(axis_.norm() > 1e-9)) config.Fail("palpation_axis", "expected a non-zero vector, got [0, 0, 0]");
     axis_.normalize();
     threshold_ = config.Get<double>("contact_threshold_n2");
+    const std::string rule = config.Get<std::string>("contact_rule");
+    if (rule != "hysteresis" && rule != "product") {
+      config.Fail("contact_rule", "expected \"hysteresis\" or \"product\", got \"" + rule + "\"");
+    }
+    hysteresis_ = rule == "hysteresis";
+    on_n_ = config.Get<double>("contact_on_n");
+    off_n_ = config.Get<double>("contact_off_n");
+    if (!(off_n_ < on_n_)) {
+      config.Fail("contact_off_n", "expected a force below contact_on_n (" + std::to_string(on_n_) + " N), got " +
+                                       std::to_string(off_n_) + " N");
+    }
+    debounce_ = config.Get<int>("contact_debounce_samples");
     seed_ = config.Get<std::uint64_t>("seed", seed());
     wrench_msg_.header.frame_id = contact_msg_.header.frame_id = config.Get<std::string>("frame_id");
     return rsoi::CallbackReturn::kSuccess;
@@ -40,6 +55,7 @@ class ForceSensor final : public rsoi::Component {
     gauss_.reset();
     previous_axial_ = 0.0;
     in_contact_ = false;
+    run_ = 0;
     contact_msg_.location.setZero();
     return rsoi::CallbackReturn::kSuccess;
   }
@@ -50,12 +66,13 @@ class ForceSensor final : public rsoi::Component {
     const rsoi::msg::Wrench& t = truth_.value();
     const bool usable = fresh && t.force.allFinite() && t.torque.allFinite();
     Eigen::Vector3d f = usable ? t.force : Eigen::Vector3d::Zero();
-    for (int i = 0; i < 3; ++i) f[i] = Measure(f[i] + bias_[i] + (noise_[i] > 0 ? noise_[i] * gauss_(rng_) : 0.0), range_[i]);
+    for (int i = 0; i < 3; ++i)
+      f[i] = Measure(f[i] + bias_[i] + (noise_[i] > 0 ? noise_[i] * gauss_(rng_) : 0.0), range_[i]);
     const double axial = f.dot(axis_);
-    const bool touching = previous_axial_ * axial > threshold_;
+    const bool touching = Detect(axial);
     if (touching && !in_contact_) {
-      contact_msg_.location = pose_fresh && tool_pose_.value().position.allFinite() ? tool_pose_.value().position
-                                                                                      : Eigen::Vector3d::Zero();
+      contact_msg_.location =
+          pose_fresh && tool_pose_.value().position.allFinite() ? tool_pose_.value().position : Eigen::Vector3d::Zero();
     }
     in_contact_ = touching;
     previous_axial_ = axial;
@@ -66,10 +83,22 @@ class ForceSensor final : public rsoi::Component {
   void OnSafeState() override {
     in_contact_ = false;
     previous_axial_ = 0.0;
+    run_ = 0;
     Publish(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0);
   }
 
  private:
+  // The contact flag after this sample. Hysteresis: a change needs `debounce_` consecutive samples
+  // beyond the other threshold (above on_n_ to start, below off_n_ to end).
+  bool Detect(double axial) {
+    if (!hysteresis_) return previous_axial_ * axial > threshold_;
+    const bool beyond = in_contact_ ? axial < off_n_ : axial > on_n_;
+    run_ = beyond ? run_ + 1 : 0;
+    if (run_ < debounce_) return in_contact_;
+    run_ = 0;
+    return !in_contact_;
+  }
+
   // Quantised to the resolution and clipped to the range, as the DAQ reports it.
   double Measure(double f, double range) const {
     const double q = resolution_ > 0.0 ? resolution_ * std::round(f / resolution_) : f;
@@ -98,6 +127,11 @@ class ForceSensor final : public rsoi::Component {
   Eigen::Vector3d axis_ = Eigen::Vector3d::UnitZ();
   double resolution_ = 0.0;
   double threshold_ = 0.002;
+  bool hysteresis_ = true;
+  double on_n_ = 0.045;
+  double off_n_ = 0.02;
+  int debounce_ = 2;
+  int run_ = 0;
   std::uint64_t seed_ = 0;
   std::mt19937_64 rng_;
   std::normal_distribution<double> gauss_{0.0, 1.0};

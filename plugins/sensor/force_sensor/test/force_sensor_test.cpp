@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -12,6 +13,15 @@ using nlohmann::json;
 
 // A clean sensor: no noise, bias or quantisation, so its output is the truth.
 const json kClean = {{"noise_std_n", {0, 0, 0}}, {"resolution_n", 0}};
+// The same with the dissertation's product rule.
+const json kCleanProduct = {{"noise_std_n", {0, 0, 0}}, {"resolution_n", 0}, {"contact_rule", "product"}};
+
+// Rising edges of the contact flag.
+int Episodes(const std::vector<msg::ContactEvent>& c) {
+  int n = 0;
+  for (std::size_t k = 0; k < c.size(); ++k) n += c[k].in_contact && (k == 0 || !c[k - 1].in_contact) ? 1 : 0;
+  return n;
+}
 
 class ForceSensorTest : public ::testing::Test {
  protected:
@@ -46,7 +56,7 @@ class ForceSensorTest : public ::testing::Test {
 };
 
 TEST_F(ForceSensorTest, ContactFiresExactlyWhenTheProductCrosses0002) {
-  const Trace t = Run(Ramp(0.5), kClean, 0.2);  // f = 0.5 N/s * t; sqrt(0.002) N is reached near 89 ms
+  const Trace t = Run(Ramp(0.5), kCleanProduct, 0.2);  // f = 0.5 N/s * t; sqrt(0.002) N is reached near 89 ms
   ASSERT_EQ(t.wrench.size(), 200u);
   std::size_t onset = 0;
   for (std::size_t k = 1; k < t.wrench.size(); ++k) {
@@ -62,13 +72,67 @@ TEST_F(ForceSensorTest, ContactFiresExactlyWhenTheProductCrosses0002) {
 }
 
 TEST_F(ForceSensorTest, TheContactRuleIsStrict) {
-  json cfg = kClean;
+  json cfg = kCleanProduct;
   cfg["contact_threshold_n2"] = 0.0625;  // 0.25^2, exact in binary
   for (const auto& c : Run(Constant(0.25), cfg, 0.01).contact) EXPECT_FALSE(c.in_contact);
   const Trace above = Run(Constant(0.2501), cfg, 0.01);
   EXPECT_FALSE(above.contact[0].in_contact);  // no previous sample yet
   EXPECT_TRUE(above.contact[1].in_contact);
   EXPECT_DOUBLE_EQ(above.contact[1].normal_force, 0.2501);
+}
+
+// A ramp of 0.05 N/s through the contact threshold, up from 0 and down from 0.1 N, with the
+// sensor's default noise (3 mN) and quantisation (1/320 N): the force lingers about 0.1 s within a
+// noise standard deviation of the threshold, where the product rule flickers.
+TEST_F(ForceSensorTest, HysteresisGivesOneContactEpisodeOnANoisyRampWhereTheProductRuleChatters) {
+  const json up = Ramp(0.05);
+  const json down = {{"shape", "ramp"}, {"amplitude", {0, 0, -0.05}}, {"offset", {0, 0, 0.1}}};
+  const json product = {{"contact_rule", "product"}, {"seed", 11}};
+  const json hysteresis = {{"seed", 11}};  // the default rule
+  const int product_up = Episodes(Run(up, product, 2.0).contact);
+  const int product_down = Episodes(Run(down, product, 2.0).contact);
+  const Trace h_up = Run(up, hysteresis, 2.0);
+  const Trace h_down = Run(down, hysteresis, 2.0);
+  std::printf("contact episodes on a noisy ramp: product rule %d up, %d down; hysteresis %d up, %d down\n", product_up,
+              product_down, Episodes(h_up.contact), Episodes(h_down.contact));
+  EXPECT_GT(product_up, 1);
+  EXPECT_GT(product_down, 1);
+  EXPECT_EQ(Episodes(h_up.contact), 1);
+  EXPECT_EQ(Episodes(h_down.contact), 1);
+  EXPECT_TRUE(h_up.contact.back().in_contact);
+  EXPECT_FALSE(h_down.contact.back().in_contact);
+  // Onset near 0.045 N on the way up; release near 0.02 N on the way down.
+  for (std::size_t k = 1; k < h_up.contact.size(); ++k) {
+    if (h_up.contact[k].in_contact && !h_up.contact[k - 1].in_contact) {
+      EXPECT_NEAR(static_cast<double>(k) * 1e-3 * 0.05, 0.045, 0.012);
+    }
+  }
+  for (std::size_t k = 1; k < h_down.contact.size(); ++k) {
+    if (!h_down.contact[k].in_contact && h_down.contact[k - 1].in_contact) {
+      EXPECT_NEAR(0.1 - static_cast<double>(k) * 1e-3 * 0.05, 0.02, 0.012);
+    }
+  }
+}
+
+TEST_F(ForceSensorTest, HysteresisNeedsTheDebounceSamplesBeyondTheThreshold) {
+  json cfg = kClean;
+  cfg["contact_debounce_samples"] = 5;
+  const Trace t = Run(Constant(0.05), cfg, 0.01);
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_FALSE(t.contact[k].in_contact) << k;
+  EXPECT_TRUE(t.contact[4].in_contact) << "the fifth sample above the threshold";
+}
+
+TEST_F(ForceSensorTest, AReleaseThresholdNotBelowTheOnsetIsRefused) {
+  json m = testing::DeploymentHarness::Manifest(0.01);
+  m["instances"] = {{{"id", "src"}, {"plugin", "signal_source"}, {"config", Constant(0.0)}},
+                    {{"id", "ft"}, {"plugin", "force_sensor"}, {"config", {{"contact_off_n", 0.05}}}}};
+  m["connections"] = {{{"from", "src.wrench"}, {"to", "ft.truth"}}};
+  auto& d = h_.Create(m);
+  EXPECT_EQ(d.Run(), framework::ExitCode::kSetup);
+  const std::string error = d.FindInstance("ft")->stats().last_error;
+  EXPECT_NE(error.find("contact_off_n: expected a force below contact_on_n (0.045000 N), got 0.050000 N"),
+            std::string::npos)
+      << error;
 }
 
 TEST_F(ForceSensorTest, PalpationAxisSelectsTheForceComponent) {
@@ -85,7 +149,8 @@ TEST_F(ForceSensorTest, ContactLocationIsTheToolPositionAtOnset) {
 }
 
 TEST_F(ForceSensorTest, BiasNoiseAndResolutionAreNano17Like) {
-  const json cfg = {{"bias_n", {0.05, 0, 0}}, {"noise_std_n", {0.01, 0.01, 0.01}}, {"resolution_n", 0.003125}, {"seed", 3}};
+  const json cfg = {
+      {"bias_n", {0.05, 0, 0}}, {"noise_std_n", {0.01, 0.01, 0.01}}, {"resolution_n", 0.003125}, {"seed", 3}};
   const Trace a = Run(Constant(1.0), cfg, 1.0);
   const Trace b = Run(Constant(1.0), cfg, 1.0);
   double sum = 0;
@@ -108,10 +173,13 @@ TEST_F(ForceSensorTest, SaturatesAtTheRange) {
 
 TEST_F(ForceSensorTest, StaleTruthReadsAsNoLoadAndEndsContact) {
   json m = testing::DeploymentHarness::Manifest(0.1);
-  m["instances"] = {{{"id", "src"}, {"plugin", "signal_source"}, {"config", Constant(1.0)}},
-                    {{"id", "ft"}, {"plugin", "force_sensor"}, {"config", {{"bias_n", {0, 0, 0.01}}, {"noise_std_n", {0, 0, 0}}}}}};
+  m["instances"] = {
+      {{"id", "src"}, {"plugin", "signal_source"}, {"config", Constant(1.0)}},
+      {{"id", "ft"}, {"plugin", "force_sensor"}, {"config", {{"bias_n", {0, 0, 0.01}}, {"noise_std_n", {0, 0, 0}}}}}};
   m["connections"] = {{{"from", "src.wrench"}, {"to", "ft.truth"}, {"max_age", 0.005}}};
-  m["modes"] = {{"initial", "on"}, {"sets", {{"on", {"src"}}, {"off", json::array()}}}, {"schedule", {{{"at", 0.05}, {"mode", "off"}}}}};
+  m["modes"] = {{"initial", "on"},
+                {"sets", {{"on", {"src"}}, {"off", json::array()}}},
+                {"schedule", {{{"at", 0.05}, {"mode", "off"}}}}};
   auto& d = h_.Create(m);
   auto& w = h_.Tap(d, "ft", "wrench");
   auto& c = h_.Tap(d, "ft", "contact");
