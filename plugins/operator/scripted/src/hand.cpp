@@ -4,7 +4,14 @@
 #include <cmath>
 #include <numbers>
 
-namespace rsoi::detail {
+namespace rsoi::scripted_operator {
+namespace {
+
+// Rate (1/s) at which a closed-loop indentation corrects the tool's depth error: slow against
+// the master-slave loop's own dynamics, fast against an indentation of a fifth of a second.
+constexpr double kToolCorrectionPerS = 30.0;
+
+}  // namespace
 
 void ScriptRunner::Start(const Eigen::Vector3d& handle) {
   started_ = true;
@@ -32,7 +39,8 @@ Eigen::Vector3d ScriptRunner::FreeOffset(const Segment& s, double t) const {
   const double window = std::pow(std::sin(std::numbers::pi * std::clamp(t / s.duration_s, 0.0, 1.0)), 2);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (int k = 0; k < 3; ++k) {
-    for (int a = 0; a < 3; ++a) sum[a] += std::sin(2.0 * std::numbers::pi * w.frequency_hz[k][a] * t + w.phase_rad[k][a]);
+    for (int a = 0; a < 3; ++a)
+      sum[a] += std::sin(2.0 * std::numbers::pi * w.frequency_hz[k][a] * t + w.phase_rad[k][a]);
   }
   return window * w.amplitude_m.cwiseProduct(sum) / 3.0;
 }
@@ -72,11 +80,15 @@ HandEvents ScriptRunner::Advance(const Eigen::Vector3d& handle, double felt_up_n
       if (t >= duration_) Next();
       break;
     case SegmentKind::kDescend:
-      x_.z() -= s.speed_mps * dt;
+      // From rest to speed_mps over ramp_s: a step in the hand's speed jerks the master ahead of
+      // the slave, and the teleoperator's coupling pushes back up, felt as contact in the air
+      // (0.18 N at a 0.05 m/s step through position_position's 6 N s/m).
+      x_.z() -= s.speed_mps * (s.ramp_s > 0.0 ? std::min(t / s.ramp_s, 1.0) : 1.0) * dt;
       if (felt_up_n > contact_force_n) {
         touch_ = s.touch;
         in_contact_ = true;
         contact_at_ = handle;
+        tool_at_contact_ = handle.z() + (coupling_n_per_m_ > 0.0 ? felt_up_n / coupling_n_per_m_ : 0.0);
         anchor_ = x_;
         ev.contact_found = true;
         Next();
@@ -87,7 +99,21 @@ HandEvents ScriptRunner::Advance(const Eigen::Vector3d& handle, double felt_up_n
       }
       break;
     case SegmentKind::kIndent:
-      x_ = anchor_ - Eigen::Vector3d::UnitZ() * s.distance_m * std::min(t / duration_, 1.0);
+      if (s.closed_loop) {
+        // The tool, not the hand, goes depth_m below where contact was felt. The hand does not see
+        // the tool; it reads it off the handle and the felt force: the teleoperator's coupling
+        // holds the tool felt / coupling above the handle. The hand moves at the indentation's rate
+        // and corrects the estimated tool depth's error at kToolCorrectionPerS (which takes up the
+        // give of its own spring and of the coupling under the tissue's push).
+        const double tool = handle.z() + (coupling_n_per_m_ > 0.0 ? felt_up_n / coupling_n_per_m_ : 0.0);
+        const double target = tool_at_contact_ - s.distance_m * std::min(t / duration_, 1.0);
+        const double rate = t < duration_ ? -s.distance_m / duration_ : 0.0;
+        x_.x() = anchor_.x();
+        x_.y() = anchor_.y();
+        x_.z() += (rate + kToolCorrectionPerS * (target - tool)) * dt;
+      } else {
+        x_ = anchor_ - Eigen::Vector3d::UnitZ() * s.distance_m * std::min(t / duration_, 1.0);
+      }
       if (t >= duration_) Next();
       break;
     case SegmentKind::kTrace: {
@@ -109,4 +135,4 @@ HandEvents ScriptRunner::Advance(const Eigen::Vector3d& handle, double felt_up_n
   return ev;
 }
 
-}  // namespace rsoi::detail
+}  // namespace rsoi::scripted_operator

@@ -7,7 +7,7 @@
 
 #include "script.hpp"
 
-namespace rsoi::detail {
+namespace rsoi::scripted_operator {
 
 /// What happened in one Advance(), for the component to report.
 struct HandEvents {
@@ -19,7 +19,10 @@ struct HandEvents {
 
 class ScriptRunner {
  public:
-  explicit ScriptRunner(const Script* script = nullptr) : script_(script) {}
+  /// `coupling_n_per_m`: the stiffness with which the teleoperator holds the tool to the handle,
+  /// as the hand has learnt it (0: the tool is taken to be where the handle is).
+  explicit ScriptRunner(const Script* script = nullptr, double coupling_n_per_m = 0.0)
+      : script_(script), coupling_n_per_m_(coupling_n_per_m) {}
 
   /// Starts the script with the hand where the handle is.
   void Start(const Eigen::Vector3d& handle);
@@ -43,6 +46,8 @@ class ScriptRunner {
   bool TraceAt(const Segment& s, double travelled, Eigen::Vector2d* xy) const;
 
   const Script* script_;
+  double coupling_n_per_m_ = 0.0;
+  double tool_at_contact_ = 0.0;  ///< estimated tool height where contact was felt
   bool started_ = false;
   std::size_t i_ = 0;
   std::uint64_t ticks_ = 0;  ///< in the current segment
@@ -55,4 +60,4 @@ class ScriptRunner {
   int touch_ = -1;
 };
 
-}  // namespace rsoi::detail
+}  // namespace rsoi::scripted_operator

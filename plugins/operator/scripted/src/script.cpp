@@ -6,7 +6,7 @@
 #include <random>
 #include <string>
 
-namespace rsoi::detail {
+namespace rsoi::scripted_operator {
 namespace {
 
 Eigen::Vector2d Vec2(const Config& c, std::string_view key) {
@@ -30,13 +30,16 @@ struct Touch {
   double indent_time;
   double hold_time;
   double lift_time;
+  double descend_ramp;
+  bool closed_loop;
 };
 
 Touch TouchOf(const Config& c) {
-  return {Positive(c, "move_speed_mps", 0.05), Positive(c, "descend_speed_mps", 0.01),
-          Positive(c, "max_descent_m", 0.03),  Positive(c, "depth_m", 0.004),
-          Positive(c, "indent_time_s", 1.0),   c.Get<double>("hold_s", 0.5),
-          Positive(c, "lift_time_s", 0.6)};
+  return {Positive(c, "move_speed_mps", 0.05),     Positive(c, "descend_speed_mps", 0.01),
+          Positive(c, "max_descent_m", 0.03),      Positive(c, "depth_m", 0.004),
+          Positive(c, "indent_time_s", 1.0),       c.Get<double>("hold_s", 0.5),
+          Positive(c, "lift_time_s", 0.6),         c.Get<double>("descend_ramp_s", 0.0),
+          c.Get<bool>("indent_closed_loop", false)};
 }
 
 Segment Move(const Eigen::Vector3d& to, double speed, double duration = 0.0) {
@@ -55,6 +58,7 @@ std::size_t Approach(Script& out, const Eigen::Vector3d& above, const Touch& t) 
   d.kind = SegmentKind::kDescend;
   d.speed_mps = t.descend_speed;
   d.distance_m = t.max_descent;
+  d.ramp_s = t.descend_ramp;
   d.touch = out.touches++;
   out.segments.push_back(d);
   return out.segments.size() - 1;
@@ -73,6 +77,7 @@ void Palpate(Script& out, const Eigen::Vector3d& above, const Touch& t) {
   indent.kind = SegmentKind::kIndent;
   indent.distance_m = t.depth;
   indent.duration_s = t.indent_time;
+  indent.closed_loop = t.closed_loop;
   out.segments.push_back(indent);
   Segment hold;
   hold.duration_s = t.hold_time;
@@ -148,7 +153,8 @@ Script ParseScript(const Config& config, std::uint64_t seed) {
   for (const Config& step : config.Get<std::vector<Config>>("script")) {
     const std::string action = step.Get<std::string>("action");
     if (action == "move") {
-      out.segments.push_back(Move(step.Get<Eigen::Vector3d>("to"), Positive(step, "speed_mps", 0.05), step.Get<double>("duration_s", 0.0)));
+      out.segments.push_back(Move(step.Get<Eigen::Vector3d>("to"), Positive(step, "speed_mps", 0.05),
+                                  step.Get<double>("duration_s", 0.0)));
     } else if (action == "hold") {
       Segment s;
       s.duration_s = Positive(step, "duration_s", 1.0);
@@ -168,4 +174,4 @@ Script ParseScript(const Config& config, std::uint64_t seed) {
   return out;
 }
 
-}  // namespace rsoi::detail
+}  // namespace rsoi::scripted_operator

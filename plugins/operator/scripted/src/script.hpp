@@ -16,7 +16,7 @@
 
 #include <rsoi/config.hpp>
 
-namespace rsoi::detail {
+namespace rsoi::scripted_operator {
 
 enum class SegmentKind { kMove, kHold, kDescend, kIndent, kTrace, kFree };
 
@@ -24,15 +24,17 @@ struct Segment {
   static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
   SegmentKind kind = SegmentKind::kHold;
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< move: destination
-  double duration_s = 0.0;      ///< move (0: from speed), hold, indent, free
-  double speed_mps = 0.0;       ///< move (when duration_s is 0), descend, trace
-  double distance_m = 0.0;      ///< descend: give up after this; indent: depth
-  double force_n = 0.0;         ///< trace: normal force held
-  std::size_t path_begin = 0;   ///< trace: its points in Script::path
+  double duration_s = 0.0;                           ///< move (0: from speed), hold, indent, free
+  double speed_mps = 0.0;                            ///< move (when duration_s is 0), descend, trace
+  double distance_m = 0.0;                           ///< descend: give up after this; indent: depth
+  double force_n = 0.0;                              ///< trace: normal force held
+  std::size_t path_begin = 0;                        ///< trace: its points in Script::path
   std::size_t path_end = 0;
   std::size_t on_no_contact = kNone;  ///< descend: where to go when nothing is touched
   std::size_t free_index = 0;         ///< free: its waves in Script::waves
   bool lift = false;                  ///< move: this one ends a palpation or a trace
+  double ramp_s = 0.0;                ///< descend: time to reach speed_mps from rest
+  bool closed_loop = false;           ///< indent: the handle, not the hand, goes depth_m down
   int touch = -1;                     ///< palpation / trace number (descend)
 };
 
@@ -56,4 +58,4 @@ Script ParseScript(const Config& config, std::uint64_t seed);
 /// Minimum-jerk blend 10 s^3 - 15 s^4 + 6 s^5 for s in [0, 1] (clamped).
 double MinimumJerk(double s);
 
-}  // namespace rsoi::detail
+}  // namespace rsoi::scripted_operator

@@ -12,12 +12,20 @@ namespace {
 class Scripted final : public rsoi::Component {
  public:
   Scripted()
-      : master_cp_(DeclareInput<rsoi::msg::Pose>("master_cp", {.units = "m", .doc = "Master measured_cp (where the handle is)."})),
-        master_cv_(DeclareInput<rsoi::msg::Twist>("master_cv", {.units = "m/s", .doc = "Master measured_cv.", .required = false})),
-        felt_cf_(DeclareInput<rsoi::msg::Wrench>("felt_cf", {.units = "N", .doc = "Force the master applies to the hand (its measured_cf).", .required = false})),
-        hand_wrench_(DeclareOutput<rsoi::msg::Wrench>("hand_wrench", {.units = "N", .doc = "Force of the hand on the master (to its external_wrench)."})),
+      : master_cp_(DeclareInput<rsoi::msg::Pose>("master_cp",
+                                                 {.units = "m", .doc = "Master measured_cp (where the handle is)."})),
+        master_cv_(DeclareInput<rsoi::msg::Twist>("master_cv",
+                                                  {.units = "m/s", .doc = "Master measured_cv.", .required = false})),
+        felt_cf_(DeclareInput<rsoi::msg::Wrench>(
+            "felt_cf",
+            {.units = "N", .doc = "Force the master applies to the hand (its measured_cf).", .required = false})),
+        hand_wrench_(DeclareOutput<rsoi::msg::Wrench>(
+            "hand_wrench", {.units = "N", .doc = "Force of the hand on the master (to its external_wrench)."})),
         desired_cp_(DeclareOutput<rsoi::msg::Pose>("desired_cp", {.units = "m", .doc = "Where the hand means to be."})),
-        palpation_(DeclareOutput<rsoi::msg::ContactEvent>("palpation", {.units = "N", .doc = "In contact between feeling the surface and lifting; where it was felt; the felt force."})) {}
+        palpation_(DeclareOutput<rsoi::msg::ContactEvent>(
+            "palpation",
+            {.units = "N",
+             .doc = "In contact between feeling the surface and lifting; where it was felt; the felt force."})) {}
 
  protected:
   rsoi::CallbackReturn OnConfigure(const rsoi::Config& config) override {
@@ -25,15 +33,16 @@ class Scripted final : public rsoi::Component {
     damping_ = config.Get<double>("hand_damping_ns_per_m");
     contact_force_ = config.Get<double>("contact_force_n");
     trace_gain_ = config.Get<double>("trace_gain_mps_per_n");
-    script_ = rsoi::detail::ParseScript(config, config.Get<std::uint64_t>("seed", seed()));
-    runner_ = rsoi::detail::ScriptRunner(&script_);
+    coupling_ = config.Get<double>("coupling_stiffness_n_per_m");
+    script_ = rsoi::scripted_operator::ParseScript(config, config.Get<std::uint64_t>("seed", seed()));
+    runner_ = rsoi::scripted_operator::ScriptRunner(&script_, coupling_);
     const std::string frame = config.Get<std::string>("frame_id");
     wrench_.header.frame_id = desired_.header.frame_id = contact_.header.frame_id = frame;
     return rsoi::CallbackReturn::kSuccess;
   }
 
   rsoi::CallbackReturn OnActivate() override {
-    runner_ = rsoi::detail::ScriptRunner(&script_);
+    runner_ = rsoi::scripted_operator::ScriptRunner(&script_, coupling_);
     previous_.setZero();
     touches_ = missed_ = 0;
     stale_steps_ = 0;
@@ -73,7 +82,7 @@ class Scripted final : public rsoi::Component {
  private:
   /// Counted while stepping, logged at deactivation (logging allocates; stepping must not). The
   /// palpation port reports each touch as it happens.
-  void Report(const rsoi::detail::HandEvents& ev) {
+  void Report(const rsoi::scripted_operator::HandEvents& ev) {
     if (ev.contact_found) ++touches_;
     if (ev.no_contact) {
       if (missed_++ == 0) first_miss_s_ = rsoi::ToSeconds(Now());
@@ -82,8 +91,11 @@ class Scripted final : public rsoi::Component {
   }
 
   rsoi::CallbackReturn OnDeactivate() override {
-    std::snprintf(line_, sizeof line_, "%d contact(s) felt; %d descent(s) found nothing; %llu step(s) with master_cp stale or absent (hand off); script %s",
-                  touches_, missed_, static_cast<unsigned long long>(stale_steps_), done_s_ >= 0 ? "finished" : "not finished");
+    std::snprintf(line_, sizeof line_,
+                  "%d contact(s) felt; %d descent(s) found nothing; %llu step(s) with master_cp stale or absent (hand "
+                  "off); script %s",
+                  touches_, missed_, static_cast<unsigned long long>(stale_steps_),
+                  done_s_ >= 0 ? "finished" : "not finished");
     Log(missed_ > 0 ? rsoi::LogLevel::kWarn : rsoi::LogLevel::kInfo, line_);
     if (missed_ > 0) {
       std::snprintf(line_, sizeof line_, "the first descent that found nothing ended at t=%.3f s", first_miss_s_);
@@ -117,8 +129,9 @@ class Scripted final : public rsoi::Component {
   double damping_ = 0.0;
   double contact_force_ = 0.0;
   double trace_gain_ = 0.0;
-  rsoi::detail::Script script_;
-  rsoi::detail::ScriptRunner runner_;
+  double coupling_ = 0.0;
+  rsoi::scripted_operator::Script script_;
+  rsoi::scripted_operator::ScriptRunner runner_;
   int touches_ = 0;
   int missed_ = 0;
   std::uint64_t stale_steps_ = 0;

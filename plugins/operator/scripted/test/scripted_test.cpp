@@ -17,7 +17,9 @@ json SurfaceRig(double duration, const json& script, const json& extra = json::o
   json op = {{"script", script}};
   op.update(extra);
   m["instances"] = {{{"id", "op"}, {"plugin", "scripted"}, {"config", op}},
-                    {{"id", "master"}, {"plugin", "sim_arm"}, {"config", {{"mass_kg", 0.075}, {"initial_position", {0.0, 0.0, 0.0}}}}},
+                    {{"id", "master"},
+                     {"plugin", "sim_arm"},
+                     {"config", {{"mass_kg", 0.075}, {"initial_position", {0.0, 0.0, 0.0}}}}},
                     {{"id", "anchor"}, {"plugin", "mock_robot"}, {"config", {{"initial_position", {0.0, 0.0, 0.0}}}}}};
   m["connections"] = {{{"from", "op.hand_wrench"}, {"to", "master.external_wrench"}},
                       {{"from", "anchor.measured_cp"}, {"to", "master.servo_cp"}},
@@ -44,8 +46,13 @@ class ScriptedTest : public ::testing::Test {
 TEST_F(ScriptedTest, PalpatesDescendIndentHoldLift) {
   // The hand lifts the handle to z = 0.02 against the anchor's PD (which pulls it down toward
   // z = 0, its "surface"), then palpates.
-  const json script = {{{"action", "palpate"}, {"at", {0.0, 0.0, 0.02}}, {"depth_m", 0.004}, {"indent_time_s", 1.0},
-                        {"hold_s", 0.5}, {"lift_time_s", 0.5}, {"descend_speed_mps", 0.01}}};
+  const json script = {{{"action", "palpate"},
+                        {"at", {0.0, 0.0, 0.02}},
+                        {"depth_m", 0.004},
+                        {"indent_time_s", 1.0},
+                        {"hold_s", 0.5},
+                        {"lift_time_s", 0.5},
+                        {"descend_speed_mps", 0.01}}};
   auto& d = h_.Create(SurfaceRig(5.0, script));
   auto& touch = h_.Tap(d, "op", "palpation");
   auto& desired = h_.Tap(d, "op", "desired_cp");
@@ -66,7 +73,8 @@ TEST_F(ScriptedTest, PalpatesDescendIndentHoldLift) {
   EXPECT_NEAR(targets[contact_tick + 1000].position.z(), anchor_z - 0.004, 1e-4);
   EXPECT_NEAR(targets[contact_tick + 1400].position.z(), anchor_z - 0.004, 1e-4);
   EXPECT_TRUE(events[contact_tick + 1400].in_contact);
-  EXPECT_GT(events[contact_tick + 1400].normal_force, 1.0) << "4 mm of hand travel into the hand (800 N/m) and the anchor (500 N/m) in series";
+  EXPECT_GT(events[contact_tick + 1400].normal_force, 1.0)
+      << "4 mm of hand travel into the hand (800 N/m) and the anchor (500 N/m) in series";
   EXPECT_FALSE(events[contact_tick + 1600].in_contact) << "lifting";
   EXPECT_NEAR(targets.back().position.z(), 0.02, 1e-9);
 }
@@ -92,8 +100,14 @@ TEST_F(ScriptedTest, GivesUpAndLiftsWhenNothingIsFelt) {
 }
 
 TEST_F(ScriptedTest, RasterPalpatesAGridInSerpentineOrder) {
-  const json script = {{{"action", "raster"}, {"corner", {-0.005, -0.005, 0.01}}, {"size_m", {0.01, 0.01}},
-                        {"counts", {2, 2}}, {"depth_m", 0.002}, {"indent_time_s", 0.3}, {"hold_s", 0.1}, {"lift_time_s", 0.3}}};
+  const json script = {{{"action", "raster"},
+                        {"corner", {-0.005, -0.005, 0.01}},
+                        {"size_m", {0.01, 0.01}},
+                        {"counts", {2, 2}},
+                        {"depth_m", 0.002},
+                        {"indent_time_s", 0.3},
+                        {"hold_s", 0.1},
+                        {"lift_time_s", 0.3}}};
   auto& d = h_.Create(SurfaceRig(8.0, script));
   auto& touch = h_.Tap(d, "op", "palpation");
   ASSERT_EQ(d.Run(), framework::ExitCode::kOk);
@@ -107,8 +121,8 @@ TEST_F(ScriptedTest, RasterPalpatesAGridInSerpentineOrder) {
 }
 
 TEST_F(ScriptedTest, TracesAPathAtTheRequestedForce) {
-  const json script = {{{"action", "trace"}, {"path", {{0.0, 0.0}, {0.01, 0.0}}}, {"z", 0.01}, {"force_n", 1.0},
-                        {"speed_mps", 0.005}}};
+  const json script = {
+      {{"action", "trace"}, {"path", {{0.0, 0.0}, {0.01, 0.0}}}, {"z", 0.01}, {"force_n", 1.0}, {"speed_mps", 0.005}}};
   auto& d = h_.Create(SurfaceRig(5.0, script));
   auto& touch = h_.Tap(d, "op", "palpation");
   ASSERT_EQ(d.Run(), framework::ExitCode::kOk);
@@ -120,6 +134,105 @@ TEST_F(ScriptedTest, TracesAPathAtTheRequestedForce) {
     if (e.in_contact) last_in_contact = e.normal_force;
   }
   EXPECT_NEAR(last_in_contact, 1.0, 0.2);
+}
+
+/// The hand on the testbed: master and slave coupled by position_position, the slave on the
+/// prostate phantom (as manifests/palpation.json), one palpation of its lump hill's flat top.
+json Testbed(const json& palpate, double coupling_n_per_m) {
+  json m = testing::DeploymentHarness::Manifest(2.5);
+  m["instances"] = {
+      {{"id", "op"},
+       {"plugin", "scripted"},
+       {"config", {{"script", json::array({palpate})}, {"coupling_stiffness_n_per_m", coupling_n_per_m}}}},
+      {{"id", "master"},
+       {"plugin", "sim_arm"},
+       {"config", {{"mass_kg", 0.075}, {"initial_position", {0.035, 0.0, -0.006}}, {"frame_id", "master"}}}},
+      {{"id", "controller"},
+       {"plugin", "position_position"},
+       {"config",
+        {{"slave_kp_n_per_m", 400}, {"slave_kd_ns_per_m", 6}, {"master_kp_n_per_m", 400}, {"master_kd_ns_per_m", 6}}}},
+      {{"id", "slave"},
+       {"plugin", "sim_arm"},
+       {"config", {{"mass_kg", 0.136}, {"initial_position", {0.035, 0.0, -0.006}}, {"frame_id", "slave"}}}},
+      {{"id", "phantom"},
+       {"plugin", "tissue_phantom"},
+       {"config", {{"phantom", RSOI_PHANTOM_DIR "/prostate.json"}, {"origin_m", {-0.07, -0.06, -0.04}}}}}};
+  m["connections"] = {{{"from", "op.hand_wrench"}, {"to", "master.external_wrench"}},
+                      {{"from", "master.measured_cp"}, {"to", "op.master_cp"}, {"delay", 1}},
+                      {{"from", "master.measured_cv"}, {"to", "op.master_cv"}, {"delay", 1}},
+                      {{"from", "master.measured_cf"}, {"to", "op.felt_cf"}, {"delay", 1}},
+                      {{"from", "master.measured_cp"}, {"to", "controller.master_cp"}},
+                      {{"from", "master.measured_cv"}, {"to", "controller.master_cv"}},
+                      {{"from", "slave.measured_cp"}, {"to", "controller.slave_cp"}, {"delay", 1}},
+                      {{"from", "slave.measured_cv"}, {"to", "controller.slave_cv"}, {"delay", 1}},
+                      {{"from", "controller.slave_servo_cf"}, {"to", "slave.servo_cf"}},
+                      {{"from", "controller.master_servo_cf"}, {"to", "master.servo_cf"}, {"delay", 1}},
+                      {{"from", "slave.measured_cp"}, {"to", "phantom.tool_pose"}},
+                      {{"from", "slave.measured_cv"}, {"to", "phantom.tool_twist"}},
+                      {{"from", "phantom.wrench"}, {"to", "slave.external_wrench"}, {"delay", 1}}};
+  return m;
+}
+
+json FastPalpation() {
+  return {{"action", "palpate"}, {"at", {0.035, 0.0, -0.006}}, {"descend_speed_mps", 0.05},
+          {"depth_m", 0.003},    {"indent_time_s", 0.2},       {"hold_s", 0.2},
+          {"lift_time_s", 0.2},  {"move_speed_mps", 0.1}};
+}
+
+struct TestbedRun {
+  std::vector<msg::ContactEvent> felt;    // the operator's palpation port
+  std::vector<msg::ContactEvent> tissue;  // the phantom's ground-truth contact
+  std::vector<msg::Pose> handle;
+  std::vector<msg::Twist> handle_v;
+  std::vector<msg::Pose> tool;
+};
+
+TEST_F(ScriptedTest, AtFiveCentimetresASecondTheHandFeelsTheTissueNotTheAirAndTheHandleReachesTheDepth) {
+  auto run = [&](const json& palpate, double coupling) {
+    auto& d = h_.Create(Testbed(palpate, coupling));
+    auto& felt = h_.Tap(d, "op", "palpation");
+    auto& tissue = h_.Tap(d, "phantom", "contact");
+    auto& handle = h_.Tap(d, "master", "measured_cp");
+    auto& handle_v = h_.Tap(d, "master", "measured_cv");
+    auto& tool = h_.Tap(d, "slave", "measured_cp");
+    EXPECT_EQ(d.Run(), framework::ExitCode::kOk);
+    return TestbedRun{testing::Drain<msg::ContactEvent>(felt), testing::Drain<msg::ContactEvent>(tissue),
+                      testing::Drain<msg::Pose>(handle), testing::Drain<msg::Twist>(handle_v),
+                      testing::Drain<msg::Pose>(tool)};
+  };
+  auto first = [](const std::vector<msg::ContactEvent>& e) {
+    return static_cast<std::size_t>(std::find_if(e.begin(), e.end(), [](const auto& c) { return c.in_contact; }) -
+                                    e.begin());
+  };
+  // As the script was: the speed steps to 0.05 m/s, the master jumps ahead of the slave and the
+  // coupling's push-back is felt as contact in the air, before the tool touches anything.
+  const TestbedRun abrupt = run(FastPalpation(), 0.0);
+  ASSERT_LT(first(abrupt.felt), abrupt.felt.size());
+  EXPECT_LT(first(abrupt.felt), first(abrupt.tissue)) << "felt before the tool touched the tissue";
+
+  json smooth = FastPalpation();
+  smooth["descend_ramp_s"] = 0.08;
+  smooth["indent_closed_loop"] = true;
+  const TestbedRun r = run(smooth, 400.0);  // position_position's master_kp
+  const std::size_t touched = first(r.tissue);
+  const std::size_t felt = first(r.felt);
+  ASSERT_LT(touched, r.tissue.size());
+  ASSERT_LT(felt, r.felt.size());
+  EXPECT_GE(felt, touched) << "contact felt only once the tool touches the tissue";
+  EXPECT_EQ(Touches(r.tissue).size() + (r.tissue[0].in_contact ? 1u : 0u), 1u) << "one touch, no bounce";
+  // The descent speed where the tissue was touched, and the depth at the end of the hold.
+  const double speed = -r.handle_v[touched].linear.z();
+  const std::size_t end_of_hold = felt + 390;  // indent 0.2 s + hold 0.2 s, 10 ms before the lift
+  const double handle_depth = r.felt[felt].location.z() - r.handle[end_of_hold].position.z();
+  const double tool_depth = r.tool[touched].position.z() - r.tool[end_of_hold].position.z();
+  std::printf(
+      "descent at %.4f m/s when the tool touched; handle %.3f mm below where contact was felt, tool %.3f mm "
+      "below where it touched the tissue (commanded 3 mm)\n",
+      speed, handle_depth * 1e3, tool_depth * 1e3);
+  EXPECT_NEAR(speed, 0.05, 0.005);
+  EXPECT_NEAR(tool_depth, 0.003, 0.0003);
+  EXPECT_GT(handle_depth, tool_depth) << "the handle goes deeper: the tissue holds the tool back";
+  EXPECT_TRUE(r.felt[end_of_hold].in_contact);
 }
 
 TEST_F(ScriptedTest, FreeMovementIsSeededAndDeterministic) {
