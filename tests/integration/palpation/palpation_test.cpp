@@ -1,5 +1,6 @@
 // manifests/palpation.json run by the rsoi binary: on the default phantom the map finds the lump
-// (TPR, PPV >= 0.8, centroid error <= 5 mm) and two runs give identical metrics and PNGs; with the
+// (TPR, PPV >= 0.8, centroid error <= 5 mm), every palpation's K is scored against the truth, and
+// two runs give identical metrics and PNGs; with the
 // lump moved in a copy of the phantom file (and nothing else changed) the map finds it there.
 // The PNGs of the default run are copied into this test's build directory to be looked at.
 #include <sys/wait.h>
@@ -47,9 +48,10 @@ void PrintSummary(const char* what, const json& m, const std::string& summary) {
   const json s = json::parse(summary, nullptr, false);
   double wall = 0.0;
   if (s.is_object() && s.contains("wall_s")) wall = s.at("wall_s").get<double>();
-  std::printf("%s: TPR %.3f, PPV %.3f, centroid error %.2f mm at threshold %.0f over %d palpations; %.1f s wall\n", what,
-              m.at("tpr").get<double>(), m.at("ppv").get<double>(), m.at("centroid_error_m").get<double>() * 1000.0,
-              m.at("threshold").get<double>(), m.at("palpations").get<int>(), wall);
+  std::printf("%s: TPR %.3f, PPV %.3f, centroid error %.2f mm at threshold %.3g over %d palpations; %.1f s wall\n",
+              what, m.at("tpr").get<double>(), m.at("ppv").get<double>(),
+              m.at("centroid_error_m").get<double>() * 1000.0, m.at("threshold").get<double>(),
+              m.at("palpations").get<int>(), wall);
 }
 
 TEST(Palpation, FindsTheLumpOnTheDefaultPhantomAndRunsTwiceIdentically) {
@@ -64,14 +66,31 @@ TEST(Palpation, FindsTheLumpOnTheDefaultPhantomAndRunsTwiceIdentically) {
   EXPECT_GE(m.at("ppv").get<double>(), 0.8);
   EXPECT_LE(m.at("centroid_error_m").get<double>(), 0.005);
   EXPECT_GE(m.at("palpations").get<int>(), 100);
-  for (const char* f : {"overlay_left.png", "overlay_right.png", "stiffness_map.png", "roc.csv", "roc.png", "metrics.json",
-                        "registration.json", "summary.json"}) {
+  // Every mapped palpation's final K against the phantom's truth at its point. Off the lump's
+  // blend rim within 5 % (rls_hunt_crossley's testbed test checks each); the maxima are the rim,
+  // where the tool slides down the hill's flank into softer tissue.
+  const json k = m.at("stiffness_index_error");
+  std::printf(
+      "K error: soft median %.4f max %.4f, lump median %.4f max %.4f; fixed threshold %.4f: TPR %.3f, PPV %.3f, "
+      "centroid error %.2f mm\n",
+      k.at("soft_median").get<double>(), k.at("soft_max").get<double>(), k.at("lump_median").get<double>(),
+      k.at("lump_max").get<double>(), m.at("fixed").at("threshold").get<double>(),
+      m.at("fixed").at("tpr").get<double>(), m.at("fixed").at("ppv").get<double>(),
+      m.at("fixed").at("centroid_error_m").get<double>() * 1000.0);
+  EXPECT_LE(k.at("soft_median").get<double>(), 0.02);
+  EXPECT_LE(k.at("lump_median").get<double>(), 0.02);
+  EXPECT_LE(k.at("soft_max").get<double>(), 0.25);
+  EXPECT_LE(k.at("lump_max").get<double>(), 0.25);
+  EXPECT_EQ(m.at("palpations").get<int>(), 138) << "3 touches and 135 raster palpations, no chatter";
+  for (const char* f : {"overlay_left.png", "overlay_right.png", "stiffness_map.png", "roc.csv", "roc.png",
+                        "metrics.json", "palpations.csv", "convergence.png", "registration.json", "summary.json"}) {
     EXPECT_TRUE(fs::exists(dirs[0] / f)) << f;
   }
-  for (const char* f : {"overlay_left.png", "overlay_right.png", "stiffness_map.png", "roc.csv", "roc.png", "metrics.json",
-                        "registration.json"}) {
+  for (const char* f : {"overlay_left.png", "overlay_right.png", "stiffness_map.png", "roc.csv", "roc.png",
+                        "metrics.json", "palpations.csv", "convergence.png", "registration.json"}) {
     EXPECT_EQ(Slurp(dirs[0] / f), Slurp(dirs[1] / f)) << f << " differs between two runs";
-    fs::copy_file(dirs[0] / f, fs::path(RSOI_FIGURE_DIR) / ("palpation_" + std::string(f)), fs::copy_options::overwrite_existing);
+    fs::copy_file(dirs[0] / f, fs::path(RSOI_FIGURE_DIR) / ("palpation_" + std::string(f)),
+                  fs::copy_options::overwrite_existing);
   }
   // The camera was registered from the tool, not read from its config: the residual is reported.
   const json reg = json::parse(std::ifstream(dirs[0] / "registration.json"));
