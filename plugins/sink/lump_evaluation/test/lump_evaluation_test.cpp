@@ -19,14 +19,16 @@ using nlohmann::json;
 // at the point (as a perfect estimator would report), mapped by stiffness_map and scored.
 class LumpEvaluationTest : public ::testing::Test {
  protected:
+  /// `as_index`: each palpation reports the true stiffness index K = k x_c^n (x_c = 3 mm) rather than k.
   json RunGrid(const std::string& phantom_file, const Eigen::Vector3d& origin, double spacing,
-               const json& eval_extra = json::object()) {
+               const json& eval_extra = json::object(), bool as_index = false) {
     const auto phantom = phantom::Phantom::Load(std::string(RSOI_PHANTOM_DIR) + "/" + phantom_file);
     json p = json::array();
     int i = 0;
     for (double x = 0.01; x <= 0.09 + 1e-9; x += spacing) {
       for (double y = 0.01; y <= 0.09 + 1e-9; y += spacing) {
-        const double k = phantom.TissueAt(x, y, phantom.lump_depth()).k;
+        const auto tissue = phantom.TissueAt(x, y, phantom.lump_depth());
+        const double k = as_index ? tissue.k * std::pow(0.003, tissue.n) : tissue.k;
         const Eigen::Vector3d at = origin + Eigen::Vector3d(x, y, phantom.Height(x, y));
         p.push_back(
             {{"at", {at.x(), at.y(), at.z()}}, {"k", k}, {"from_s", 0.01 + 0.12 * i}, {"to_s", 0.12 + 0.12 * i}});
@@ -106,6 +108,32 @@ TEST_F(LumpEvaluationTest, AMapOfTheTrueStiffnessFindsTheLump) {
   }
   EXPECT_EQ(rows, 91);
   EXPECT_TRUE(std::ifstream(h_.output_dir() + "/roc.png").good());
+}
+
+TEST_F(LumpEvaluationTest, EveryPalpationIsScoredAgainstTheTruthAtItsPoint) {
+  // A perfect estimator reporting the true K: every palpation's K error is 0 (its stiffness,
+  // the same number, is not k, so the k error is large), and a fixed threshold is scored too.
+  const Eigen::Vector3d origin(-0.05, -0.05, -0.03);
+  const json m = RunGrid("slab.json", origin, 0.01, {{"fixed_threshold", 1.0}}, true);
+  ASSERT_TRUE(m.is_object());
+  const json k = m.at("stiffness_index_error");
+  for (const char* key : {"soft_median", "soft_max", "lump_median", "lump_max"})
+    EXPECT_LT(k.at(key).get<double>(), 1e-6) << key;
+  EXPECT_GT(m.at("stiffness_error").at("soft_median").get<double>(), 0.5);
+  const json mapped = m.at("mapped_palpations");
+  EXPECT_EQ(mapped.at("soft").get<int>() + mapped.at("lump").get<int>(), palpations_);
+  EXPECT_GE(mapped.at("lump").get<int>(), 1);
+  // K ramps to its value over 0.1 s (the test script), so it is within 5 % from 0.095 s.
+  EXPECT_NEAR(m.at("stiffness_index_settled_s").at("soft_median").get<double>(), 0.095, 0.0015);
+  EXPECT_DOUBLE_EQ(m.at("fixed").at("threshold").get<double>(), 1.0);
+  EXPECT_GE(m.at("fixed").at("tpr").get<double>(), 0.0);
+  EXPECT_EQ(m.at("best").at("tpr").get<double>(), m.at("tpr").get<double>());
+  std::ifstream csv(h_.output_dir() + "/palpations.csv");
+  std::string line;
+  int rows = -1;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, palpations_);
+  EXPECT_TRUE(std::ifstream(h_.output_dir() + "/convergence.png").good());
 }
 
 TEST_F(LumpEvaluationTest, AMapOfTheWrongPlaceScoresBadly) {
