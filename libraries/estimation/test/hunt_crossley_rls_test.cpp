@@ -18,7 +18,7 @@ struct Outcome {
   double k = 0, n = 0, lambda = 0, x0 = 0, residual = 0;
 };
 Outcome Estimate(const Tissue& truth, const HuntCrossleySettings& settings, double tolerance, double duration_s = 1.0,
-             double wiggle_m = 0.0005) {
+                 double wiggle_m = 0.0005) {
   HuntCrossleyRls hc;
   hc.Configure(settings);
   const auto palpation = Palpate(truth, duration_s, 0.003, 1, wiggle_m);
@@ -68,6 +68,19 @@ TEST(HuntCrossleyRls, ConvergesOnTheLumpFromTheSoftTissueInitialValuesOnceDeepEn
   const Outcome r = Estimate(lump, {}, 0.05);
   EXPECT_GE(r.settled, 0);
   EXPECT_LE(r.settled, 600) << "k settled within 5% only after " << r.settled << " ms";
+  EXPECT_NEAR(r.n, 1.5, 0.02);
+}
+
+TEST(HuntCrossleyRls, AWarmStartFromTheOffsetFitReachesTheLumpFromTheSoftTissueInitialValuesAtOnce) {
+  Tissue lump;
+  lump.k = 9500.0;
+  lump.lambda = 95000.0;
+  HuntCrossleySettings s;
+  s.warm_start = true;
+  const Outcome r = Estimate(lump, s, 0.05);
+  // Within 5 % from the end of the 50-sample fit (without the warm start: up to 600 ms, above).
+  EXPECT_GE(r.settled, 0);
+  EXPECT_LE(r.settled, 60) << "k settled within 5% only after " << r.settled << " ms";
   EXPECT_NEAR(r.n, 1.5, 0.02);
 }
 

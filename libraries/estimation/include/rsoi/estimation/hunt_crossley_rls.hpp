@@ -61,6 +61,7 @@ struct HuntCrossleySettings {
   int offset_samples = 50;
   /// Warm start (needs compensate_contact_offset): when the x0 fit completes, its slope c gives
   /// k = c^n; Gamma1 restarts from that k, lambda = r k (r = the initial lambda / k) and P0.
+  /// Off here (the library keeps the dissertation's method); rls_hunt_crossley turns it on by default.
   bool warm_start = false;
 };
 
