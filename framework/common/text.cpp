@@ -32,8 +32,7 @@ std::vector<std::string> Nearest(std::string_view word, const std::vector<std::s
     const bool prefix = word.size() >= 3 && (c.starts_with(word) || std::string_view(word).starts_with(c));
     if (dist <= limit || prefix) scored.emplace_back(prefix ? std::min(dist, limit) : dist, c);
   }
-  std::stable_sort(scored.begin(), scored.end(),
-                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::stable_sort(scored.begin(), scored.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
   std::vector<std::string> out;
   for (const auto& s : scored) {
     if (out.size() == max_results) break;
@@ -63,9 +62,12 @@ std::string QuotedList(const std::vector<std::string>& names, std::size_t limit)
 std::string PointerToken(std::string_view key) {
   std::string out;
   for (char c : key) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
   }
   return out;
 }

@@ -17,13 +17,13 @@ namespace rsoi::framework {
 
 /// Counters of one end of a remote connection, for the run summary.
 struct RemoteStats {
-  std::uint64_t written = 0;           ///< writer: samples handed to the middleware
-  std::uint64_t write_errors = 0;      ///< writer: samples the middleware refused
-  std::uint64_t read = 0;              ///< reader: samples taken
-  std::uint64_t deadline_missed = 0;   ///< reader: requested-deadline-missed events
-  std::uint64_t peers_lost = 0;        ///< reader: times the last live writer went away
-  std::uint64_t stale_events = 0;      ///< reader: times the input went stale
-  std::uint32_t matched = 0;           ///< current number of matched peers
+  std::uint64_t written = 0;          ///< writer: samples handed to the middleware
+  std::uint64_t write_errors = 0;     ///< writer: samples the middleware refused
+  std::uint64_t read = 0;             ///< reader: samples taken
+  std::uint64_t deadline_missed = 0;  ///< reader: requested-deadline-missed events
+  std::uint64_t peers_lost = 0;       ///< reader: times the last live writer went away
+  std::uint64_t stale_events = 0;     ///< reader: times the input went stale
+  std::uint32_t matched = 0;          ///< current number of matched peers
 };
 
 /// The writing end of a connection whose reader is in another process (or on another host).

@@ -12,8 +12,8 @@ const TimeNs kTimeZero = 0;
 namespace detail {
 RuntimeServices::~RuntimeServices() = default;
 
-void ComponentAccess::Setup(Component& c, std::string instance_id, RuntimeServices* services,
-                            const TimeNs* now, TimeNs period_ns, std::uint64_t seed) {
+void ComponentAccess::Setup(Component& c, std::string instance_id, RuntimeServices* services, const TimeNs* now,
+                            TimeNs period_ns, std::uint64_t seed) {
   c.instance_id_ = std::move(instance_id);
   c.services_ = services;
   c.now_ = now;
@@ -50,18 +50,15 @@ void Component::CheckNewPortName(const std::string& name) const {
     throw std::invalid_argument("rsoi: port \"" + name + "\" is declared twice");
   }
   for (char ch : name) {
-    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
-                    ch == '_';
+    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_';
     if (!ok) {
-      throw std::invalid_argument("rsoi: port name \"" + name +
-                                  "\" may hold only letters, digits and '_'");
+      throw std::invalid_argument("rsoi: port name \"" + name + "\" may hold only letters, digits and '_'");
     }
   }
 }
 
 AnyInputPort& Component::DeclareAnyInput(std::string name, PortOptions options) {
-  return Add<AnyInputPort>(
-      MakeSpec(std::move(name), PortDirection::kInput, kAnyTypeName, 0, std::move(options)));
+  return Add<AnyInputPort>(MakeSpec(std::move(name), PortDirection::kInput, kAnyTypeName, 0, std::move(options)));
 }
 
 CallbackReturn Component::OnConfigure(const Config&) { return CallbackReturn::kSuccess; }
@@ -97,8 +94,7 @@ void Component::Log(LogLevel level, std::string_view message) const {
   if (services_ != nullptr) {
     services_->Log(instance_id_, level, message);
   } else {
-    std::fprintf(stderr, "[%s] %.*s\n", instance_id_.c_str(), static_cast<int>(message.size()),
-                 message.data());
+    std::fprintf(stderr, "[%s] %.*s\n", instance_id_.c_str(), static_cast<int>(message.size()), message.data());
   }
 }
 

@@ -17,9 +17,12 @@ namespace {
 std::string EscapePointerToken(std::string_view key) {
   std::string out;
   for (char c : key) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
   }
   return out;
 }
@@ -28,12 +31,18 @@ std::string Describe(const json& v) {
   std::string text = v.dump();
   if (text.size() > 40) text = text.substr(0, 37) + "...";
   switch (v.type()) {
-    case json::value_t::string: return text;
-    case json::value_t::object: return "an object";
-    case json::value_t::array: return "an array " + text;
-    case json::value_t::null: return "null";
-    case json::value_t::boolean: return text;
-    default: return text;
+    case json::value_t::string:
+      return text;
+    case json::value_t::object:
+      return "an object";
+    case json::value_t::array:
+      return "an array " + text;
+    case json::value_t::null:
+      return "null";
+    case json::value_t::boolean:
+      return text;
+    default:
+      return text;
   }
 }
 
@@ -180,8 +189,8 @@ T Config::Get(std::string_view key) const {
   return At(key).As<T>();
 }
 
-#define RSOI_CONFIG_INSTANTIATE(T)                                  \
-  template RSOI_EXPORT T Config::As<T>() const;                     \
+#define RSOI_CONFIG_INSTANTIATE(T)              \
+  template RSOI_EXPORT T Config::As<T>() const; \
   template RSOI_EXPORT T Config::Get<T>(std::string_view key) const;
 
 RSOI_CONFIG_INSTANTIATE(bool)

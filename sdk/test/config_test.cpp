@@ -1,7 +1,7 @@
 #include "rsoi/config.hpp"
 
-#include <Eigen/Core>
 #include <gtest/gtest.h>
+#include <Eigen/Core>
 
 namespace rsoi {
 namespace {
@@ -44,7 +44,8 @@ TEST(Config, ErrorsNameFilePointerExpectationAndValue) {
   ExpectError([&] { (void)c.Get<double>("name"); },
               "manifests/demo.json: /instances/2/config/name: expected a number, got \"arm\"",
               "/instances/2/config/name");
-  ExpectError([&] { (void)c.Get<int>("frac"); }, "manifests/demo.json: /instances/2/config/frac: expected an integer, got 1.5",
+  ExpectError([&] { (void)c.Get<int>("frac"); },
+              "manifests/demo.json: /instances/2/config/frac: expected an integer, got 1.5",
               "/instances/2/config/frac");
   ExpectError([&] { (void)c.Get<std::uint64_t>("neg"); },
               "manifests/demo.json: /instances/2/config/neg: expected a non-negative integer, got -3",
@@ -59,9 +60,10 @@ TEST(Config, ErrorsNameFilePointerExpectationAndValue) {
 TEST(Config, Vector3FromAnArrayOfThreeNumbers) {
   const Config c = Sample();
   EXPECT_EQ(c.Get<Eigen::Vector3d>("axes"), Eigen::Vector3d(1, 2, 3));
-  ExpectError([&] { (void)c.Get<Eigen::Vector3d>("labels"); },
-              "manifests/demo.json: /instances/2/config/labels: expected an array of 3 numbers, got an array [\"a\",\"b\"]",
-              "/instances/2/config/labels");
+  ExpectError(
+      [&] { (void)c.Get<Eigen::Vector3d>("labels"); },
+      "manifests/demo.json: /instances/2/config/labels: expected an array of 3 numbers, got an array [\"a\",\"b\"]",
+      "/instances/2/config/labels");
 }
 
 TEST(Config, ErrorsInsideArraysPointAtTheElement) {
@@ -82,9 +84,7 @@ TEST(Config, FailReportsAChecksMessageAtTheKey) {
   EXPECT_EQ(c.Where("gain"), "manifests/demo.json: /instances/2/config/gain");
 }
 
-TEST(Config, ParseErrorsAreConfigErrors) {
-  EXPECT_THROW((void)Config::Parse("{\"a\": ", "x.json", ""), ConfigError);
-}
+TEST(Config, ParseErrorsAreConfigErrors) { EXPECT_THROW((void)Config::Parse("{\"a\": ", "x.json", ""), ConfigError); }
 
 }  // namespace
 }  // namespace rsoi

@@ -47,8 +47,7 @@ class TempDir {
 
 /// Writes <dir>/<name>.json: `instances` test_relay instances at rate_hz, r0.out -> r1.in -> ...
 inline std::filesystem::path WriteRelayChainManifest(const std::filesystem::path& dir, int instances,
-                                                     const std::string& clock, double rate_hz,
-                                                     double duration_s) {
+                                                     const std::string& clock, double rate_hz, double duration_s) {
   const std::string name = fmt::format("bench_chain{}_{}", instances, clock);
   nlohmann::json m = {{"rsoi", 1}, {"name", name}, {"clock", clock}, {"duration", duration_s}};
   nlohmann::json insts = nlohmann::json::array();
@@ -74,8 +73,7 @@ inline std::unique_ptr<framework::Deployment> BuildDeployment(const std::filesys
   vopts.plugin_path = {RSOI_TEST_PLUGIN_DIR};
   vopts.search_default_paths = false;
   framework::Diagnostics diags;
-  std::optional<framework::ValidatedDeployment> validated =
-      framework::ValidateManifest(manifest, vopts, diags);
+  std::optional<framework::ValidatedDeployment> validated = framework::ValidateManifest(manifest, vopts, diags);
   if (!validated) {
     std::string what = fmt::format("manifest {} is invalid:", manifest.string());
     for (const auto& d : diags) what += fmt::format("\n  {}", d.ToString());

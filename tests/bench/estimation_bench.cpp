@@ -41,8 +41,8 @@ void Run(benchmark::State& state, Model& model) {
     benchmark::DoNotOptimize(model.Update(samples[i]));
     if (++i == samples.size()) i = 0;
   }
-  state.counters["allocs_per_update"] = benchmark::Counter(
-      static_cast<double>(AllocationCount() - allocs0) / static_cast<double>(state.iterations()));
+  state.counters["allocs_per_update"] =
+      benchmark::Counter(static_cast<double>(AllocationCount() - allocs0) / static_cast<double>(state.iterations()));
 }
 
 void BM_HuntCrossleyRls(benchmark::State& state) {

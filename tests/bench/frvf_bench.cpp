@@ -37,7 +37,8 @@ struct Path {
     Eigen::Vector3d prev(0.05, 0.05, 0.025);
     double t = 0.0;
     while (q.size() < 20000) {
-      const Eigen::Vector3d p(0.05 + 0.04 * std::sin(t), 0.05 + 0.04 * std::sin(1.7 * t), 0.025 + 0.005 * std::sin(5 * t));
+      const Eigen::Vector3d p(0.05 + 0.04 * std::sin(t), 0.05 + 0.04 * std::sin(1.7 * t),
+                              0.025 + 0.005 * std::sin(5 * t));
       t += 1e-4;
       if ((p - prev).norm() >= 5e-5) {
         q.push_back(p);
@@ -79,7 +80,8 @@ void BM_KdTreeNoHint(benchmark::State& state) {
 void BM_PclKdTreeFlann(benchmark::State& state) {
   const frvf::Surface s = MakeSurface(static_cast<std::size_t>(state.range(0)));
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  for (const auto& p : s.wall) cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+  for (const auto& p : s.wall)
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   tree.setInputCloud(cloud);
   const auto& path = ThePath().q;
@@ -88,7 +90,8 @@ void BM_PclKdTreeFlann(benchmark::State& state) {
   std::vector<float> d2(1);
   for (auto _ : state) {
     const auto& q = path[i];
-    tree.nearestKSearch(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())), 1, idx, d2);
+    tree.nearestKSearch(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())),
+                        1, idx, d2);
     benchmark::DoNotOptimize(idx.data());
     i = (i + 1) % path.size();
   }

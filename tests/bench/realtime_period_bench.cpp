@@ -64,10 +64,14 @@ Baseline SleepUntilBaseline(double duration_s) {
 
 const char* PolicyName(int policy) {
   switch (policy) {
-    case SCHED_FIFO: return "SCHED_FIFO";
-    case SCHED_RR: return "SCHED_RR";
-    case SCHED_OTHER: return "SCHED_OTHER";
-    default: return "other";
+    case SCHED_FIFO:
+      return "SCHED_FIFO";
+    case SCHED_RR:
+      return "SCHED_RR";
+    case SCHED_OTHER:
+      return "SCHED_OTHER";
+    default:
+      return "other";
   }
 }
 
@@ -108,9 +112,8 @@ int Main(int argc, char** argv) {
               Us(w["p99"].get<std::uint64_t>()), Us(w["p999"].get<std::uint64_t>()), Us(w["max"].get<std::uint64_t>()),
               w["mean"].get<double>() * 1e-3);
   std::printf("%-34s %8llu %9.2f %9.2f %9.2f %9.2f %9.2f\n", "framework step time (r0)",
-              static_cast<unsigned long long>(step["count"].get<std::uint64_t>()),
-              Us(step["p50"].get<std::uint64_t>()), Us(step["p99"].get<std::uint64_t>()),
-              Us(step["p999"].get<std::uint64_t>()),
+              static_cast<unsigned long long>(step["count"].get<std::uint64_t>()), Us(step["p50"].get<std::uint64_t>()),
+              Us(step["p99"].get<std::uint64_t>()), Us(step["p999"].get<std::uint64_t>()),
               Us(step["max"].get<std::uint64_t>()), step["mean"].get<double>() * 1e-3);
   if (baseline) {
     const Baseline b = SleepUntilBaseline(duration_s);

@@ -96,11 +96,19 @@ void BM_Reconstruction(benchmark::State& state, MatcherKind kind, bool interpola
   state.counters["filled"] = s.interpolated;
 }
 BENCHMARK_CAPTURE(BM_Reconstruction, bm, MatcherKind::kBlockMatching, true)
-    ->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Arg(1)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_Reconstruction, bm_no_interpolation, MatcherKind::kBlockMatching, false)
-    ->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_Reconstruction, sgbm, MatcherKind::kSemiGlobal, true)
-    ->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 
 void BM_HoleInterpolation(benchmark::State& state) {
   const Pair& p = Images();

@@ -37,7 +37,8 @@ void BM_OverlayOneImage(benchmark::State& state) {
     sm::Composite(video, acc, live, style, scratch, out);
     benchmark::DoNotOptimize(out.data);
   }
-  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["frames_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_OverlayOneImage)->Arg(0)->Arg(117)->Arg(400)->Unit(benchmark::kMicrosecond);
 
@@ -57,7 +58,8 @@ void BM_OverlayStereoPair(benchmark::State& state) {
     benchmark::DoNotOptimize(out_l.data);
     benchmark::DoNotOptimize(out_r.data);
   }
-  state.counters["pairs_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["pairs_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_OverlayStereoPair)->Arg(117)->Unit(benchmark::kMicrosecond);
 

@@ -49,12 +49,14 @@ TEST(SchemaValidator, ExplainsUnknownKeysWithTheAllowedOnesAndTheNearest) {
 
 TEST(SchemaValidator, ExplainsEnumsBoundsMissingKeysAndArrays) {
   EXPECT_EQ(Messages(json::parse(R"({"rate_hz": 1, "mode": "sin"})")),
-            std::vector<std::string>{"f.json: /config/mode: expected one of \"sine\", \"step\", got \"sin\" (did you mean \"sine\"?)"});
+            std::vector<std::string>{
+                "f.json: /config/mode: expected one of \"sine\", \"step\", got \"sin\" (did you mean \"sine\"?)"});
   EXPECT_EQ(Messages(json::parse(R"({"rate_hz": 0})")),
             std::vector<std::string>{"f.json: /config/rate_hz: expected a number > 0, got 0"});
   EXPECT_EQ(Messages(json::parse(R"({"rate_hz": 1, "gain": 11})")),
             std::vector<std::string>{"f.json: /config/gain: expected a number <= 10, got 11"});
-  EXPECT_EQ(Messages(json::parse(R"({})")), std::vector<std::string>{"f.json: /config: missing required key \"rate_hz\""});
+  EXPECT_EQ(Messages(json::parse(R"({})")),
+            std::vector<std::string>{"f.json: /config: missing required key \"rate_hz\""});
   EXPECT_EQ(Messages(json::parse(R"({"rate_hz": 1, "axes": [1, 2]})")),
             std::vector<std::string>{"f.json: /config/axes: expected at least 3 item(s), got 2"});
   EXPECT_EQ(Messages(json::parse(R"({"rate_hz": 1, "axes": [1, 2.5, 3]})")),
@@ -62,9 +64,11 @@ TEST(SchemaValidator, ExplainsEnumsBoundsMissingKeysAndArrays) {
 }
 
 TEST(SchemaValidator, FollowsReferencesAndReportsEveryProblemInDocumentOrder) {
-  EXPECT_EQ(Messages(json::parse(R"({"rate_hz": "x", "inner": {"depht": 1}})")),
-            (std::vector<std::string>{"f.json: /config/inner/depht: unknown key \"depht\"; expected one of \"depth\" (did you mean \"depth\"?)",
-                                      "f.json: /config/rate_hz: expected a number, got \"x\""}));
+  EXPECT_EQ(
+      Messages(json::parse(R"({"rate_hz": "x", "inner": {"depht": 1}})")),
+      (std::vector<std::string>{
+          "f.json: /config/inner/depht: unknown key \"depht\"; expected one of \"depth\" (did you mean \"depth\"?)",
+          "f.json: /config/rate_hz: expected a number, got \"x\""}));
 }
 
 TEST(SchemaValidator, RefusesAnUnusableSchema) {

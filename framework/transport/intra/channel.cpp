@@ -31,8 +31,10 @@ std::size_t IntraChannel::Reserve(Ring& ring) {
   const std::size_t cap = ring.slots.size();
   if (ring.count == cap) {
     // Full: the oldest sample gives way (keep-last semantics).
-    if (policy_ == Policy::kQueue) ++stats_.dropped;
-    else ++stats_.overwritten;
+    if (policy_ == Policy::kQueue)
+      ++stats_.dropped;
+    else
+      ++stats_.overwritten;
     ring.head = (ring.head + 1) % cap;
     --ring.count;
   }

@@ -6,8 +6,8 @@
 /// for fixed-size messages and never copies the pixels or points of shared-buffer messages.
 
 #include <atomic>
-#include <thread>
 #include <cstdint>
+#include <thread>
 #include <vector>
 
 #include "manifest/manifest.hpp"
@@ -16,11 +16,11 @@
 namespace rsoi::framework {
 
 struct ChannelStats {
-  std::uint64_t written = 0;      ///< samples pushed by the writer
-  std::uint64_t read = 0;         ///< samples taken by the reader
-  std::uint64_t dropped = 0;      ///< queue: oldest samples pushed out of a full queue
-  std::uint64_t overwritten = 0;  ///< latest: samples replaced before they were read
-  std::uint64_t stale_events = 0; ///< times the reader saw its input go stale
+  std::uint64_t written = 0;       ///< samples pushed by the writer
+  std::uint64_t read = 0;          ///< samples taken by the reader
+  std::uint64_t dropped = 0;       ///< queue: oldest samples pushed out of a full queue
+  std::uint64_t overwritten = 0;   ///< latest: samples replaced before they were read
+  std::uint64_t stale_events = 0;  ///< times the reader saw its input go stale
 };
 
 /// A tiny test-and-test-and-set lock: uncontended in `sim`, briefly contended across rate-group

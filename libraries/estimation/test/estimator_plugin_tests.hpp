@@ -53,8 +53,10 @@ class EstimatorPluginTest : public ::testing::Test {
     std::vector<std::size_t> onsets;
     for (std::size_t i = 0; i < e.size(); ++i) {
       if (!e[i].in_contact || (i > 0 && e[i - 1].in_contact)) continue;
-      if (!onsets.empty() && i - onsets.back() < 50) onsets.back() = i;
-      else onsets.push_back(i);
+      if (!onsets.empty() && i - onsets.back() < 50)
+        onsets.back() = i;
+      else
+        onsets.push_back(i);
     }
     return onsets;
   }
@@ -75,56 +77,56 @@ class EstimatorPluginTest : public ::testing::Test {
 
 }  // namespace rsoi::estimation::testing
 
-#define RSOI_ESTIMATOR_PLUGIN_TESTS(Fixture)                                                                  \
-  TEST_F(Fixture, PublishesEveryTickAndHoldsTheLastEstimateAfterRelease) {                                    \
-    const auto e = Run(nlohmann::json::object(), nlohmann::json::object(), 1.3);                              \
-    ASSERT_EQ(e.size(), 1300u);                                                                               \
-    EXPECT_TRUE(AllFinite(e));                                                                                \
-    EXPECT_FALSE(e[0].in_contact);                                                                            \
-    EXPECT_EQ(e[0].parameters.size(), e[0].parameter_names.size());                                           \
-    const auto onsets = Onsets(e);                                                                            \
-    ASSERT_EQ(onsets.size(), 1u);                                                                             \
-    std::size_t release = onsets[0];                                                                          \
-    while (release < e.size() && e[release].in_contact) ++release;                                            \
-    ASSERT_LT(release + 10, e.size());                                                                        \
-    EXPECT_GT(release - onsets[0], 700u);                                                                     \
-    EXPECT_EQ(e[onsets[0] + 300].contact_location, e[onsets[0]].contact_location);                            \
-    EXPECT_NEAR(e[onsets[0]].contact_location.z(), -0.0004, 0.0003);                                          \
-    EXPECT_FALSE(e[release + 10].in_contact);                                                                 \
-    EXPECT_EQ(e[release + 10].parameters, e[release - 1].parameters);                                         \
-    EXPECT_EQ(e[release + 10].contact_location, e[release - 1].contact_location);                             \
-  }                                                                                                           \
-  TEST_F(Fixture, ReInitialisesAtRelease) {                                                                   \
-    /* Noise-free identical palpations: re-initialised at release, both give the same estimates. */           \
-    const auto e = Run({{"noise_n", 0.0}}, nlohmann::json::object(), 2.6);                                    \
-    const auto onsets = Onsets(e);                                                                            \
-    ASSERT_EQ(onsets.size(), 2u);                                                                             \
-    bool changed = false;                                                                                     \
-    for (std::size_t i = 0; i < 600; ++i) {                                                                   \
-      const auto& a = e[onsets[0] + i];                                                                       \
-      const auto& b = e[onsets[1] + i];                                                                       \
-      ASSERT_TRUE(a.in_contact && b.in_contact) << i;                                                         \
-      for (std::size_t j = 0; j < a.parameters.size(); ++j) {                                                 \
+#define RSOI_ESTIMATOR_PLUGIN_TESTS(Fixture)                                                                      \
+  TEST_F(Fixture, PublishesEveryTickAndHoldsTheLastEstimateAfterRelease) {                                        \
+    const auto e = Run(nlohmann::json::object(), nlohmann::json::object(), 1.3);                                  \
+    ASSERT_EQ(e.size(), 1300u);                                                                                   \
+    EXPECT_TRUE(AllFinite(e));                                                                                    \
+    EXPECT_FALSE(e[0].in_contact);                                                                                \
+    EXPECT_EQ(e[0].parameters.size(), e[0].parameter_names.size());                                               \
+    const auto onsets = Onsets(e);                                                                                \
+    ASSERT_EQ(onsets.size(), 1u);                                                                                 \
+    std::size_t release = onsets[0];                                                                              \
+    while (release < e.size() && e[release].in_contact) ++release;                                                \
+    ASSERT_LT(release + 10, e.size());                                                                            \
+    EXPECT_GT(release - onsets[0], 700u);                                                                         \
+    EXPECT_EQ(e[onsets[0] + 300].contact_location, e[onsets[0]].contact_location);                                \
+    EXPECT_NEAR(e[onsets[0]].contact_location.z(), -0.0004, 0.0003);                                              \
+    EXPECT_FALSE(e[release + 10].in_contact);                                                                     \
+    EXPECT_EQ(e[release + 10].parameters, e[release - 1].parameters);                                             \
+    EXPECT_EQ(e[release + 10].contact_location, e[release - 1].contact_location);                                 \
+  }                                                                                                               \
+  TEST_F(Fixture, ReInitialisesAtRelease) {                                                                       \
+    /* Noise-free identical palpations: re-initialised at release, both give the same estimates. */               \
+    const auto e = Run({{"noise_n", 0.0}}, nlohmann::json::object(), 2.6);                                        \
+    const auto onsets = Onsets(e);                                                                                \
+    ASSERT_EQ(onsets.size(), 2u);                                                                                 \
+    bool changed = false;                                                                                         \
+    for (std::size_t i = 0; i < 600; ++i) {                                                                       \
+      const auto& a = e[onsets[0] + i];                                                                           \
+      const auto& b = e[onsets[1] + i];                                                                           \
+      ASSERT_TRUE(a.in_contact&& b.in_contact) << i;                                                              \
+      for (std::size_t j = 0; j < a.parameters.size(); ++j) {                                                     \
         ASSERT_NEAR(a.parameters[j], b.parameters[j], 1e-6 * (1.0 + std::abs(a.parameters[j]))) << i << " " << j; \
-        changed = changed || a.parameters[j] != e[onsets[0]].parameters[j];                                   \
-      }                                                                                                       \
-      ASSERT_EQ(a.converged, b.converged) << i;                                                               \
-    }                                                                                                         \
-    EXPECT_TRUE(changed) << "the estimate never moved";                                                       \
-  }                                                                                                           \
-  TEST_F(Fixture, AZeroPalpationAxisIsRefusedAtConfigure) {                                                  \
-    EXPECT_NE(ConfigureError({{"palpation_axis", {0, 0, 0}}})                                                 \
-                  .find("/instances/1/config/palpation_axis: expected a non-zero vector, got [0, 0, 0]"),      \
-              std::string::npos);                                                                             \
-  }                                                                                                           \
-  TEST_F(Fixture, NonFiniteInputIsSkippedAndNeverReachesTheOutput) {                                          \
-    const auto e = Run({{"nan_from_s", 0.5}, {"nan_to_s", 0.55}}, nlohmann::json::object(), 1.3);             \
-    ASSERT_EQ(e.size(), 1300u);                                                                               \
-    for (std::size_t i = 500; i < 550; ++i) {                                                                 \
-      EXPECT_TRUE(e[i].in_contact) << i;                                                                      \
-      EXPECT_EQ(e[i].parameters, e[499].parameters) << i;                                                     \
-      EXPECT_EQ(e[i].residual, e[499].residual) << i;                                                         \
-    }                                                                                                         \
-    EXPECT_NE(e[600].residual, e[549].residual) << "it carries on afterwards";                                \
-    EXPECT_TRUE(AllFinite(e));                                                                                \
+        changed = changed || a.parameters[j] != e[onsets[0]].parameters[j];                                       \
+      }                                                                                                           \
+      ASSERT_EQ(a.converged, b.converged) << i;                                                                   \
+    }                                                                                                             \
+    EXPECT_TRUE(changed) << "the estimate never moved";                                                           \
+  }                                                                                                               \
+  TEST_F(Fixture, AZeroPalpationAxisIsRefusedAtConfigure) {                                                       \
+    EXPECT_NE(ConfigureError({{"palpation_axis", {0, 0, 0}}})                                                     \
+                  .find("/instances/1/config/palpation_axis: expected a non-zero vector, got [0, 0, 0]"),         \
+              std::string::npos);                                                                                 \
+  }                                                                                                               \
+  TEST_F(Fixture, NonFiniteInputIsSkippedAndNeverReachesTheOutput) {                                              \
+    const auto e = Run({{"nan_from_s", 0.5}, {"nan_to_s", 0.55}}, nlohmann::json::object(), 1.3);                 \
+    ASSERT_EQ(e.size(), 1300u);                                                                                   \
+    for (std::size_t i = 500; i < 550; ++i) {                                                                     \
+      EXPECT_TRUE(e[i].in_contact) << i;                                                                          \
+      EXPECT_EQ(e[i].parameters, e[499].parameters) << i;                                                         \
+      EXPECT_EQ(e[i].residual, e[499].residual) << i;                                                             \
+    }                                                                                                             \
+    EXPECT_NE(e[600].residual, e[549].residual) << "it carries on afterwards";                                    \
+    EXPECT_TRUE(AllFinite(e));                                                                                    \
   }

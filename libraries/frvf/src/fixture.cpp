@@ -71,7 +71,8 @@ double LeafForCount(const std::vector<Eigen::Vector3d>& points, std::size_t targ
 }
 
 std::vector<std::vector<int>> NearestNeighbours(const std::vector<Eigen::Vector3d>& points, int n) {
-  if (n < 2) throw std::invalid_argument("neighbours: expected n >= 2 (two neighbours make a plane), got " + std::to_string(n));
+  if (n < 2)
+    throw std::invalid_argument("neighbours: expected n >= 2 (two neighbours make a plane), got " + std::to_string(n));
   if (points.size() < static_cast<std::size_t>(n) + 1) {
     throw std::invalid_argument("the cloud has " + std::to_string(points.size()) + " points, fewer than n + 1 = " +
                                 std::to_string(n + 1) + " needed for " + std::to_string(n) + " neighbours");
@@ -135,8 +136,8 @@ Surface Process(const std::vector<Eigen::Vector3d>& cloud, const OfflineParams& 
   const Eigen::Vector3d up = params.up.normalized();
   const std::vector<Eigen::Vector3d> sampled = UniformDownsample(cloud, params.leaf_m);
   const auto neighbours = NearestNeighbours(sampled, params.neighbours);
-  s.points = params.position_filter ? PositionFilter(sampled, neighbours, params.alpha, params.position_mode, up)
-                                    : sampled;
+  s.points =
+      params.position_filter ? PositionFilter(sampled, neighbours, params.alpha, params.position_mode, up) : sampled;
   s.normals = Normals(s.points, neighbours, params.normal_filter, up, params.area_weighted);
   s.wall.reserve(s.points.size());
   for (const auto& p : s.points) s.wall.push_back(p + params.offset_m * up);

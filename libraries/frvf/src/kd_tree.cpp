@@ -42,9 +42,8 @@ std::uint32_t KdTree::Build(std::uint32_t begin, std::uint32_t end, int depth) {
   (hi - lo).maxCoeff(&axis);
   const std::uint32_t mid = begin + (end - begin) / 2;
   auto first = original_index_.begin();
-  std::nth_element(first + begin, first + mid, first + end, [&](std::uint32_t a, std::uint32_t b) {
-    return pts_[a][axis] < pts_[b][axis];
-  });
+  std::nth_element(first + begin, first + mid, first + end,
+                   [&](std::uint32_t a, std::uint32_t b) { return pts_[a][axis] < pts_[b][axis]; });
   const std::uint32_t left = Build(begin, mid, depth + 1);
   const std::uint32_t right = Build(mid, end, depth + 1);
   Node& node = nodes_[id];

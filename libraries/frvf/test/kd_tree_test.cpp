@@ -22,7 +22,8 @@ std::vector<Eigen::Vector3d> Surface(std::size_t side, std::mt19937_64& rng) {
   std::vector<Eigen::Vector3d> p;
   for (std::size_t i = 0; i < side; ++i) {
     for (std::size_t j = 0; j < side; ++j) {
-      const double x = 0.1 * static_cast<double>(i) / static_cast<double>(side), y = 0.1 * static_cast<double>(j) / static_cast<double>(side);
+      const double x = 0.1 * static_cast<double>(i) / static_cast<double>(side),
+                   y = 0.1 * static_cast<double>(j) / static_cast<double>(side);
       p.emplace_back(x + g(rng), y + g(rng), 0.02 * std::exp(-200.0 * (x - 0.05) * (x - 0.05)) + g(rng));
     }
   }

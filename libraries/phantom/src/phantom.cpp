@@ -48,7 +48,8 @@ Phantom::Phantom(PhantomSpec spec) : spec_(std::move(spec)) {
     }
   }
   for (const Bump& b : spec_.bumps) {
-    if (InFootprint(b.center_m.x(), b.center_m.y())) height_m_ = std::max(height_m_, Height(b.center_m.x(), b.center_m.y()));
+    if (InFootprint(b.center_m.x(), b.center_m.y()))
+      height_m_ = std::max(height_m_, Height(b.center_m.x(), b.center_m.y()));
   }
   max_slope_ = 1.25 * max_slope_ + 1e-3;
   const Eigen::Vector2d c = spec_.lump_center_m;

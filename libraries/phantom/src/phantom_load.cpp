@@ -47,7 +47,9 @@ class Reader {
         known = known || key == a;
         list += (list.empty() ? "" : ", ") + std::string(a);
       }
-      if (!known) throw std::runtime_error(file_ + ": " + ptr + "/" + key + ": expected one of the keys " + list + ", got the unknown key \"" + key + "\"");
+      if (!known)
+        throw std::runtime_error(file_ + ": " + ptr + "/" + key + ": expected one of the keys " + list +
+                                 ", got the unknown key \"" + key + "\"");
     }
     return *v;
   }
@@ -63,8 +65,9 @@ class Reader {
     const json* v = Find(obj, key);
     const std::string p = ptr + "/" + key;
     if (v == nullptr && fallback) return *fallback;
-    const std::string range = hi == kInf ? (lo_open ? "a number > " : "a number >= ") + Num(lo)
-                                         : std::string("a number in ") + (lo_open ? "(" : "[") + Num(lo) + ", " + Num(hi) + "]";
+    const std::string range =
+        hi == kInf ? (lo_open ? "a number > " : "a number >= ") + Num(lo)
+                   : std::string("a number in ") + (lo_open ? "(" : "[") + Num(lo) + ", " + Num(hi) + "]";
     if (v == nullptr || !v->is_number()) Fail(p, range, v);
     const double d = v->get<double>();
     if (!std::isfinite(d) || d < lo || (lo_open && d == lo) || d > hi) Fail(p, range, v);
@@ -89,7 +92,8 @@ class Reader {
     return out;
   }
 
-  std::string String(const json& obj, const std::string& ptr, const char* key, std::optional<std::string> fallback = std::nullopt) const {
+  std::string String(const json& obj, const std::string& ptr, const char* key,
+                     std::optional<std::string> fallback = std::nullopt) const {
     const json* v = Find(obj, key);
     if (v == nullptr && fallback) return *fallback;
     if (v == nullptr || !v->is_string()) Fail(ptr + "/" + key, "a string", v);
@@ -112,7 +116,8 @@ Texture ReadTexture(const Reader& r, const json* v) {
   Texture t;
   if (v == nullptr) return t;
   const std::string p = "/texture";
-  const json& o = r.Object(v, p, {"seed", "base_rgb", "contrast", "feature_m", "octaves", "spot_spacing_m", "spot_radius_m", "spot_rgb"});
+  const json& o = r.Object(
+      v, p, {"seed", "base_rgb", "contrast", "feature_m", "octaves", "spot_spacing_m", "spot_radius_m", "spot_rgb"});
   if (const json* s = Reader::Find(o, "seed")) {
     if (!s->is_number_unsigned()) r.Fail(p + "/seed", "an integer >= 0", s);
     t.seed = s->get<std::uint64_t>();
@@ -121,19 +126,23 @@ Texture ReadTexture(const Reader& r, const json* v) {
   t.contrast = r.Number(o, p, "contrast", 0.0, 1.0, false, t.contrast);
   t.feature_m = r.Number(o, p, "feature_m", 0.0, kInf, true, t.feature_m);
   if (const json* s = Reader::Find(o, "octaves")) {
-    if (!s->is_number_integer() || s->get<int>() < 1 || s->get<int>() > 8) r.Fail(p + "/octaves", "an integer in [1, 8]", s);
+    if (!s->is_number_integer() || s->get<int>() < 1 || s->get<int>() > 8)
+      r.Fail(p + "/octaves", "an integer in [1, 8]", s);
     t.octaves = s->get<int>();
   }
   t.spot_spacing_m = r.Number(o, p, "spot_spacing_m", 0.0, kInf, false, t.spot_spacing_m);
   const double half = t.spot_spacing_m > 0.0 ? 0.5 * t.spot_spacing_m : kInf;
-  t.spot_radius_m = r.Number(o, p, "spot_radius_m", 0.0, half, true, std::min(t.spot_radius_m, 0.25 * t.spot_spacing_m));
+  t.spot_radius_m =
+      r.Number(o, p, "spot_radius_m", 0.0, half, true, std::min(t.spot_radius_m, 0.25 * t.spot_spacing_m));
   t.spot_rgb = r.Array(o, p, "spot_rgb", 3, 0.0, 1.0, Eigen::VectorXd(t.spot_rgb));
   return t;
 }
 
 PhantomSpec ReadSpec(const Reader& r, const json& doc) {
-  const json& top = r.Object(&doc, "", {"format", "name", "description", "footprint_m", "surface", "tissue", "lump", "texture"});
-  if (r.String(top, "", "format") != kFormat) r.Fail("/format", std::string("\"") + kFormat + "\"", Reader::Find(top, "format"));
+  const json& top =
+      r.Object(&doc, "", {"format", "name", "description", "footprint_m", "surface", "tissue", "lump", "texture"});
+  if (r.String(top, "", "format") != kFormat)
+    r.Fail("/format", std::string("\"") + kFormat + "\"", Reader::Find(top, "format"));
   PhantomSpec s;
   s.name = r.String(top, "", "name");
   s.description = r.String(top, "", "description", "");
@@ -165,7 +174,8 @@ PhantomSpec ReadSpec(const Reader& r, const json& doc) {
   const json& lump = r.Object(Reader::Find(top, "lump"), "/lump", {"center_m", "radius_m", "depth_m", "blend_m"});
   const Eigen::VectorXd c = r.Array(lump, "/lump", "center_m", 2, 0.0, 10.0);
   if (c[0] > s.width_m || c[1] > s.depth_m) {
-    r.Fail("/lump/center_m", "a point [x, y] inside the footprint [0, " + Num(s.width_m) + "] x [0, " + Num(s.depth_m) + "]",
+    r.Fail("/lump/center_m",
+           "a point [x, y] inside the footprint [0, " + Num(s.width_m) + "] x [0, " + Num(s.depth_m) + "]",
            Reader::Find(lump, "center_m"));
   }
   s.lump_center_m = c;
@@ -183,7 +193,8 @@ Phantom Phantom::FromSpec(PhantomSpec spec, const std::string& source) {
   const Eigen::Vector2d c = p.spec_.lump_center_m;
   const double surface = p.Height(c.x(), c.y());
   if (p.spec_.lump_depth_m >= surface) {
-    throw std::runtime_error(source + ": /lump/depth_m: expected a number > 0 and below the surface height at /lump/center_m (" +
+    throw std::runtime_error(source +
+                             ": /lump/depth_m: expected a number > 0 and below the surface height at /lump/center_m (" +
                              Num(surface) + " m), got " + Num(p.spec_.lump_depth_m));
   }
   if (p.height() <= 0.0) {

@@ -30,9 +30,10 @@ class PhantomLoad : public ::testing::Test {
     }
     return "<loaded>";
   }
-  std::string path_ = (std::filesystem::temp_directory_path() /
-                       ("phantom_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".json"))
-                          .string();
+  std::string path_ =
+      (std::filesystem::temp_directory_path() /
+       ("phantom_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".json"))
+          .string();
 };
 
 TEST_F(PhantomLoad, TheShippedFilesLoad) {
@@ -56,26 +57,38 @@ TEST_F(PhantomLoad, ASyntaxErrorGivesTheLineAndColumn) {
 }
 
 TEST_F(PhantomLoad, BadValuesNameThePointerTheExpectationAndTheValue) {
-  EXPECT_EQ(Error([](json& d) { d["lump"]["radius_m"] = -1; }), path_ + ": /lump/radius_m: expected a number > 0, got -1");
+  EXPECT_EQ(Error([](json& d) { d["lump"]["radius_m"] = -1; }),
+            path_ + ": /lump/radius_m: expected a number > 0, got -1");
   EXPECT_EQ(Error([](json& d) { d["tissue"]["soft"]["k"] = "stiff"; }),
             path_ + ": /tissue/soft/k: expected a number > 0, got \"stiff\"");
-  EXPECT_EQ(Error([](json& d) { d["tissue"]["lump"].erase("n"); }), path_ + ": /tissue/lump/n: expected a number in [1, 3], got nothing");
-  EXPECT_EQ(Error([](json& d) { d["footprint_m"] = {0.1}; }), path_ + ": /footprint_m: expected an array of 2 numbers in [0.001, 10], got [0.1]");
-  EXPECT_EQ(Error([](json& d) { d["texture"]["base_rgb"][1] = 2; }), path_ + ": /texture/base_rgb/1: expected a number in [0, 1], got 2");
-  EXPECT_EQ(Error([](json& d) { d["format"] = "phantom/2"; }), path_ + ": /format: expected \"rsoi.phantom/1\", got \"phantom/2\"");
+  EXPECT_EQ(Error([](json& d) { d["tissue"]["lump"].erase("n"); }),
+            path_ + ": /tissue/lump/n: expected a number in [1, 3], got nothing");
+  EXPECT_EQ(Error([](json& d) { d["footprint_m"] = {0.1}; }),
+            path_ + ": /footprint_m: expected an array of 2 numbers in [0.001, 10], got [0.1]");
+  EXPECT_EQ(Error([](json& d) { d["texture"]["base_rgb"][1] = 2; }),
+            path_ + ": /texture/base_rgb/1: expected a number in [0, 1], got 2");
+  EXPECT_EQ(Error([](json& d) { d["format"] = "phantom/2"; }),
+            path_ + ": /format: expected \"rsoi.phantom/1\", got \"phantom/2\"");
   EXPECT_EQ(Error([](json& d) { d.erase("surface"); }), path_ + ": /surface: expected an object, got nothing");
 }
 
 TEST_F(PhantomLoad, UnknownKeysAreRejected) {
   EXPECT_EQ(Error([](json& d) { d["lump"]["radius"] = 0.01; }),
-            path_ + ": /lump/radius: expected one of the keys center_m, radius_m, depth_m, blend_m, got the unknown key \"radius\"");
+            path_ +
+                ": /lump/radius: expected one of the keys center_m, radius_m, depth_m, blend_m, got the unknown key "
+                "\"radius\"");
 }
 
 TEST_F(PhantomLoad, TheLumpMustLieInsideThePhantom) {
-  EXPECT_EQ(Error([](json& d) { d["lump"]["center_m"] = {0.05, 0.11}; }),
-            path_ + ": /lump/center_m: expected a point [x, y] inside the footprint [0, 0.1] x [0, 0.1], got [0.05,0.11]");
-  EXPECT_EQ(Error([](json& d) { d["lump"]["depth_m"] = 0.03; }),
-            path_ + ": /lump/depth_m: expected a number > 0 and below the surface height at /lump/center_m (0.02 m), got 0.03");
+  EXPECT_EQ(
+      Error([](json& d) {
+        d["lump"]["center_m"] = {0.05, 0.11};
+      }),
+      path_ + ": /lump/center_m: expected a point [x, y] inside the footprint [0, 0.1] x [0, 0.1], got [0.05,0.11]");
+  EXPECT_EQ(
+      Error([](json& d) { d["lump"]["depth_m"] = 0.03; }),
+      path_ +
+          ": /lump/depth_m: expected a number > 0 and below the surface height at /lump/center_m (0.02 m), got 0.03");
 }
 
 }  // namespace

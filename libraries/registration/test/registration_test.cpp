@@ -46,7 +46,8 @@ TEST(LocalFrame, RecoversARotatedFrameWithinTheTipNoise) {
   auto measure = [&](const Eigen::Vector3d& local) {
     return Eigen::Vector3d(truth * local + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
   };
-  const Eigen::Isometry3d est = LocalFrameFromThreePoints(measure({0, 0, 0}), measure({0.1, 0, 0}), measure({0, 0.08, 0}));
+  const Eigen::Isometry3d est =
+      LocalFrameFromThreePoints(measure({0, 0, 0}), measure({0.1, 0, 0}), measure({0, 0.08, 0}));
   // 0.5 mm over a 0.08..0.1 m baseline: about 0.5/80 rad; allow 4 sigma.
   EXPECT_LT(AngleBetween(est.linear(), truth.linear()), 4.0 * 0.0005 * std::sqrt(2.0) / 0.08);
   EXPECT_LT((est.translation() - truth.translation()).norm(), 4.0 * 0.0005 * std::sqrt(3.0));

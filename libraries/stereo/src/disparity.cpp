@@ -47,7 +47,8 @@ DisparityMatcher::DisparityMatcher(const MatcherOptions& o) : options_(o) {
   if (o.kind == MatcherKind::kBlockMatching) {
     auto bm = cv::StereoBM::create(n, o.block_size);
     bm->setMinDisparity(o.min_disparity);
-    bm->setPreFilterType(o.prefilter_xsobel ? cv::StereoBM::PREFILTER_XSOBEL : cv::StereoBM::PREFILTER_NORMALIZED_RESPONSE);
+    bm->setPreFilterType(o.prefilter_xsobel ? cv::StereoBM::PREFILTER_XSOBEL
+                                            : cv::StereoBM::PREFILTER_NORMALIZED_RESPONSE);
     bm->setPreFilterSize(o.prefilter_size);
     bm->setPreFilterCap(o.prefilter_cap);
     bm->setTextureThreshold(o.texture_threshold);
@@ -179,7 +180,8 @@ int HoleInterpolator::Fill(cv::Mat& d, const cv::Mat& mask) {
   if (d.type() != CV_32FC1 || mask.type() != CV_8UC1 || d.size() != mask.size()) {
     throw std::invalid_argument("HoleInterpolator: expected a CV_32FC1 disparity and a CV_8UC1 mask of its size");
   }
-  if (max_distance_ < 1 || max_distance_ > 254) throw std::invalid_argument("HoleInterpolator: max_distance in [1, 254]");
+  if (max_distance_ < 1 || max_distance_ > 254)
+    throw std::invalid_argument("HoleInterpolator: max_distance in [1, 254]");
   for (int s = 0; s < 2; ++s) {
     sum_[s].create(d.size(), CV_32FC1);
     count_[s].create(d.size(), CV_8UC1);

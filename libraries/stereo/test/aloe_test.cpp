@@ -19,8 +19,8 @@ const fs::path kData = RSOI_OPENCV_DATA_DIR;
 const fs::path kOut = RSOI_TEST_OUTPUT_DIR;
 
 struct Score {
-  double bad = 0;      ///< share of GT pixels that are invalid or off by more than 1 px
-  double invalid = 0;  ///< share of GT pixels without a disparity
+  double bad = 0;        ///< share of GT pixels that are invalid or off by more than 1 px
+  double invalid = 0;    ///< share of GT pixels without a disparity
   double bad_valid = 0;  ///< share of the matched GT pixels off by more than 1 px
 };
 
@@ -143,7 +143,8 @@ TEST_F(Aloe, PipelineBeatsRawBlockMatchingAndReachesRawSemiGlobal) {
   row("pipeline_bm", s_pipe);
   row("pipeline_sgbm", s_psg);
   row("pipeline_bm_without_full_width", s_border);
-  std::printf("ground-truth scale %.3f; pipeline filled %d of %d pixels\n", scale, stats.interpolated, stats.roi_pixels);
+  std::printf("ground-truth scale %.3f; pipeline filled %d of %d pixels\n", scale, stats.interpolated,
+              stats.roi_pixels);
   SavePng(raw_bm, "aloe_opencv_bm.png");
   SavePng(raw_sgbm, "aloe_opencv_sgbm.png");
   SavePng(no_interp, "aloe_pipeline_no_interpolation.png");

@@ -39,13 +39,16 @@ int main(int argc, char** argv) {
   bool json_summary = false;
   app.add_option("--left", left_files, "Left images, in pair order");
   app.add_option("--right", right_files, "Right images, same order as --left");
-  app.add_option("--dir", dir, "Instead of --left/--right: a directory holding <left-prefix>NN<suffix> and "
-                               "<right-prefix>NN<suffix> pairs (matched by the part after the prefix)");
+  app.add_option("--dir", dir,
+                 "Instead of --left/--right: a directory holding <left-prefix>NN<suffix> and "
+                 "<right-prefix>NN<suffix> pairs (matched by the part after the prefix)");
   app.add_option("--left-prefix", left_prefix, "With --dir")->capture_default_str();
   app.add_option("--right-prefix", right_prefix, "With --dir")->capture_default_str();
   app.add_option("--suffix", suffix, "With --dir")->capture_default_str();
   app.add_option("--cols", cols, "Inner corners per chessboard row")->capture_default_str()->check(CLI::Range(2, 100));
-  app.add_option("--rows", rows, "Inner corners per chessboard column")->capture_default_str()->check(CLI::Range(2, 100));
+  app.add_option("--rows", rows, "Inner corners per chessboard column")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 100));
   app.add_option("--square", square, "Chessboard square size (m)")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("-o,--out", out, "Calibration JSON to write")->required();
   app.add_flag("--json", json_summary, "Print the summary as JSON");
@@ -63,7 +66,9 @@ int main(int argc, char** argv) {
           right.push_back(r);
         }
       }
-      if (left.empty()) throw std::runtime_error(dir + ": no " + left_prefix + "*" + suffix + " / " + right_prefix + "*" + suffix + " pairs");
+      if (left.empty())
+        throw std::runtime_error(dir + ": no " + left_prefix + "*" + suffix + " / " + right_prefix + "*" + suffix +
+                                 " pairs");
     } else {
       left.assign(left_files.begin(), left_files.end());
       right.assign(right_files.begin(), right_files.end());

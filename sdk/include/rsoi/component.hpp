@@ -54,8 +54,8 @@ class RSOI_EXPORT Component {
   /// Declares an input of message type T. Duplicate or empty names throw std::invalid_argument.
   template <Message T>
   InputPort<T>& DeclareInput(std::string name, PortOptions options = {}) {
-    return Add<InputPort<T>>(MakeSpec(std::move(name), PortDirection::kInput, T::kTypeName,
-                                      T::kTypeVersion, std::move(options)));
+    return Add<InputPort<T>>(
+        MakeSpec(std::move(name), PortDirection::kInput, T::kTypeName, T::kTypeVersion, std::move(options)));
   }
   /// Declares an input that accepts any message type.
   AnyInputPort& DeclareAnyInput(std::string name, PortOptions options = {});
@@ -63,8 +63,8 @@ class RSOI_EXPORT Component {
   template <Message T>
   OutputPort<T>& DeclareOutput(std::string name, PortOptions options = {}) {
     options.required = false;
-    return Add<OutputPort<T>>(MakeSpec(std::move(name), PortDirection::kOutput, T::kTypeName,
-                                       T::kTypeVersion, std::move(options)));
+    return Add<OutputPort<T>>(
+        MakeSpec(std::move(name), PortDirection::kOutput, T::kTypeName, T::kTypeVersion, std::move(options)));
   }
 
   // ---- hooks ----------------------------------------------------------------------------------
@@ -128,8 +128,8 @@ class RSOI_EXPORT Component {
 namespace detail {
 /// The runtime's access to a component: wiring and hook calls. Not for plugin code.
 struct RSOI_EXPORT ComponentAccess {
-  static void Setup(Component& c, std::string instance_id, RuntimeServices* services,
-                    const TimeNs* now, TimeNs period_ns, std::uint64_t seed);
+  static void Setup(Component& c, std::string instance_id, RuntimeServices* services, const TimeNs* now,
+                    TimeNs period_ns, std::uint64_t seed);
   static void SetState(Component& c, LifecycleState s) { c.state_ = s; }
   static CallbackReturn Configure(Component& c, const Config& config) { return c.OnConfigure(config); }
   static CallbackReturn Activate(Component& c) { return c.OnActivate(); }

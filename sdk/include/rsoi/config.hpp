@@ -36,8 +36,7 @@ class RSOI_EXPORT Config {
   Config();
   /// Parses JSON text. `source` names the file in messages; `pointer` is where the text sits
   /// inside it (e.g. "/instances/2/config"). Throws ConfigError on a syntax error.
-  static Config Parse(std::string_view json_text, std::string source = "<config>",
-                      std::string pointer = "");
+  static Config Parse(std::string_view json_text, std::string source = "<config>", std::string pointer = "");
 
   bool Has(std::string_view key) const;
   bool IsObject() const;

@@ -30,15 +30,15 @@ struct PluginDescriptor {
 
 }  // namespace rsoi
 
-#define RSOI_PLUGIN(ComponentClass, name_literal, version_literal)                           \
-  extern "C" RSOI_EXPORT const std::uint32_t rsoi_plugin_abi_version = RSOI_PLUGIN_ABI_VERSION; \
-  extern "C" RSOI_EXPORT const ::rsoi::PluginDescriptor* rsoi_plugin_descriptor() {          \
-    static const ::rsoi::PluginDescriptor descriptor{                                        \
-        RSOI_PLUGIN_ABI_VERSION,                                                             \
-        static_cast<std::uint32_t>(sizeof(::rsoi::PluginDescriptor)),                        \
-        name_literal,                                                                        \
-        version_literal,                                                                     \
-        RSOI_SDK_VERSION_STRING,                                                             \
+#define RSOI_PLUGIN(ComponentClass, name_literal, version_literal)                                  \
+  extern "C" RSOI_EXPORT const std::uint32_t rsoi_plugin_abi_version = RSOI_PLUGIN_ABI_VERSION;     \
+  extern "C" RSOI_EXPORT const ::rsoi::PluginDescriptor* rsoi_plugin_descriptor() {                 \
+    static const ::rsoi::PluginDescriptor descriptor{                                               \
+        RSOI_PLUGIN_ABI_VERSION,                                                                    \
+        static_cast<std::uint32_t>(sizeof(::rsoi::PluginDescriptor)),                               \
+        name_literal,                                                                               \
+        version_literal,                                                                            \
+        RSOI_SDK_VERSION_STRING,                                                                    \
         []() -> std::unique_ptr<::rsoi::Component> { return std::make_unique<ComponentClass>(); }}; \
-    return &descriptor;                                                                      \
+    return &descriptor;                                                                             \
   }

@@ -16,9 +16,7 @@
 namespace rsoi {
 
 enum class PortDirection : std::uint8_t { kInput, kOutput };
-constexpr std::string_view ToString(PortDirection d) {
-  return d == PortDirection::kInput ? "input" : "output";
-}
+constexpr std::string_view ToString(PortDirection d) { return d == PortDirection::kInput ? "input" : "output"; }
 
 /// Options given with a port declaration.
 struct PortOptions {

@@ -55,7 +55,8 @@ TEST(VirtualFixtureDemo, TheFixtureKeepsTheSlaveAboveTheWallAndTeleoperationAlon
   EXPECT_TRUE(m["fixture_active"].get<bool>());
   EXPECT_GT(m["ticks_inside_region"].get<int>(), 3000) << "the path must cross the region";
   EXPECT_LE(m["penetration_max_m"].get<double>(), kPenetrationBoundM);
-  EXPECT_LE(m["penetration_max_m"].get<double>(), kSpringM + m["surface_below_truth_max_m"].get<double>() + kOvershootM);
+  EXPECT_LE(m["penetration_max_m"].get<double>(),
+            kSpringM + m["surface_below_truth_max_m"].get<double>() + kOvershootM);
   EXPECT_EQ(m["tissue_penetration_max_m"].get<double>(), 0.0) << "inside the region the slave never touches the tissue";
   EXPECT_GT(m["cloud_points"].get<int>(), 100);
   EXPECT_LT(m["normal_error_deg_mean"].get<double>(), 10.0);
@@ -67,7 +68,8 @@ TEST(VirtualFixtureDemo, TheFixtureKeepsTheSlaveAboveTheWallAndTeleoperationAlon
   EXPECT_TRUE(t["normal_error_deg_mean"].is_null());
 
   // Fig. 4.15: with the fixture (top), without (bottom).
-  const cv::Mat top = cv::imread((vf / "trajectory.png").string()), bottom = cv::imread((tele / "trajectory.png").string());
+  const cv::Mat top = cv::imread((vf / "trajectory.png").string()),
+                bottom = cv::imread((tele / "trajectory.png").string());
   ASSERT_FALSE(top.empty());
   ASSERT_FALSE(bottom.empty());
   cv::Mat both;

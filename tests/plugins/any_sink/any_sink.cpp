@@ -4,7 +4,8 @@
 namespace {
 class AnySink final : public rsoi::Component {
  public:
-  AnySink() : in_(DeclareAnyInput("in")), aux_(DeclareInput<rsoi::msg::Wrench>("aux", {.units = "N", .required = false})) {}
+  AnySink()
+      : in_(DeclareAnyInput("in")), aux_(DeclareInput<rsoi::msg::Wrench>("aux", {.units = "N", .required = false})) {}
 
  protected:
   rsoi::StepResult OnStep() override {

@@ -31,7 +31,8 @@ bool Receive(RemoteReader& reader, T& value, int tries = 500) {
 /// Writes until the reader has matched (discovery is asynchronous), then once more.
 template <class T>
 bool SendReceive(RemoteWriter& writer, RemoteReader& reader, const T& sent, T& got) {
-  for (int i = 0; i < 500 && reader.stats().matched == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (int i = 0; i < 500 && reader.stats().matched == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   writer.Push(&sent, 0);
   return Receive(reader, got);
 }

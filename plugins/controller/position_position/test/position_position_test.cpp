@@ -13,8 +13,10 @@ json Parked(const std::string& id, std::vector<double> at) {
 }
 
 json WireArms(const std::string& master, const std::string& slave) {
-  return {{{"from", master + ".measured_cp"}, {"to", "pp.master_cp"}}, {{"from", master + ".measured_cv"}, {"to", "pp.master_cv"}},
-          {{"from", slave + ".measured_cp"}, {"to", "pp.slave_cp"}},   {{"from", slave + ".measured_cv"}, {"to", "pp.slave_cv"}}};
+  return {{{"from", master + ".measured_cp"}, {"to", "pp.master_cp"}},
+          {{"from", master + ".measured_cv"}, {"to", "pp.master_cv"}},
+          {{"from", slave + ".measured_cp"}, {"to", "pp.slave_cp"}},
+          {{"from", slave + ".measured_cv"}, {"to", "pp.slave_cv"}}};
 }
 
 class PositionPositionTest : public ::testing::Test {
@@ -24,7 +26,8 @@ class PositionPositionTest : public ::testing::Test {
 
 TEST_F(PositionPositionTest, CommandsThePdForceOfTheScaledPositionError) {
   json m = testing::DeploymentHarness::Manifest(0.01);
-  m["instances"] = {Parked("m", {0.01, 0.0, 0.0}), Parked("s", {0.0, 0.002, 0.0}),
+  m["instances"] = {Parked("m", {0.01, 0.0, 0.0}),
+                    Parked("s", {0.0, 0.002, 0.0}),
                     {{"id", "pp"}, {"plugin", "position_position"}, {"config", {{"position_scale", 0.5}}}}};
   m["connections"] = WireArms("m", "s");
   auto& d = h_.Create(m);
@@ -62,11 +65,13 @@ TEST_F(PositionPositionTest, TheSlaveArmTracksTheMasterArm) {
 
 TEST_F(PositionPositionTest, SendsNothingWhileAPositionInputIsStale) {
   json m = testing::DeploymentHarness::Manifest(0.1);
-  m["instances"] = {Parked("m", {0.01, 0.0, 0.0}), Parked("s", {0.0, 0.0, 0.0}),
+  m["instances"] = {Parked("m", {0.01, 0.0, 0.0}),
+                    Parked("s", {0.0, 0.0, 0.0}),
                     {{"id", "pp"}, {"plugin", "position_position"}, {"config", json::object()}}};
   m["connections"] = WireArms("m", "s");
   m["connections"][2]["max_age"] = 0.005;
-  m["modes"] = {{"initial", "on"}, {"sets", {{"on", {"m", "s", "pp"}}, {"off", {"m", "pp"}}}},
+  m["modes"] = {{"initial", "on"},
+                {"sets", {{"on", {"m", "s", "pp"}}, {"off", {"m", "pp"}}}},
                 {"schedule", {{{"at", 0.05}, {"mode", "off"}}}}};
   auto& d = h_.Create(m);
   auto& fs = h_.Tap(d, "pp", "slave_servo_cf");

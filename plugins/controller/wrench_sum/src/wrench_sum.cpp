@@ -8,7 +8,8 @@ namespace {
 class WrenchSum final : public rsoi::Component {
  public:
   WrenchSum()
-      : primary_(DeclareInput<rsoi::msg::Wrench>("primary", {.units = "N", .doc = "Main force command; gates the output."})),
+      : primary_(
+            DeclareInput<rsoi::msg::Wrench>("primary", {.units = "N", .doc = "Main force command; gates the output."})),
         adds_{&DeclareInput<rsoi::msg::Wrench>("add0", {.units = "N", .doc = "Added while fresh.", .required = false}),
               &DeclareInput<rsoi::msg::Wrench>("add1", {.units = "N", .doc = "Added while fresh.", .required = false}),
               &DeclareInput<rsoi::msg::Wrench>("add2", {.units = "N", .doc = "Added while fresh.", .required = false})},

@@ -9,7 +9,9 @@ namespace {
 using nlohmann::json;
 
 json Constant(const char* id, std::vector<double> force) {
-  return {{"id", id}, {"plugin", "signal_source"}, {"config", {{"shape", "constant"}, {"amplitude", force}, {"frame_id", "master"}}}};
+  return {{"id", id},
+          {"plugin", "signal_source"},
+          {"config", {{"shape", "constant"}, {"amplitude", force}, {"frame_id", "master"}}}};
 }
 
 class WrenchSumTest : public ::testing::Test {
@@ -19,7 +21,9 @@ class WrenchSumTest : public ::testing::Test {
 
 TEST_F(WrenchSumTest, AddsTheFreshOptionalInputsToThePrimary) {
   json m = testing::DeploymentHarness::Manifest(0.02);
-  m["instances"] = {Constant("a", {1.0, 0.0, 0.0}), Constant("b", {0.0, 2.0, 0.0}), Constant("c", {0.0, 0.0, 3.0}),
+  m["instances"] = {Constant("a", {1.0, 0.0, 0.0}),
+                    Constant("b", {0.0, 2.0, 0.0}),
+                    Constant("c", {0.0, 0.0, 3.0}),
                     {{"id", "sum"}, {"plugin", "wrench_sum"}}};
   m["connections"] = {{{"from", "a.wrench"}, {"to", "sum.primary"}},
                       {{"from", "b.wrench"}, {"to", "sum.add0"}},
@@ -35,8 +39,8 @@ TEST_F(WrenchSumTest, AddsTheFreshOptionalInputsToThePrimary) {
 
 TEST_F(WrenchSumTest, AStaleOptionalInputAddsZeroAndAStalePrimaryStopsTheOutput) {
   json m = testing::DeploymentHarness::Manifest(0.3);
-  m["instances"] = {Constant("a", {1.0, 0.0, 0.0}), Constant("b", {0.0, 2.0, 0.0}),
-                    {{"id", "sum"}, {"plugin", "wrench_sum"}}};
+  m["instances"] = {
+      Constant("a", {1.0, 0.0, 0.0}), Constant("b", {0.0, 2.0, 0.0}), {{"id", "sum"}, {"plugin", "wrench_sum"}}};
   m["connections"] = {{{"from", "a.wrench"}, {"to", "sum.primary"}, {"max_age", 0.005}},
                       {{"from", "b.wrench"}, {"to", "sum.add1"}, {"max_age", 0.005}}};
   // b stops at 0.1 s, a at 0.2 s.

@@ -13,10 +13,12 @@ using rsoi::phantom::Phantom;
 class TissuePhantom final : public rsoi::Component {
  public:
   TissuePhantom()
-      : tool_pose_(DeclareInput<rsoi::msg::Pose>("tool_pose", {.units = "m", .doc = "Slave tool-tip pose in the robot frame."})),
+      : tool_pose_(DeclareInput<rsoi::msg::Pose>("tool_pose",
+                                                 {.units = "m", .doc = "Slave tool-tip pose in the robot frame."})),
         tool_twist_(DeclareInput<rsoi::msg::Twist>(
             "tool_twist", {.units = "m/s", .doc = "Slave tool-tip velocity in the robot frame.", .required = false})),
-        wrench_(DeclareOutput<rsoi::msg::Wrench>("wrench", {.units = "N", .doc = "Force the tissue applies to the tool."})),
+        wrench_(
+            DeclareOutput<rsoi::msg::Wrench>("wrench", {.units = "N", .doc = "Force the tissue applies to the tool."})),
         contact_(DeclareOutput<rsoi::msg::ContactEvent>("contact", {.units = "m", .doc = "Ground-truth contact."})) {}
 
  protected:

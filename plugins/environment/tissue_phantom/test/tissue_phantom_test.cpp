@@ -26,7 +26,9 @@ class TissuePhantomTest : public ::testing::Test {
     for (std::size_t i = 0; i < tips.size(); ++i) {
       const std::string a = "arm" + std::to_string(i);
       const std::string t = "tissue" + std::to_string(i);
-      m["instances"].push_back({{"id", a}, {"plugin", "mock_robot"}, {"config", {{"initial_position", {tips[i].x(), tips[i].y(), tips[i].z()}}}}});
+      m["instances"].push_back({{"id", a},
+                                {"plugin", "mock_robot"},
+                                {"config", {{"initial_position", {tips[i].x(), tips[i].y(), tips[i].z()}}}}});
       m["instances"].push_back({{"id", t}, {"plugin", "tissue_phantom"}, {"config", config}});
       m["connections"].push_back({{"from", a + ".measured_cp"}, {"to", t + ".tool_pose"}});
       m["connections"].push_back({{"from", a + ".measured_cv"}, {"to", t + ".tool_twist"}});
@@ -92,7 +94,9 @@ TEST_F(TissuePhantomTest, DampingMatchesTheLawWhilePressingAndNeverPulls) {
   json m = testing::DeploymentHarness::Manifest(0.2);
   m["instances"] = {
       {{"id", "cmd"}, {"plugin", "mock_robot"}, {"config", {{"initial_position", {0.02, 0.02, kTop - 0.005}}}}},
-      {{"id", "arm"}, {"plugin", "mock_robot"}, {"config", {{"initial_position", {0.02, 0.02, kTop + 0.002}}, {"time_constant_s", 0.05}}}},
+      {{"id", "arm"},
+       {"plugin", "mock_robot"},
+       {"config", {{"initial_position", {0.02, 0.02, kTop + 0.002}}, {"time_constant_s", 0.05}}}},
       {{"id", "tissue"}, {"plugin", "tissue_phantom"}, {"config", kSlab}}};
   m["connections"] = {{{"from", "cmd.measured_cp"}, {"to", "arm.servo_cp"}},
                       {{"from", "arm.measured_cp"}, {"to", "tissue.tool_pose"}},
@@ -120,10 +124,12 @@ TEST_F(TissuePhantomTest, DampingMatchesTheLawWhilePressingAndNeverPulls) {
 
 TEST_F(TissuePhantomTest, StalePoseGivesZeroForceAndNoContact) {
   json m = testing::DeploymentHarness::Manifest(0.1);
-  m["instances"] = {{{"id", "arm"}, {"plugin", "mock_robot"}, {"config", {{"initial_position", {0.02, 0.02, kTop - 0.002}}}}},
-                    {{"id", "tissue"}, {"plugin", "tissue_phantom"}, {"config", kSlab}}};
+  m["instances"] = {
+      {{"id", "arm"}, {"plugin", "mock_robot"}, {"config", {{"initial_position", {0.02, 0.02, kTop - 0.002}}}}},
+      {{"id", "tissue"}, {"plugin", "tissue_phantom"}, {"config", kSlab}}};
   m["connections"] = {{{"from", "arm.measured_cp"}, {"to", "tissue.tool_pose"}, {"max_age", 0.005}}};
-  m["modes"] = {{"initial", "on"}, {"sets", {{"on", {"arm"}}, {"off", json::array()}}},
+  m["modes"] = {{"initial", "on"},
+                {"sets", {{"on", {"arm"}}, {"off", json::array()}}},
                 {"schedule", {{{"at", 0.05}, {"mode", "off"}}}}};
   auto& d = h_.Create(m);
   auto& wr = h_.Tap(d, "tissue", "wrench");

@@ -31,8 +31,8 @@ Eigen::Isometry3d DefaultCameraPose() {
 }
 
 cv::Mat View(const msg::Image& im) {
-  return cv::Mat(static_cast<int>(im.height), static_cast<int>(im.width), CV_8UC3, const_cast<std::uint8_t*>(im.data->data()),
-                 im.stride);
+  return cv::Mat(static_cast<int>(im.height), static_cast<int>(im.width), CV_8UC3,
+                 const_cast<std::uint8_t*>(im.data->data()), im.stride);
 }
 
 class StiffnessMapTest : public ::testing::Test {
@@ -50,15 +50,16 @@ class StiffnessMapTest : public ::testing::Test {
     json m = testing::DeploymentHarness::Manifest(duration);
     const Eigen::Isometry3d cam = DefaultCameraPose();
     const Eigen::Quaterniond q(cam.rotation());
-    m["instances"] = {
-        {{"id", "camera"}, {"plugin", "stereo_camera_sim"},
-         {"config", {{"width", 320}, {"height", 192}, {"noise_std", 0.0}, {"supersample", 1}}}},
-        {{"id", "script"}, {"plugin", "test_palpation_script"},
-         {"config",
-          {{"palpations", palpations},
-           {"camera_translation", {cam.translation().x(), cam.translation().y(), cam.translation().z()}},
-           {"camera_rotation_xyzw", {q.x(), q.y(), q.z(), q.w()}}}}},
-        {{"id", "overlay"}, {"plugin", "stiffness_map"}, {"config", overlay_config}}};
+    m["instances"] = {{{"id", "camera"},
+                       {"plugin", "stereo_camera_sim"},
+                       {"config", {{"width", 320}, {"height", 192}, {"noise_std", 0.0}, {"supersample", 1}}}},
+                      {{"id", "script"},
+                       {"plugin", "test_palpation_script"},
+                       {"config",
+                        {{"palpations", palpations},
+                         {"camera_translation", {cam.translation().x(), cam.translation().y(), cam.translation().z()}},
+                         {"camera_rotation_xyzw", {q.x(), q.y(), q.z(), q.w()}}}}},
+                      {{"id", "overlay"}, {"plugin", "stiffness_map"}, {"config", overlay_config}}};
     m["connections"] = {{{"from", "script.estimate"}, {"to", "overlay.estimate"}, {"policy", "queue"}, {"depth", 128}},
                         {{"from", "camera.stereo"}, {"to", "overlay.stereo"}},
                         {{"from", "camera.camera_info"}, {"to", "overlay.camera_info"}},
@@ -86,7 +87,11 @@ class StiffnessMapTest : public ::testing::Test {
   }
 
   static json Palpation(const Eigen::Vector3d& at, double k, double from, double to, double converged_after = 0.0) {
-    return {{"at", {at.x(), at.y(), at.z()}}, {"k", k}, {"from_s", from}, {"to_s", to}, {"converged_after_s", converged_after}};
+    return {{"at", {at.x(), at.y(), at.z()}},
+            {"k", k},
+            {"from_s", from},
+            {"to_s", to},
+            {"converged_after_s", converged_after}};
   }
 
   // Centroid of the pixels where `a` and `b` differ, and their count.
@@ -104,7 +109,8 @@ class StiffnessMapTest : public ::testing::Test {
     return {n > 0 ? Eigen::Vector2d(sum / n) : Eigen::Vector2d::Zero(), n};
   }
 
-  testing::DeploymentHarness h_{{RSOI_PLUGIN_DIR, RSOI_TEST_PLUGIN_DIR, RSOI_SCRIPT_PLUGIN_DIR}, testing::CurrentTestName()};
+  testing::DeploymentHarness h_{{RSOI_PLUGIN_DIR, RSOI_TEST_PLUGIN_DIR, RSOI_SCRIPT_PLUGIN_DIR},
+                                testing::CurrentTestName()};
   const json no_bar_ = {{"colour_bar", false}, {"roi_m", {0.0, 0.0, 0.14, 0.12}}, {"texel_m", 0.001}};
 };
 
@@ -141,15 +147,16 @@ TEST_F(StiffnessMapTest, APalpationIsDrawnWhereTheCameraSeesTheTipInBothImages) 
     tool /= n_tool;
     const auto [circle, n_changed] = Changed(video, over);
     ASSERT_GT(n_changed, n_tool) << "right " << right;
-    EXPECT_LT((circle - tool).norm(), 0.75) << "right " << right << ": circle at " << circle.transpose() << ", tool at "
-                                            << tool.transpose();
+    EXPECT_LT((circle - tool).norm(), 0.75)
+        << "right " << right << ": circle at " << circle.transpose() << ", tool at " << tool.transpose();
     EXPECT_LT((circle - Eigen::Vector2d(u, v)).norm(), 0.75) << "right " << right;
   }
 }
 
 TEST_F(StiffnessMapTest, PixelsOutsideEveryCircleStayExactlyTheCameraImage) {
-  const Out out = Run(json::array({Palpation({0.03, 0.06, 0.02}, 5000, 0.02, 0.2), Palpation({0.1, 0.06, 0.02}, 9500, 0.25, 0.4)}),
-                      no_bar_, 0.5);
+  const Out out =
+      Run(json::array({Palpation({0.03, 0.06, 0.02}, 5000, 0.02, 0.2), Palpation({0.1, 0.06, 0.02}, 9500, 0.25, 0.4)}),
+          no_bar_, 0.5);
   const auto& [seq, left] = *out.left.rbegin();
   const cv::Mat video = View(out.stereo.at(seq).left);
   const cv::Mat over = View(left);
@@ -182,8 +189,8 @@ TEST_F(StiffnessMapTest, TheMapTexelsHoldTheBlendedStiffnessAtThePalpatedPoint) 
   ASSERT_EQ(v.encoding, "32FC2");
   EXPECT_EQ(v.width, 140u);
   EXPECT_EQ(v.height, 120u);
-  const cv::Mat m(static_cast<int>(v.height), static_cast<int>(v.width), CV_32FC2, const_cast<std::uint8_t*>(v.data->data()),
-                  v.stride);
+  const cv::Mat m(static_cast<int>(v.height), static_cast<int>(v.width), CV_32FC2,
+                  const_cast<std::uint8_t*>(v.data->data()), v.stride);
   const cv::Vec2f centre = m.at<cv::Vec2f>(30, 20);  // texel (20, 30) is centred at (0.0205, 0.0305)
   EXPECT_NEAR(centre[0], 8000.0f, 1.0f);
   EXPECT_GT(centre[1], 0.95f);
@@ -200,9 +207,9 @@ TEST_F(StiffnessMapTest, WaitingForConvergenceDropsAPalpationThatNeverConverged)
                                    Palpation({0.08, 0.03, 0.02}, 8000, 0.25, 0.45, 0.05)}),
                       cfg, 0.5);
   const msg::Image& v = out.values.back();
-  const cv::Mat m(static_cast<int>(v.height), static_cast<int>(v.width), CV_32FC2, const_cast<std::uint8_t*>(v.data->data()),
-                  v.stride);
-  EXPECT_EQ(m.at<cv::Vec2f>(30, 20)[1], 0.0f);  // never converged: not painted
+  const cv::Mat m(static_cast<int>(v.height), static_cast<int>(v.width), CV_32FC2,
+                  const_cast<std::uint8_t*>(v.data->data()), v.stride);
+  EXPECT_EQ(m.at<cv::Vec2f>(30, 20)[1], 0.0f);   // never converged: not painted
   EXPECT_GT(m.at<cv::Vec2f>(30, 80)[1], 0.95f);  // converged after 50 ms: painted
 }
 
@@ -217,8 +224,8 @@ TEST_F(StiffnessMapTest, WritesAFigureOfTheOverlayWithTheColourBar) {
   json p = json::array();
   for (int i = 0; i < 7; ++i) {
     for (int j = 0; j < 5; ++j) {
-      p.push_back(Palpation({0.02 + 0.015 * i, 0.03 + 0.015 * j, 0.02}, 5000 + 4500.0 * i / 6.0, 0.01 + 0.11 * (i * 5 + j),
-                            0.11 + 0.11 * (i * 5 + j)));
+      p.push_back(Palpation({0.02 + 0.015 * i, 0.03 + 0.015 * j, 0.02}, 5000 + 4500.0 * i / 6.0,
+                            0.01 + 0.11 * (i * 5 + j), 0.11 + 0.11 * (i * 5 + j)));
     }
   }
   const Out out = Run(p, cfg, 4.0);

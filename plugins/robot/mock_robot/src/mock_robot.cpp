@@ -11,13 +11,19 @@ using rsoi::msg::StateCommand;
 class MockRobot final : public rsoi::Component {
  public:
   MockRobot()
-      : servo_cp_(DeclareInput<rsoi::msg::Pose>("servo_cp", {.units = "m", .doc = "Position set-point (CRTK servo_cp).", .required = false})),
-        servo_cf_(DeclareInput<rsoi::msg::Wrench>("servo_cf", {.units = "N", .doc = "Force set-point (CRTK servo_cf).", .required = false})),
-        state_command_(DeclareInput<StateCommand>("state_command", {.units = "", .doc = "enable / disable / pause / resume (CRTK state_command).", .required = false})),
+      : servo_cp_(DeclareInput<rsoi::msg::Pose>(
+            "servo_cp", {.units = "m", .doc = "Position set-point (CRTK servo_cp).", .required = false})),
+        servo_cf_(DeclareInput<rsoi::msg::Wrench>(
+            "servo_cf", {.units = "N", .doc = "Force set-point (CRTK servo_cf).", .required = false})),
+        state_command_(DeclareInput<StateCommand>(
+            "state_command",
+            {.units = "", .doc = "enable / disable / pause / resume (CRTK state_command).", .required = false})),
         measured_cp_(DeclareOutput<rsoi::msg::Pose>("measured_cp", {.units = "m", .doc = "Measured tool pose."})),
-        measured_cv_(DeclareOutput<rsoi::msg::Twist>("measured_cv", {.units = "m/s", .doc = "Measured tool velocity."})),
+        measured_cv_(
+            DeclareOutput<rsoi::msg::Twist>("measured_cv", {.units = "m/s", .doc = "Measured tool velocity."})),
         measured_cf_(DeclareOutput<rsoi::msg::Wrench>("measured_cf", {.units = "N", .doc = "Force being applied."})),
-        operating_state_(DeclareOutput<OperatingState>("operating_state", {.units = "", .doc = "CRTK operating state."})) {}
+        operating_state_(
+            DeclareOutput<OperatingState>("operating_state", {.units = "", .doc = "CRTK operating state."})) {}
 
  protected:
   rsoi::CallbackReturn OnConfigure(const rsoi::Config& config) override {

@@ -32,7 +32,8 @@ TEST_F(MockRobotTest, TracksAFreshSetPointAndHoldsWhenItGoesStale) {
   m["instances"] = {{{"id", "arm"}, {"plugin", "mock_robot"}, {"config", {{"time_constant_s", 0.01}}}},
                     {{"id", "cmd"}, {"plugin", "mock_robot"}, {"config", {{"initial_position", {0.01, 0.0, 0.0}}}}}};
   m["connections"] = {{{"from", "cmd.measured_cp"}, {"to", "arm.servo_cp"}, {"max_age", 0.005}}};
-  m["modes"] = {{"initial", "on"}, {"sets", {{"on", {"cmd"}}, {"off", json::array()}}},
+  m["modes"] = {{"initial", "on"},
+                {"sets", {{"on", {"cmd"}}, {"off", json::array()}}},
                 {"schedule", {{{"at", 0.2}, {"mode", "off"}}}}};
   auto& d = h_.Create(m);
   auto& cp = h_.Tap(d, "arm", "measured_cp");

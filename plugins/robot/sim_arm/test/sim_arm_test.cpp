@@ -37,7 +37,8 @@ TEST_F(SimArmTest, HoldsStillAndAppliesNoForceWhenItsCommandGoesStale) {
   m["instances"] = {Arm(), Force("cmd", {0.5, 0.0, 0.0}), Force("hand", {0.0, 0.3, 0.0})};
   m["connections"] = {{{"from", "cmd.wrench"}, {"to", "arm.servo_cf"}, {"max_age", 0.005}},
                       {{"from", "hand.wrench"}, {"to", "arm.external_wrench"}}};
-  m["modes"] = {{"initial", "on"}, {"sets", {{"on", {"cmd", "hand"}}, {"off", {"hand"}}}},
+  m["modes"] = {{"initial", "on"},
+                {"sets", {{"on", {"cmd", "hand"}}, {"off", {"hand"}}}},
                 {"schedule", {{{"at", 0.1}, {"mode", "off"}}}}};
   auto& d = h_.Create(m);
   auto& cp = h_.Tap(d, "arm", "measured_cp");
@@ -73,7 +74,8 @@ TEST_F(SimArmTest, RefusesForceOutOfActiveAndRestartsAtRestWhenReactivated) {
   json m = testing::DeploymentHarness::Manifest(0.2);
   m["instances"] = {Arm(), Force("cmd", {1.0, 0.0, 0.0})};
   m["connections"] = {{{"from", "cmd.wrench"}, {"to", "arm.servo_cf"}}};
-  m["modes"] = {{"initial", "on"}, {"sets", {{"on", {"arm", "cmd"}}, {"off", {"cmd"}}}},
+  m["modes"] = {{"initial", "on"},
+                {"sets", {{"on", {"arm", "cmd"}}, {"off", {"cmd"}}}},
                 {"schedule", {{{"at", 0.05}, {"mode", "off"}}, {{"at", 0.15}, {"mode", "on"}}}}};
   auto& d = h_.Create(m);
   auto& cf = h_.Tap(d, "arm", "measured_cf");
@@ -122,7 +124,8 @@ TEST_F(SimArmTest, StopsAtTheWorkspaceBoxAndReportsTheStopsForce) {
 
 TEST_F(SimArmTest, TracksServoCpWithItsInternalPd) {
   json m = testing::DeploymentHarness::Manifest(1.0);
-  m["instances"] = {Arm(), {{"id", "target"}, {"plugin", "mock_robot"}, {"config", {{"initial_position", {0.01, 0.0, 0.02}}}}}};
+  m["instances"] = {
+      Arm(), {{"id", "target"}, {"plugin", "mock_robot"}, {"config", {{"initial_position", {0.01, 0.0, 0.02}}}}}};
   m["connections"] = {{{"from", "target.measured_cp"}, {"to", "arm.servo_cp"}}};
   auto& d = h_.Create(m);
   auto& cp = h_.Tap(d, "arm", "measured_cp");

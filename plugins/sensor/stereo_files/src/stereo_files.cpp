@@ -177,8 +177,8 @@ class StereoFiles final : public rsoi::Component {
     if (size.empty()) size = got;
     if (got != size) {
       config.Fail(key, "expected " + std::to_string(size.width) + "x" + std::to_string(size.height) +
-                           " like the first image, got " + std::to_string(got.width) + "x" + std::to_string(got.height) +
-                           " in " + file);
+                           " like the first image, got " + std::to_string(got.width) + "x" +
+                           std::to_string(got.height) + " in " + file);
     }
   }
 

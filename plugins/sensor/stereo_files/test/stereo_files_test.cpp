@@ -62,16 +62,20 @@ TEST_F(StereoFilesTest, PlaysAGlobInNameOrderAndLoops) {
 }
 
 TEST_F(StereoFilesTest, BadConfigNamesThePointer) {
-  json config = {{"left", (kData / "left0*.jpg").string()}, {"right", (kData / "right1*.jpg").string()},
-                 {"focal_px", 530.0}, {"baseline_m", 0.08}};
+  json config = {{"left", (kData / "left0*.jpg").string()},
+                 {"right", (kData / "right1*.jpg").string()},
+                 {"focal_px", 530.0},
+                 {"baseline_m", 0.08}};
   auto& d = h_.Create(One(config, 0.1));
   EXPECT_EQ(d.Run(), framework::ExitCode::kSetup);
   EXPECT_NE(d.FindInstance("files")->stats().last_error.find(
                 "/instances/0/config/right: expected as many files as \"left\" (9), got 4"),
             std::string::npos)
       << d.FindInstance("files")->stats().last_error;
-  config = {{"left", (kData / "aloeL.jpg").string()}, {"right", (kData / "right01.jpg").string()},
-            {"focal_px", 530.0}, {"baseline_m", 0.08}};
+  config = {{"left", (kData / "aloeL.jpg").string()},
+            {"right", (kData / "right01.jpg").string()},
+            {"focal_px", 530.0},
+            {"baseline_m", 0.08}};
   auto& d2 = h_.Create(One(config, 0.1));
   EXPECT_EQ(d2.Run(), framework::ExitCode::kSetup);
   EXPECT_NE(d2.FindInstance("files")->stats().last_error.find("/instances/0/config/right: expected 1282x1110"),

@@ -59,16 +59,21 @@ class FixtureMetrics final : public rsoi::Component {
  public:
   FixtureMetrics()
       : tool_cp_(DeclareInput<rsoi::msg::Pose>("tool_cp", {.units = "m", .doc = "Slave tool tip, robot frame."})),
-        region_(DeclareInput<rsoi::msg::PointCloud>("region", {.units = "m", .doc = "Forbidden-region cloud.", .required = false})),
-        surface_(DeclareInput<rsoi::msg::PointCloud>("surface", {.units = "m", .doc = "Fixture points and normals.", .required = false})),
-        force_(DeclareInput<rsoi::msg::Wrench>("force", {.units = "N", .doc = "Measured tool force.", .required = false})),
-        fixture_force_(DeclareInput<rsoi::msg::Wrench>("fixture_force", {.units = "N", .doc = "Fixture force.", .required = false})) {}
+        region_(DeclareInput<rsoi::msg::PointCloud>(
+            "region", {.units = "m", .doc = "Forbidden-region cloud.", .required = false})),
+        surface_(DeclareInput<rsoi::msg::PointCloud>(
+            "surface", {.units = "m", .doc = "Fixture points and normals.", .required = false})),
+        force_(
+            DeclareInput<rsoi::msg::Wrench>("force", {.units = "N", .doc = "Measured tool force.", .required = false})),
+        fixture_force_(DeclareInput<rsoi::msg::Wrench>("fixture_force",
+                                                       {.units = "N", .doc = "Fixture force.", .required = false})) {}
 
  protected:
   rsoi::CallbackReturn OnConfigure(const rsoi::Config& config) override {
     const std::string file = config.Get<std::string>("phantom");
     const std::string path = FindDataFile(file);
-    if (path.empty()) config.Fail("phantom", "expected a phantom file on the data path, got \"" + file + "\" (not found)");
+    if (path.empty())
+      config.Fail("phantom", "expected a phantom file on the data path, got \"" + file + "\" (not found)");
     phantom_.emplace(rsoi::phantom::Phantom::Load(path));
     origin_ = config.Get<Eigen::Vector3d>("phantom_origin_m");
     offset_ = config.Get<double>("offset_m");
@@ -181,7 +186,9 @@ class FixtureMetrics final : public rsoi::Component {
     z1 += 0.01;
     const int w = 1200, h = std::clamp(static_cast<int>(w * (z1 - z0) / (x1 - x0)), 300, 900);
     const double sx = w / (x1 - x0), sz = h / (z1 - z0);
-    const auto px = [&](double x, double z) { return cv::Point(static_cast<int>((x - x0) * sx), static_cast<int>((z1 - z) * sz)); };
+    const auto px = [&](double x, double z) {
+      return cv::Point(static_cast<int>((x - x0) * sx), static_cast<int>((z1 - z) * sz));
+    };
     cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
     cv::Point prev;
     for (int i = 0; i <= 400; ++i) {
@@ -210,12 +217,18 @@ class FixtureMetrics final : public rsoi::Component {
     const auto text = [&](const std::string& t, int row) {
       cv::putText(img, t, cv::Point(10, 22 * row), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     };
-    text(std::string(fixture_seen_ ? "with FRVF" : "without FRVF") + (label_.empty() ? "" : " (" + label_ + ")") + ", side view at y = " + std::to_string(y).substr(0, 6) + " m; grey: true surface, orange: wall", 1);
+    text(std::string(fixture_seen_ ? "with FRVF" : "without FRVF") + (label_.empty() ? "" : " (" + label_ + ")") +
+             ", side view at y = " + std::to_string(y).substr(0, 6) + " m; grey: true surface, orange: wall",
+         1);
     text("blue: slave tip (dark: inside the region), red: measured force, green: fixture force (" +
-             std::to_string(arrow_scale_ * 1000).substr(0, 4) + " mm/N)", 2);
-    const auto num = [](const nlohmann::json& v) { return v.is_null() ? std::string("n/a") : std::to_string(v.get<double>() * 1000).substr(0, 5) + " mm"; };
-    text("penetration below the wall (max): " + num(m["penetration_max_m"]) + ", into the tissue: " +
-             num(m["tissue_penetration_max_m"]), 3);
+             std::to_string(arrow_scale_ * 1000).substr(0, 4) + " mm/N)",
+         2);
+    const auto num = [](const nlohmann::json& v) {
+      return v.is_null() ? std::string("n/a") : std::to_string(v.get<double>() * 1000).substr(0, 5) + " mm";
+    };
+    text("penetration below the wall (max): " + num(m["penetration_max_m"]) +
+             ", into the tissue: " + num(m["tissue_penetration_max_m"]),
+         3);
     cv::imwrite(OutputPath(plot_file_), img);
   }
 

@@ -15,13 +15,17 @@ class SignalSource final : public rsoi::Component {
  public:
   SignalSource()
       : vector3_(DeclareOutput<rsoi::msg::Vector3>("vector3", {.units = "as configured", .doc = "The signal."})),
-        wrench_(DeclareOutput<rsoi::msg::Wrench>("wrench", {.units = "N", .doc = "The signal as a force (torque zero)."})) {}
+        wrench_(DeclareOutput<rsoi::msg::Wrench>("wrench",
+                                                 {.units = "N", .doc = "The signal as a force (torque zero)."})) {}
 
  protected:
   CallbackReturn OnConfigure(const rsoi::Config& config) override {
     const std::string shape = config.Get<std::string>("shape");
-    shape_ = shape == "step" ? Shape::kStep : shape == "ramp" ? Shape::kRamp : shape == "constant" ? Shape::kConstant
-           : shape == "noise" ? Shape::kNoise : Shape::kSine;
+    shape_ = shape == "step"       ? Shape::kStep
+             : shape == "ramp"     ? Shape::kRamp
+             : shape == "constant" ? Shape::kConstant
+             : shape == "noise"    ? Shape::kNoise
+                                   : Shape::kSine;
     amplitude_ = config.Get<Eigen::Vector3d>("amplitude");
     offset_ = config.Get<Eigen::Vector3d>("offset");
     frequency_hz_ = config.Get<double>("frequency_hz");
@@ -50,10 +54,18 @@ class SignalSource final : public rsoi::Component {
     const double t = rsoi::ToSeconds(Now());
     Eigen::Vector3d v = offset_;
     switch (shape_) {
-      case Shape::kSine: v += amplitude_ * std::sin(2.0 * std::numbers::pi * frequency_hz_ * t + phase_); break;
-      case Shape::kStep: if (t >= step_time_s_) v += amplitude_; break;
-      case Shape::kRamp: v += amplitude_ * t; break;
-      case Shape::kConstant: v += amplitude_; break;
+      case Shape::kSine:
+        v += amplitude_ * std::sin(2.0 * std::numbers::pi * frequency_hz_ * t + phase_);
+        break;
+      case Shape::kStep:
+        if (t >= step_time_s_) v += amplitude_;
+        break;
+      case Shape::kRamp:
+        v += amplitude_ * t;
+        break;
+      case Shape::kConstant:
+        v += amplitude_;
+        break;
       case Shape::kNoise:
         for (int i = 0; i < 3; ++i) v[i] += amplitude_[i] * gauss_(rng_);
         break;

@@ -29,8 +29,8 @@ class SignalSourceTest : public ::testing::Test {
 };
 
 TEST_F(SignalSourceTest, SineFollowsOffsetPlusAmplitudeTimesSine) {
-  const auto s = Run({{"shape", "sine"}, {"amplitude", {2.0, 0.0, -1.0}}, {"offset", {0.0, 5.0, 0.0}},
-                      {"frequency_hz", 10.0}});
+  const auto s =
+      Run({{"shape", "sine"}, {"amplitude", {2.0, 0.0, -1.0}}, {"offset", {0.0, 5.0, 0.0}}, {"frequency_hz", 10.0}});
   ASSERT_EQ(s.size(), 10u);
   for (std::size_t k = 0; k < s.size(); ++k) {
     const double t = 0.001 * static_cast<double>(k);
@@ -79,7 +79,8 @@ TEST_F(SignalSourceTest, RefusesASineAboveNyquistWithThePointerOfFrequency) {
   auto& d = h_.Create(m);
   EXPECT_EQ(d.Run(), framework::ExitCode::kSetup);
   const std::string err = d.FindInstance("s")->stats().last_error;
-  EXPECT_NE(err.find("/instances/0/config/frequency_hz: a 600 Hz sine is above the Nyquist frequency (500 Hz) of the 1000 Hz trigger"),
+  EXPECT_NE(err.find("/instances/0/config/frequency_hz: a 600 Hz sine is above the Nyquist frequency (500 Hz) of the "
+                     "1000 Hz trigger"),
             std::string::npos)
       << err;
 }

@@ -28,9 +28,11 @@ struct Built {
 class PointCloudFrvf final : public rsoi::Component {
  public:
   PointCloudFrvf()
-      : cloud_(DeclareInput<rsoi::msg::PointCloud>("cloud", {.units = "m", .doc = "Forbidden-region cloud, robot frame."})),
+      : cloud_(DeclareInput<rsoi::msg::PointCloud>("cloud",
+                                                   {.units = "m", .doc = "Forbidden-region cloud, robot frame."})),
         tool_cp_(DeclareInput<rsoi::msg::Pose>("tool_cp", {.units = "m", .doc = "Slave tool tip, robot frame."})),
-        wrench_(DeclareOutput<rsoi::msg::Wrench>("wrench", {.units = "N", .doc = "Virtual-fixture force for the master."})),
+        wrench_(
+            DeclareOutput<rsoi::msg::Wrench>("wrench", {.units = "N", .doc = "Virtual-fixture force for the master."})),
         contact_(DeclareOutput<rsoi::msg::ContactEvent>(
             "contact", {.units = "m, N", .doc = "Beyond the wall; location = closest wall point; normal_force = -D."})),
         surface_(DeclareOutput<rsoi::msg::PointCloud>(
@@ -57,8 +59,9 @@ class PointCloudFrvf final : public rsoi::Component {
     params_.neighbours = config.Get<int>("neighbours");
     params_.position_filter = config.Get<bool>("position_filter");
     params_.alpha = config.Get<double>("alpha");
-    params_.position_mode =
-        config.Get<std::string>("position_filter_axes") == "xyz" ? frvf::PositionFilterMode::kXyz : frvf::PositionFilterMode::kHeight;
+    params_.position_mode = config.Get<std::string>("position_filter_axes") == "xyz"
+                                ? frvf::PositionFilterMode::kXyz
+                                : frvf::PositionFilterMode::kHeight;
     params_.normal_filter = config.Get<bool>("normal_filter");
     params_.area_weighted = config.Get<std::string>("normal_weighting") == "area";
     params_.offset_m = config.Get<double>("offset_m");
@@ -109,7 +112,8 @@ class PointCloudFrvf final : public rsoi::Component {
 
   rsoi::CallbackReturn OnDeactivate() override {
     StopWorker();
-    Log(rsoi::LogLevel::kInfo, "walls built: " + std::to_string(built_) + ", clouds refused: " + std::to_string(refused_) +
+    Log(rsoi::LogLevel::kInfo, "walls built: " + std::to_string(built_) +
+                                   ", clouds refused: " + std::to_string(refused_) +
                                    (last_error_.empty() ? "" : " (last: " + last_error_ + ")"));
     current_.reset();
     return rsoi::CallbackReturn::kSuccess;
@@ -191,8 +195,9 @@ class PointCloudFrvf final : public rsoi::Component {
         if (p.allFinite()) pts.push_back(p.cast<double>());
       }
       if (frvf::UniformDownsample(pts, params_.leaf_m).size() < min_points_) {
-        out.error = "a cloud of " + std::to_string(pts.size()) + " finite points keeps fewer than min_points = " +
-                    std::to_string(min_points_) + " after downsampling";
+        out.error = "a cloud of " + std::to_string(pts.size()) +
+                    " finite points keeps fewer than min_points = " + std::to_string(min_points_) +
+                    " after downsampling";
         return out;
       }
       frvf::Surface s = frvf::Process(pts, params_);
@@ -226,8 +231,8 @@ class PointCloudFrvf final : public rsoi::Component {
     wrench_msg_.header.seq = contact_msg_.header.seq = seq_;
     wrench_msg_.force = c.force;
     contact_msg_.in_contact = c.inside;
-    contact_msg_.location = current_ && c.closest != frvf::KdTree::kNone ? current_->surface().wall[c.closest]
-                                                                         : Eigen::Vector3d::Zero();
+    contact_msg_.location =
+        current_ && c.closest != frvf::KdTree::kNone ? current_->surface().wall[c.closest] : Eigen::Vector3d::Zero();
     contact_msg_.normal_force = c.inside ? -c.distance : 0.0;
     wrench_.Write(wrench_msg_);
     contact_.Write(contact_msg_);

@@ -16,7 +16,8 @@ const std::string kPhantom = std::string(RSOI_PHANTOM_DIR) + "/prostate.json";
 class PointCloudFrvfTest : public ::testing::Test {
  protected:
   // Two tools at (x, y) in the robot frame, `above_m` and `below_m` from the true surface.
-  json Manifest(const json& frvf_config, double x, double y, double above_m, double below_m, double duration = 0.3) const {
+  json Manifest(const json& frvf_config, double x, double y, double above_m, double below_m,
+                double duration = 0.3) const {
     json cam = scene_.CameraConfig();
     cam["phantom"] = kPhantom;
     const json poly = scene_.Polygon(phantom_, 0.01, 0.05, -0.02, 0.02);
@@ -25,7 +26,8 @@ class PointCloudFrvfTest : public ::testing::Test {
     m["instances"] = {
         {{"id", "cam"}, {"plugin", "stereo_camera_sim"}, {"config", cam}},
         {{"id", "d2c"}, {"plugin", "depth_to_cloud"}},
-        {{"id", "fr"}, {"plugin", "forbidden_region"},
+        {{"id", "fr"},
+         {"plugin", "forbidden_region"},
          {"config", {{"roi", scene_.Roi(poly)}, {"polygon", poly}, {"camera_pose", scene_.CameraPose()}}}},
         {{"id", "above"}, {"plugin", "mock_robot"}, {"config", {{"initial_position", {x, y, surface + above_m}}}}},
         {{"id", "below"}, {"plugin", "mock_robot"}, {"config", {{"initial_position", {x, y, surface + below_m}}}}},
@@ -75,7 +77,9 @@ TEST_F(PointCloudFrvfTest, PushesOutAlongTheSurfaceNormalOnlyBeyondTheWallAfterT
   const Eigen::Vector3d tool(x, y, surface + 0.005);
   std::size_t best = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    const auto wall = [&](std::size_t k) { return Eigen::Vector3d(s.xyz[k].cast<double>() + Eigen::Vector3d(0, 0, 0.01)); };
+    const auto wall = [&](std::size_t k) {
+      return Eigen::Vector3d(s.xyz[k].cast<double>() + Eigen::Vector3d(0, 0, 0.01));
+    };
     if ((wall(i) - tool).norm() < (wall(best) - tool).norm()) best = i;
   }
   const Eigen::Vector3d n = s.normals[best].cast<double>();
@@ -105,7 +109,8 @@ TEST_F(PointCloudFrvfTest, RefusesAStiffnessAboveThePassivityBound) {
 }
 
 TEST_F(PointCloudFrvfTest, AHigherStiffnessIsAcceptedWhenTheDeviceHasMoreDamping) {
-  auto& d = h_.Create(Manifest({{"stiffness_n_per_m", 1200}, {"device_damping_ns_per_m", 0.6}}, 0.03, 0.0, 0.015, 0.005, 0.01));
+  auto& d = h_.Create(
+      Manifest({{"stiffness_n_per_m", 1200}, {"device_damping_ns_per_m", 0.6}}, 0.03, 0.0, 0.015, 0.005, 0.01));
   EXPECT_EQ(d.Run(), framework::ExitCode::kOk);
 }
 

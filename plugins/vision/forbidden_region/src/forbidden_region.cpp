@@ -28,8 +28,9 @@ std::optional<Eigen::Isometry3d> ReadCameraPose(const rsoi::Config& config) {
   const bool explicit_form = c.Has("translation") || c.Has("rotation_wxyz");
   const bool look_at_form = c.Has("eye") || c.Has("target") || c.Has("up") || c.Has("phantom_origin_m");
   if (explicit_form == look_at_form) {
-    config.Fail("camera_pose", "expected either {translation, rotation_wxyz} or {eye, target[, up, phantom_origin_m]}, got " +
-                                   std::string(explicit_form ? "keys of both forms" : "neither"));
+    config.Fail("camera_pose",
+                "expected either {translation, rotation_wxyz} or {eye, target[, up, phantom_origin_m]}, got " +
+                    std::string(explicit_form ? "keys of both forms" : "neither"));
   }
   if (explicit_form) {
     const auto q = c.Get<std::vector<double>>("rotation_wxyz");
@@ -53,10 +54,12 @@ std::optional<Eigen::Isometry3d> ReadCameraPose(const rsoi::Config& config) {
 class ForbiddenRegion final : public rsoi::Component {
  public:
   ForbiddenRegion()
-      : cloud_(DeclareInput<rsoi::msg::PointCloud>("cloud", {.units = "m", .doc = "Camera-frame cloud with row, col."})),
+      : cloud_(
+            DeclareInput<rsoi::msg::PointCloud>("cloud", {.units = "m", .doc = "Camera-frame cloud with row, col."})),
         registration_(DeclareInput<rsoi::msg::Transform>(
             "registration", {.units = "m", .doc = "Camera pose in the robot frame.", .required = false})),
-        region_(DeclareOutput<rsoi::msg::PointCloud>("region", {.units = "m", .doc = "Forbidden-region cloud, robot frame."})) {}
+        region_(DeclareOutput<rsoi::msg::PointCloud>("region",
+                                                     {.units = "m", .doc = "Forbidden-region cloud, robot frame."})) {}
 
  protected:
   rsoi::CallbackReturn OnConfigure(const rsoi::Config& config) override {
@@ -95,7 +98,8 @@ class ForbiddenRegion final : public rsoi::Component {
     const auto status = cloud_.Read();
     if ((once_ && published_) || !rsoi::IsFresh(status) || !cloud_.value().data) return rsoi::StepResult::kOk;
     if (!have_pose) {
-      if (!warned_) Log(rsoi::LogLevel::kWarn, "a cloud but no camera pose yet (no camera_pose config, no registration)");
+      if (!warned_)
+        Log(rsoi::LogLevel::kWarn, "a cloud but no camera pose yet (no camera_pose config, no registration)");
       warned_ = true;
       return rsoi::StepResult::kOk;
     }
@@ -103,7 +107,8 @@ class ForbiddenRegion final : public rsoi::Component {
     const auto& in = *cloud_.value().data;
     if (in.row.size() != in.size() || in.col.size() != in.size()) {
       // Cannot select by the image polygon: said once, nothing published.
-      if (!warned_rowcol_) Log(rsoi::LogLevel::kWarn, "a cloud without row/col per point: no region can be selected from it");
+      if (!warned_rowcol_)
+        Log(rsoi::LogLevel::kWarn, "a cloud without row/col per point: no region can be selected from it");
       warned_rowcol_ = true;
       return rsoi::StepResult::kOk;
     }
@@ -127,8 +132,8 @@ class ForbiddenRegion final : public rsoi::Component {
     msg.data = std::move(out);
     region_.Write(msg);
     if (!published_) {
-      Log(rsoi::LogLevel::kInfo, "forbidden region: " + std::to_string(msg.data->size()) + " of " +
-                                     std::to_string(in.size()) + " points");
+      Log(rsoi::LogLevel::kInfo,
+          "forbidden region: " + std::to_string(msg.data->size()) + " of " + std::to_string(in.size()) + " points");
     }
     published_ = true;
     return rsoi::StepResult::kOk;

@@ -78,10 +78,11 @@ TEST_F(ForbiddenRegionTest, APolygonVertexOutsideTheRoiIsAConfigError) {
   cfg["polygon"][1] = {500.0, 10.0};
   auto& d = h_.Create(Manifest(cfg));
   EXPECT_EQ(d.Run(), framework::ExitCode::kSetup);
-  EXPECT_NE(d.FindInstance("fr")->stats().last_error.find(
-                "/instances/2/config/polygon: expected every vertex inside the region of interest, got vertex 1 [500, 10] "
-                "outside it"),
-            std::string::npos)
+  EXPECT_NE(
+      d.FindInstance("fr")->stats().last_error.find(
+          "/instances/2/config/polygon: expected every vertex inside the region of interest, got vertex 1 [500, 10] "
+          "outside it"),
+      std::string::npos)
       << d.FindInstance("fr")->stats().last_error;
 }
 
@@ -101,7 +102,8 @@ TEST(ForbiddenRegionGeometry, LookAtMatchesTheSimulatedCamera) {
   const testing::FrvfScene scene;
   const Eigen::Isometry3d mine = forbidden_region::LookAt(scene.eye, scene.target, scene.up);
   EXPECT_TRUE(mine.isApprox(scene.Left().pose, 1e-12));
-  const Eigen::Isometry3d robot = forbidden_region::CameraInRobotFromLookAt(scene.eye, scene.target, scene.up, scene.origin);
+  const Eigen::Isometry3d robot =
+      forbidden_region::CameraInRobotFromLookAt(scene.eye, scene.target, scene.up, scene.origin);
   EXPECT_TRUE(robot.translation().isApprox(scene.eye + scene.origin, 1e-12));
 }
 

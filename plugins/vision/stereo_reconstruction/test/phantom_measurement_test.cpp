@@ -71,8 +71,8 @@ TEST(PhantomMeasurement, ReconstructionAt1280x768AgainstGroundTruthDepth) {
   const auto roi = FootprintInImage(info);
   json roi_json = json::array();
   for (const auto& p : roi) roi_json.push_back({p.x, p.y});
-  m["instances"].push_back({{"id", "raw"}, {"plugin", "stereo_reconstruction"},
-                            {"config", {{"roi", roi_json}, {"interpolate", false}}}});
+  m["instances"].push_back(
+      {{"id", "raw"}, {"plugin", "stereo_reconstruction"}, {"config", {{"roi", roi_json}, {"interpolate", false}}}});
   m["instances"].push_back({{"id", "recon"}, {"plugin", "stereo_reconstruction"}, {"config", {{"roi", roi_json}}}});
   m["connections"] = {{{"from", "cam.stereo"}, {"to", "raw.stereo"}},
                       {{"from", "cam.camera_info"}, {"to", "raw.camera_info"}},
@@ -100,14 +100,15 @@ TEST(PhantomMeasurement, ReconstructionAt1280x768AgainstGroundTruthDepth) {
 
   std::ofstream csv(std::string(RSOI_TEST_OUTPUT_DIR) + "/phantom_reconstruction.csv");
   csv << "stage,roi_pixels,points,coverage,rms_depth_error_mm,max_depth_error_mm\n"
-      << "before_interpolation," << roi_pixels << "," << before.points << "," << before.coverage << ","
-      << before.rms_mm << "," << before.max_mm << "\n"
+      << "before_interpolation," << roi_pixels << "," << before.points << "," << before.coverage << "," << before.rms_mm
+      << "," << before.max_mm << "\n"
       << "after_interpolation," << roi_pixels << "," << after.points << "," << after.coverage << "," << after.rms_mm
       << "," << after.max_mm << "\n";
-  std::printf("phantom 1280x768, ROI %d px: before interpolation %zu points (%.2f %%), RMS %.2f mm, max %.1f mm;\n"
-              "                         after  interpolation %zu points (%.2f %%), RMS %.2f mm, max %.1f mm\n",
-              roi_pixels, before.points, 100 * before.coverage, before.rms_mm, before.max_mm, after.points,
-              100 * after.coverage, after.rms_mm, after.max_mm);
+  std::printf(
+      "phantom 1280x768, ROI %d px: before interpolation %zu points (%.2f %%), RMS %.2f mm, max %.1f mm;\n"
+      "                         after  interpolation %zu points (%.2f %%), RMS %.2f mm, max %.1f mm\n",
+      roi_pixels, before.points, 100 * before.coverage, before.rms_mm, before.max_mm, after.points,
+      100 * after.coverage, after.rms_mm, after.max_mm);
 
   // Pictures: the disparity (ROI outlined) and |depth error| (0..5 mm) over the ROI.
   const cv::Mat dmat(hgt, w, CV_32FC1, const_cast<std::uint8_t*>(disparity.data->data()));

@@ -18,13 +18,13 @@ namespace rsoi::testing {
 
 /// The checks, in the order they run. A check that cannot run because an earlier one failed is
 /// reported as skipped.
-inline constexpr std::string_view kCheckLoads = "loads";                  // dlopen + ABI version
-inline constexpr std::string_view kCheckPluginJson = "plugin_json";       // valid, ports match compiled-in
-inline constexpr std::string_view kCheckConfigSchema = "config_schema";   // example accepted, broken refused
-inline constexpr std::string_view kCheckLifecycle = "lifecycle";          // full walk, N steps, reconfigure
+inline constexpr std::string_view kCheckLoads = "loads";                 // dlopen + ABI version
+inline constexpr std::string_view kCheckPluginJson = "plugin_json";      // valid, ports match compiled-in
+inline constexpr std::string_view kCheckConfigSchema = "config_schema";  // example accepted, broken refused
+inline constexpr std::string_view kCheckLifecycle = "lifecycle";         // full walk, N steps, reconfigure
 inline constexpr std::string_view kCheckNoEscape = "no_exception_escapes";
-inline constexpr std::string_view kCheckStaleInputs = "stale_inputs";     // absent/stale: safe, finite outputs
-inline constexpr std::string_view kCheckNoAllocation = "no_allocation";   // realtime plugins only
+inline constexpr std::string_view kCheckStaleInputs = "stale_inputs";    // absent/stale: safe, finite outputs
+inline constexpr std::string_view kCheckNoAllocation = "no_allocation";  // realtime plugins only
 inline constexpr std::string_view kCheckInstances = "independent_instances";
 inline constexpr std::string_view kCheckUnloads = "unloads";
 
@@ -50,9 +50,9 @@ struct RSOI_EXPORT ConformanceReport {
 };
 
 struct ConformanceOptions {
-  int steps = 200;                                  ///< steps per phase of the lifecycle walk
-  std::vector<std::filesystem::path> plugin_path;   ///< searched for a plugin given by name
-  bool search_default_paths = true;                 ///< also RSOI_PLUGIN_PATH and the install
+  int steps = 200;                                 ///< steps per phase of the lifecycle walk
+  std::vector<std::filesystem::path> plugin_path;  ///< searched for a plugin given by name
+  bool search_default_paths = true;                ///< also RSOI_PLUGIN_PATH and the install
 };
 
 /// `target`: a plugin name, a plugin.json, or a plugin library (its plugin.json beside it).

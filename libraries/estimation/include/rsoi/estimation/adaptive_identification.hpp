@@ -16,7 +16,7 @@ namespace rsoi::estimation {
 
 struct AdaptiveIdentificationSettings {
   Eigen::Matrix2d gain = Eigen::Vector2d(1e5, 1e6).asDiagonal();  ///< Gamma, for [b, k]
-  Eigen::Vector2d theta0 = Eigen::Vector2d::Zero();                ///< initial [b, k] (SI)
+  Eigen::Vector2d theta0 = Eigen::Vector2d::Zero();               ///< initial [b, k] (SI)
   double period_s = 1e-3;
 };
 
@@ -28,7 +28,8 @@ class AdaptiveIdentification {
     if (!s.gain.allFinite() || !(s.gain - s.gain.transpose()).isZero(1e-12 * s.gain.norm())) {
       throw std::invalid_argument("gain_matrix: expected a symmetric matrix");
     }
-    if (!(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(s.gain, Eigen::EigenvaluesOnly).eigenvalues().minCoeff() > 0.0)) {
+    if (!(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(s.gain, Eigen::EigenvaluesOnly).eigenvalues().minCoeff() >
+          0.0)) {
       throw std::invalid_argument("gain_matrix: expected a positive definite matrix");
     }
     if (!(s.period_s > 0.0)) throw std::invalid_argument("period: expected a number > 0");

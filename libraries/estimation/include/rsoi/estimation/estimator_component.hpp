@@ -39,11 +39,11 @@ class EstimatorComponent : public Component {
  public:
   /// Counters, for tests and the deactivation log line.
   struct Counters {
-    std::uint64_t updates = 0;          ///< model updates in contact
-    std::uint64_t non_finite = 0;       ///< ticks whose position, velocity or force was not finite
-    std::uint64_t diverged = 0;         ///< updates whose result was not finite (model reset)
-    std::uint64_t palpations = 0;       ///< contact onsets
-    std::uint64_t lost_inputs = 0;      ///< palpations ended because an input went stale or absent
+    std::uint64_t updates = 0;      ///< model updates in contact
+    std::uint64_t non_finite = 0;   ///< ticks whose position, velocity or force was not finite
+    std::uint64_t diverged = 0;     ///< updates whose result was not finite (model reset)
+    std::uint64_t palpations = 0;   ///< contact onsets
+    std::uint64_t lost_inputs = 0;  ///< palpations ended because an input went stale or absent
   };
   const Counters& counters() const { return counters_; }
 

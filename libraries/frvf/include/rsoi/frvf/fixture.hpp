@@ -25,17 +25,17 @@ namespace rsoi::frvf {
 enum class PositionFilterMode : std::uint8_t { kHeight, kXyz };
 
 struct OfflineParams {
-  double leaf_m = 0.0;          ///< uniform-sampling cell (m); 0: no downsampling
-  int neighbours = 6;           ///< n
+  double leaf_m = 0.0;  ///< uniform-sampling cell (m); 0: no downsampling
+  int neighbours = 6;   ///< n
   bool position_filter = true;
-  double alpha = 0.25;          ///< weight of the original point
+  double alpha = 0.25;  ///< weight of the original point
   PositionFilterMode position_mode = PositionFilterMode::kHeight;
-  bool normal_filter = true;    ///< false: the normal of the single plane (P_m, P_m1, P_m2)
+  bool normal_filter = true;  ///< false: the normal of the single plane (P_m, P_m1, P_m2)
   /// Average the planes' normals weighted by the triangles' areas (the cross products as they
   /// are) instead of as unit vectors (the dissertation): a nearly collinear triple then counts
   /// for little instead of adding a unit vector in a random direction.
   bool area_weighted = false;
-  double offset_m = 0.01;       ///< wall offset along `up`
+  double offset_m = 0.01;                         ///< wall offset along `up`
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  ///< outward / local vertical, unit
 };
 
@@ -82,9 +82,9 @@ double MaxStableStiffness(double device_damping_ns_per_m, double period_s);
 
 /// Result of one force query.
 struct Contact {
-  std::uint32_t closest = KdTree::kNone;  ///< index into the surface's points
-  double distance = 0.0;                   ///< D (m), negative inside the forbidden region
-  bool inside = false;                     ///< D < 0 and within the region's lateral extent
+  std::uint32_t closest = KdTree::kNone;            ///< index into the surface's points
+  double distance = 0.0;                            ///< D (m), negative inside the forbidden region
+  bool inside = false;                              ///< D < 0 and within the region's lateral extent
   Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< N
 };
 

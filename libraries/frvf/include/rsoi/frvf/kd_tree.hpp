@@ -41,7 +41,7 @@ class KdTree {
     Eigen::Vector3d hi = Eigen::Vector3d::Zero();
     std::uint32_t begin = 0;  // leaf: range in pts_
     std::uint32_t end = 0;
-    std::uint32_t left = 0;   // inner: the children
+    std::uint32_t left = 0;  // inner: the children
     std::uint32_t right = 0;
     bool leaf = true;
   };
@@ -52,7 +52,7 @@ class KdTree {
 
   static constexpr std::uint32_t kLeafSize = 8;
   static constexpr int kMaxDepth = 64;
-  std::vector<Eigen::Vector3d> pts_;          // reordered points
+  std::vector<Eigen::Vector3d> pts_;           // reordered points
   std::vector<std::uint32_t> original_index_;  // pts_[i] is points[original_index_[i]]
   std::vector<std::uint32_t> position_of_;     // inverse: original index -> position in pts_
   std::vector<Node> nodes_;

@@ -50,17 +50,17 @@ struct Texture {
 struct PhantomSpec {
   std::string name;
   std::string description;
-  double width_m = 0.1;   ///< footprint along x
-  double depth_m = 0.1;   ///< footprint along y
-  double base_m = 0.02;   ///< height of the flat part before the hills are added
-  double edge_m = 0.0;    ///< width of the smooth roll-off to 0 at the footprint border
+  double width_m = 0.1;  ///< footprint along x
+  double depth_m = 0.1;  ///< footprint along y
+  double base_m = 0.02;  ///< height of the flat part before the hills are added
+  double edge_m = 0.0;   ///< width of the smooth roll-off to 0 at the footprint border
   std::vector<Bump> bumps;
   HuntCrossley soft{0.0, 0.0, 1.0};
   HuntCrossley lump{0.0, 0.0, 1.0};
   Eigen::Vector2d lump_center_m = Eigen::Vector2d::Zero();
   double lump_radius_m = 0.01;
-  double lump_depth_m = 0.01;  ///< depth of the lump's centre below the surface at lump_center_m
-  double lump_blend_m = 0.002; ///< width of the smooth soft-to-lump transition outside the radius
+  double lump_depth_m = 0.01;   ///< depth of the lump's centre below the surface at lump_center_m
+  double lump_blend_m = 0.002;  ///< width of the smooth soft-to-lump transition outside the radius
   Texture texture;
 };
 
@@ -89,8 +89,7 @@ class Phantom {
   /// Ray parameter t in [0, t_max] of the first crossing of the surface over the footprint along
   /// origin + t dir (local frame; dir need not be unit), or nullopt. The base plane outside the
   /// footprint is not part of the phantom.
-  std::optional<double> Intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
-                                  double t_max) const;
+  std::optional<double> Intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max) const;
 
   Eigen::Vector2d lump_center() const { return spec_.lump_center_m; }
   double lump_radius() const { return spec_.lump_radius_m; }

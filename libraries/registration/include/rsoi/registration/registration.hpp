@@ -31,9 +31,9 @@ Eigen::Isometry3d LocalFrameFromThreePoints(const Eigen::Vector3d& p_o, const Ei
 /// (target ≈ transform * source).
 struct RigidFit {
   Eigen::Isometry3d transform = Eigen::Isometry3d::Identity();
-  double rms_m = 0.0;  ///< root mean square of |target_i - transform * source_i|
-  double max_m = 0.0;  ///< largest of those distances
-  int count = 0;       ///< number of point pairs used
+  double rms_m = 0.0;               ///< root mean square of |target_i - transform * source_i|
+  double max_m = 0.0;               ///< largest of those distances
+  int count = 0;                    ///< number of point pairs used
   std::vector<double> residuals_m;  ///< per pair, in input order
 };
 

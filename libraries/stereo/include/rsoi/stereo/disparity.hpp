@@ -18,26 +18,27 @@ enum class MatcherKind : std::uint8_t { kBlockMatching, kSemiGlobal };
 
 struct MatcherOptions {
   MatcherKind kind = MatcherKind::kBlockMatching;
-  int block_size = 13;            ///< SAD window (odd)
-  int min_disparity = 1;          ///< px
-  int max_disparity = 200;        ///< px, inclusive; see NumDisparities()
-  double lowpass_sigma = 1.0;     ///< Gaussian low-pass (px) before matching, 0 = off
-  bool prefilter_xsobel = true;   ///< BM: x-Sobel edge enhancement, else normalised response
-  int prefilter_size = 9;         ///< BM, normalised response only
+  int block_size = 13;           ///< SAD window (odd)
+  int min_disparity = 1;         ///< px
+  int max_disparity = 200;       ///< px, inclusive; see NumDisparities()
+  double lowpass_sigma = 1.0;    ///< Gaussian low-pass (px) before matching, 0 = off
+  bool prefilter_xsobel = true;  ///< BM: x-Sobel edge enhancement, else normalised response
+  int prefilter_size = 9;        ///< BM, normalised response only
   int prefilter_cap = 31;
-  int texture_threshold = 10;     ///< BM
-  int uniqueness_ratio = 10;      ///< percent
-  int speckle_window = 100;       ///< px, 0 = off (BM: filtered in parallel row bands; a region cut by a band edge counts per band)
-  int speckle_range = 2;          ///< px of disparity within a speckle
-  int disp12_max_diff = 1;        ///< left-right check (px), < 0 = off
+  int texture_threshold = 10;  ///< BM
+  int uniqueness_ratio = 10;   ///< percent
+  int speckle_window =
+      100;  ///< px, 0 = off (BM: filtered in parallel row bands; a region cut by a band edge counts per band)
+  int speckle_range = 2;    ///< px of disparity within a speckle
+  int disp12_max_diff = 1;  ///< left-right check (px), < 0 = off
   /// OpenCV leaves the left-most min + num disparities columns unmatched (the full range does
   /// not fit there). Padding both images on the left with black lets every column be matched
   /// over the disparities that fit (d <= x); a match reaching into the padding is discarded.
   /// Reconstruction turns it off when the region of interest lies right of that margin.
   bool full_width = true;
   int sgbm_mode = cv::StereoSGBM::MODE_SGBM;
-  int sgbm_p1 = 0;                ///< 0: 8 * block_size^2
-  int sgbm_p2 = 0;                ///< 0: 32 * block_size^2
+  int sgbm_p1 = 0;  ///< 0: 8 * block_size^2
+  int sgbm_p2 = 0;  ///< 0: 32 * block_size^2
 };
 
 /// OpenCV searches numDisparities values from min_disparity, a multiple of 16: the configured

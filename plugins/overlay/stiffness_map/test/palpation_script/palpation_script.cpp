@@ -28,8 +28,8 @@ class PalpationScript final : public rsoi::Component {
   rsoi::CallbackReturn OnConfigure(const rsoi::Config& config) override {
     steps_.clear();
     for (const rsoi::Config& s : config.Get<std::vector<rsoi::Config>>("palpations")) {
-      steps_.push_back({s.Get<Eigen::Vector3d>("at"), s.Get<double>("k"), s.Get<double>("from_s"), s.Get<double>("to_s"),
-                        s.Get<double>("converged_after_s", 0.0)});
+      steps_.push_back({s.Get<Eigen::Vector3d>("at"), s.Get<double>("k"), s.Get<double>("from_s"),
+                        s.Get<double>("to_s"), s.Get<double>("converged_after_s", 0.0)});
     }
     cam_.header.frame_id = "robot";
     cam_.child_frame_id = "camera_left";
