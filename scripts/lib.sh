@@ -10,7 +10,7 @@ rsoi_packages=(
   libopencv-dev opencv-doc libpcl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   liblz4-dev libzstd-dev zlib1g-dev
-  graphviz
+  graphviz clang-format clang-tidy
   libopenigtlink-dev openigtlink-examples
 )
 

@@ -28,6 +28,7 @@ void CheckProcess(const Manifest& m, const RunOptions& options) {
     if (std::find(names.begin(), names.end(), inst.process) == names.end()) names.push_back(inst.process);
   }
   std::vector<std::string> shown;
+  shown.reserve(names.size());
   for (const auto& n : names) shown.push_back(n.empty() ? "(default)" : n);
   if (options.process.empty()) {
     if (names.size() > 1) {

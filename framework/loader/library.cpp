@@ -1,5 +1,6 @@
 #include "loader/library.hpp"
 
+#include <fmt/ranges.h>
 #include <boost/dll/shared_library.hpp>
 
 #include "common/text.hpp"
@@ -67,9 +68,8 @@ std::shared_ptr<PluginLibrary> PluginLibrary::Load(const PluginInfo& info) {
   }
   const auto diffs = ComparePorts(self->CompiledPorts(), info.ports);
   if (!diffs.empty()) {
-    std::string all;
-    for (const auto& d : diffs) all += (all.empty() ? "" : "; ") + d;
-    throw LoadError(where + ": compiled-in ports differ from " + info.manifest_path.string() + ": " + all);
+    throw LoadError(where + ": compiled-in ports differ from " + info.manifest_path.string() + ": " +
+                    fmt::format("{}", fmt::join(diffs, "; ")));
   }
   return self;
 }

@@ -5,6 +5,8 @@
 #include <regex>
 #include <set>
 
+#include <fmt/format.h>
+
 #include "common/text.hpp"
 #include "manifest/manifest.hpp"
 #include "rsoi/ros2/mapping.hpp"
@@ -150,8 +152,8 @@ void CheckRos2Endpoints(const Manifest& m, const std::vector<const PluginInfo*>&
     if (!peer) continue;
     const std::string ros_type(mapping->parts[0].type);
     if (!peer->ros_type.empty() && mapping->parts.size() == 1 && ros_type != peer->ros_type) {
-      fail(at + "/port", label + " is " + port->type + " (" + ros_type + " in ROS 2), but a CRTK arm's " + Quote(full) +
-                             " is " + std::string(peer->ros_type) + "; connect a port of that type");
+      fail(at + "/port", fmt::format("{} is {} ({} in ROS 2), but a CRTK arm's {} is {}; connect a port of that type",
+                                     label, port->type, ros_type, Quote(full), peer->ros_type));
     } else if (peer->subscribes && !input && e.qos.writer.reliability == Reliability::kBestEffort) {
       fail(at + "/qos", "a CRTK arm (dVRK) subscribes to " + Quote(full) +
                             " RELIABLE, which a BEST_EFFORT writer never matches; use \"qos\": \"default\"");

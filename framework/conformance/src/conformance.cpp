@@ -89,7 +89,7 @@ std::string Join(const framework::Diagnostics& d) {
 /// Finds plugin.json (and so the library) from a name, a plugin.json or a library path.
 fs::path Resolve(Context& ctx, std::string& problem) {
   const std::string& target = ctx.report.target;
-  const fs::path p(target);
+  fs::path p(target);
   if (p.extension() == ".json") return p;
   if (p.extension() == ".so" || fs::is_regular_file(p)) return p.parent_path() / "plugin.json";
   const auto dirs =
@@ -97,6 +97,7 @@ fs::path Resolve(Context& ctx, std::string& problem) {
   const auto registry = framework::PluginRegistry::Discover(dirs);
   if (const PluginInfo* found = registry.Find(target)) return found->manifest_path;
   std::vector<std::string> shown;
+  shown.reserve(dirs.size());
   for (const auto& d : dirs) shown.push_back(d.string());
   const std::string searched = fmt::format("{}", fmt::join(shown, ", "));
   problem = "no plugin named " + framework::Quote(target) + framework::DidYouMean(target, registry.Names()) +
@@ -149,9 +150,8 @@ void CheckLoadsAndPluginJson(Context& ctx) {
   try {
     const auto diffs = framework::ComparePorts(ctx.library->CompiledPorts(), ctx.info->ports);
     if (!diffs.empty()) {
-      std::string all;
-      for (const auto& d : diffs) all += (all.empty() ? "" : "; ") + d;
-      ctx.Add(kCheckPluginJson, Outcome::kFail, "compiled-in ports differ from plugin.json: " + all);
+      ctx.Add(kCheckPluginJson, Outcome::kFail,
+              "compiled-in ports differ from plugin.json: " + fmt::format("{}", fmt::join(diffs, "; ")));
       ctx.library.reset();
       return;
     }
@@ -249,7 +249,7 @@ void CheckLifecycle(Context& ctx) {
     for (int i = 0; i < n && dut.state() == LifecycleState::kActive; ++i) rig.Step(true);
     if (!phase((std::string("stepping ") + std::to_string(n) + " times after " + which + "activation").c_str(),
                dut.state() == LifecycleState::kActive &&
-                   dut.stats().steps == static_cast<std::uint64_t>((round + 1) * n))) {
+                   dut.stats().steps == static_cast<std::uint64_t>(round + 1) * static_cast<std::uint64_t>(n))) {
       break;
     }
     if (!phase("deactivate", dut.Deactivate(rig.now()))) break;

@@ -25,7 +25,7 @@ std::string Lines(const std::vector<std::string>& lines) {
 class ChannelTap final : public detail::TapQueue {
  public:
   explicit ChannelTap(const TypeOps& type)
-      : type_(type), channel_(type, framework::Policy::kQueue, 1'000'000, /*delay=*/false) {}
+      : type_(type), channel_(type, framework::Policy::kQueue, 1'000'000, /*delayed=*/false) {}
   bool Pop(void* dst) override {
     rsoi::detail::SampleInfo info;
     return channel_.Pop(dst, &info);
@@ -55,7 +55,7 @@ fs::path OutputDir(const TestDeploymentOptions& o) {
 
 fs::path WriteManifest(const std::string& text, const fs::path& dir, const std::string& name) {
   fs::create_directories(dir);
-  const fs::path file = dir / (name + ".json");
+  fs::path file = dir / (name + ".json");
   std::ofstream(file) << text;
   return file;
 }

@@ -40,7 +40,8 @@ void Coherent(msg::PointCloud& m) {
   static const auto cloud = [] {
     auto d = std::make_shared<msg::PointCloudData>();
     for (int i = 0; i < 1000; ++i) {
-      d->xyz.emplace_back(0.001f * static_cast<float>(i % 40), 0.001f * static_cast<float>(i / 40), 0.1f);
+      const int row = i / 40;  // a 40-point-wide grid
+      d->xyz.emplace_back(0.001f * static_cast<float>(i % 40), 0.001f * static_cast<float>(row), 0.1f);
       d->normals.emplace_back(0.0f, 0.0f, -1.0f);
       d->row.push_back(i / 40);
       d->col.push_back(i % 40);

@@ -169,6 +169,7 @@ std::vector<DiscoveredTopic> DiscoverTopics(int domain_id, double wait_s) {
   Collect(pubs, true, found);
   Collect(subs, false, found);
   std::vector<DiscoveredTopic> list;
+  list.reserve(found.size());
   for (auto& [name, t] : found) list.push_back(std::move(t));
   std::sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
   return list;
