@@ -9,17 +9,13 @@
 
 #include "common/text.hpp"
 #include "exec/progress.hpp"
+#include "exec/wall_clock.hpp"
 
 namespace rsoi::framework {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::int64_t WallNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 /// Which processes the manifest names ("" for instances without one), and which one to run.
 void CheckProcess(const Manifest& m, const RunOptions& options) {

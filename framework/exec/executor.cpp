@@ -12,18 +12,12 @@
 #include <spdlog/spdlog.h>
 
 #include "exec/run_report.hpp"
+#include "exec/wall_clock.hpp"
 #include "graph/graph.hpp"
 
 namespace rsoi::framework {
 
 using rsoi::detail::ComponentAccess;
-
-namespace {
-std::int64_t WallNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-}  // namespace
 
 std::uint64_t DeriveSeed(std::uint64_t manifest_seed, std::string_view instance_id) {
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a

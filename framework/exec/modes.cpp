@@ -8,17 +8,11 @@
 #include <spdlog/spdlog.h>
 
 #include "common/text.hpp"
+#include "exec/wall_clock.hpp"
 
 namespace rsoi::framework {
 
 using rsoi::detail::ComponentAccess;
-
-namespace {
-std::int64_t WallNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-}  // namespace
 
 ModeCoordinator::ModeCoordinator(const ValidatedDeployment& v, const LocalInstances& local, std::string process)
     : v_(v), local_(local), process_(std::move(process)), processes_(v.manifest.Processes()) {}
