@@ -12,6 +12,7 @@ rsoi_packages=(
   liblz4-dev libzstd-dev zlib1g-dev
   graphviz clang-format clang-tidy
   libopenigtlink-dev openigtlink-examples
+  chromium
 )
 
 # Installs the Debian packages that are missing (apt-get, with sudo unless root).

@@ -181,6 +181,16 @@ int Run(const RunArgs& args, const CommonOptions& common, std::ostream& out, std
       rec.critical = args.record_critical;
       ro.record = rec;
     }
+    if (args.serve || args.serve_token || args.serve_rate_hz) {
+      try {
+        ro.serve = ParseServeAddress(args.serve.value_or(""));
+      } catch (const std::invalid_argument& e) {
+        err << e.what() << "\n";
+        return static_cast<int>(ExitCode::kUsage);
+      }
+      ro.serve->token = args.serve_token.value_or("");
+      if (args.serve_rate_hz) ro.serve->scalar_rate_hz = *args.serve_rate_hz;
+    }
     dep = Deployment::Create(std::move(*v), ro);
   } catch (const SetupError& e) {
     Print(e.diagnostics(), err);

@@ -31,6 +31,9 @@ struct RunArgs {
   std::optional<std::string> record_compression;
   std::optional<std::uint64_t> record_chunk_kib;
   bool record_critical = false;
+  std::optional<std::string> serve;  ///< --serve [ADDR:]PORT ("" : 127.0.0.1:8765)
+  std::optional<std::string> serve_token;
+  std::optional<double> serve_rate_hz;
   std::optional<std::string> replay;  ///< rsoi replay FILE.mcap M: every mcap_player plays FILE
   bool quiet = false;
   ProgressLine* progress_line = nullptr;  ///< set: progress redrawn in place on it (a terminal)

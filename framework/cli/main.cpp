@@ -55,6 +55,17 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1 << 20));
   run_cmd->add_flag("--record-critical", run.record_critical,
                     "Stop the deployment (as a critical fault) when the recording cannot be written");
+  run_cmd
+      ->add_option("--serve", run.serve,
+                   "Serve the live view (a page, and the Foxglove WebSocket) on [ADDR:]PORT (default 127.0.0.1:8765; "
+                   "an address beyond loopback must be given)")
+      ->expected(0, 1);
+  run_cmd->add_option("--serve-token", run.serve_token,
+                      "Require this token on the live view's WebSocket, API and streams (?token=...)");
+  run_cmd
+      ->add_option("--serve-rate", run.serve_rate_hz,
+                   "At most this many samples/s of each non-image port to live-view clients (default 50)")
+      ->check(CLI::Range(0.1, 10000.0));
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress and no summary table");
   add_common(run_cmd);
 

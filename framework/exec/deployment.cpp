@@ -3,6 +3,8 @@
 #include <chrono>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
@@ -10,6 +12,7 @@
 #include "common/text.hpp"
 #include "exec/progress.hpp"
 #include "exec/wall_clock.hpp"
+#include "graph/graph.hpp"
 
 namespace rsoi::framework {
 
@@ -72,10 +75,12 @@ Deployment::Deployment(ValidatedDeployment validated, RunOptions options)
 }
 
 Deployment::~Deployment() {
+  if (live_) live_->Stop();  // it reads the instances
   // Components first (an any-type input frees its sample through its channel's type), then what
   // their ports were bound to, then (with local_) the libraries.
   local_.DestroyComponents();
   modes_.reset();
+  live_.reset();
   recording_.recorder.reset();
   executor_.reset();
   wiring_.reset();
@@ -105,7 +110,55 @@ std::unique_ptr<Deployment> Deployment::Create(ValidatedDeployment validated, Ru
         self->CriticalStop("critical instance '" + failed.id() + "' failed: " + failed.stats().last_error);
     });
   }
+  if (d->options_.serve) d->StartLiveView();
   return d;
+}
+
+void Deployment::StartLiveView() {
+  const Manifest& m = v_.manifest;
+  const ServeOptions& serve = *options_.serve;
+  LiveSources sources;
+  sources.validated = &v_;
+  sources.local = &local_;
+  sources.modes = modes_.get();
+  sources.wiring = wiring_.get();
+  sources.now = &live_now_;
+  sources.process = options_.process;
+  // The graph as `rsoi graph --svg` draws it, kept beside the run's other artefacts.
+  std::error_code ec;
+  fs::create_directories(output_dir_, ec);
+  const fs::path dot = fs::path(output_dir_) / "graph.dot";
+  const fs::path svg = fs::path(output_dir_) / "graph.svg";
+  std::ofstream(dot) << ToDot(v_);
+  const std::string cmd = "dot -Tsvg '" + dot.string() + "' -o '" + svg.string() + "' 2>/dev/null";
+  if (std::system(cmd.c_str()) == 0) {
+    std::ostringstream text;
+    text << std::ifstream(svg).rdbuf();
+    sources.graph_svg = text.str();
+  } else {
+    spdlog::warn("live view: Graphviz `dot` failed or is not installed: the page shows no graph");
+  }
+  try {
+    live_ = std::make_unique<LiveView>(std::move(sources), serve);
+    live_->Start();
+  } catch (const std::exception& e) {
+    live_.reset();
+    throw SetupError(Error(m.file, "", std::string("--serve: ") + e.what()));
+  }
+  spdlog::info("live view: {} (Foxglove: ws://{}:{})", live_->url(), serve.address, live_->port());
+  if (!IsLoopbackAddress(serve.address)) {
+    if (serve.token.empty()) {
+      spdlog::warn(
+          "the live view listens on {} beyond loopback and is unauthenticated: anyone who reaches it can "
+          "watch the deployment and switch its modes; give --serve-token",
+          serve.address);
+    } else {
+      spdlog::info(
+          "the live view listens on {} beyond loopback; the WebSocket, the API and the streams require "
+          "the token",
+          serve.address);
+    }
+  }
 }
 
 void Deployment::CriticalStop(std::string reason) {
@@ -197,7 +250,10 @@ ExitCode Deployment::Run() {
               .count());
     }
     Executor::Hooks hooks;
-    hooks.before_tick = [this](TimeNs now) { modes_->BeforeTick(now); };
+    hooks.before_tick = [this](TimeNs now) {
+      live_now_.store(now, std::memory_order_relaxed);
+      modes_->BeforeTick(now);
+    };
     hooks.progress = [this](TimeNs now) { Progress(now, false); };
     outcome_.ran_ns = executor_->Run(m.clock, end_ns_, stop_, hooks);
     // A line redrawn in place ends showing where the run stopped, not its last report.
@@ -226,6 +282,7 @@ ExitCode Deployment::Run() {
       }
     }
   }
+  if (live_) live_->Stop();
   outcome_.wall_s = static_cast<double>(WallNs() - start_wall_ns_) * 1e-9;
   if (recording_.recorder) {
     recording_.recorder->Finish(Summary());
@@ -252,6 +309,7 @@ nlohmann::json Deployment::Summary() const {
   j["stop_reason"] = outcome_.stop_reason;
   j["output_dir"] = output_dir_;
   if (recording_.recorder) j["recording"] = recording_.recorder->Summary();
+  if (live_) j["serve"] = live_->Summary();
   if (m.clock == ClockKind::kReal)
     j["realtime_scheduling"] = {{"enabled", executor_->realtime_scheduling()}, {"note", executor_->realtime_note()}};
   if (m.modes.present) {

@@ -9,6 +9,7 @@
 ///   modes            which instances run in which mode; mode changes, across processes too
 ///   recording        the MCAP recorder's taps
 ///   run_report       how the run ended; summary.json and the printed table
+///   serve/live_view  the live view (`--serve`): the page and the Foxglove WebSocket
 ///   instance         one instance's lifecycle and the exception barrier around plugin code
 
 #include <atomic>
@@ -28,6 +29,7 @@
 #include "exec/run_report.hpp"
 #include "exec/wiring.hpp"
 #include "manifest/manifest.hpp"
+#include "serve/live_view.hpp"
 
 namespace rsoi::framework {
 
@@ -62,6 +64,8 @@ class Deployment final : public rsoi::detail::RuntimeServices {
   const IntraChannel& channel(std::size_t connection) const { return *wiring_->channel(connection); }
   /// The process this deployment runs ("" for the whole manifest).
   const std::string& process() const { return options_.process; }
+  /// The live view (nullptr: not served).
+  const LiveView* live_view() const { return live_.get(); }
 
   // RuntimeServices
   void Log(const std::string& instance_id, LogLevel level, std::string_view message) override;
@@ -74,6 +78,7 @@ class Deployment final : public rsoi::detail::RuntimeServices {
   void Shutdown(TimeNs now);
   void Progress(TimeNs now, bool force);
   void CriticalStop(std::string reason);
+  void StartLiveView();
 
   ValidatedDeployment v_;
   RunOptions options_;
@@ -88,6 +93,8 @@ class Deployment final : public rsoi::detail::RuntimeServices {
   std::unique_ptr<Wiring> wiring_;
   Recording recording_;
   std::unique_ptr<Executor> executor_;
+  std::atomic<TimeNs> live_now_{0};  ///< the runtime's time, for the live view
+  std::unique_ptr<LiveView> live_;   ///< stopped before the components go, destroyed after them
   StopSignal stop_;
   std::atomic<int> stop_signal_number_{0};
   RunOutcome outcome_;

@@ -21,7 +21,7 @@ void Instance::Fail(const char* where, const std::string& what) {
   ++stats_.errors;
   stats_.last_error = std::string(where) + ": " + what;
   state_ = LifecycleState::kError;
-  ComponentAccess::SetState(*loaded_.component, state_);
+  ComponentAccess::SetState(*loaded_.component, state_.get());
   const bool running = std::string_view(where) == "OnStep";
   spdlog::error("instance '{}' ({}) failed in {}: {}; it is now in state error{}", id_, plugin_name_, where, what,
                 critical_ ? "; it is critical: stopping the deployment"
@@ -61,7 +61,7 @@ bool Instance::RunHook(Hook hook, const std::function<CallbackReturn()>& call) {
   }
   if (r == CallbackReturn::kFailure) {
     spdlog::warn("instance '{}' ({}): {} refused the transition; it stays {}", id_, plugin_name_, name,
-                 ToString(state_));
+                 ToString(state_.get()));
     return false;
   }
   return true;
@@ -71,7 +71,7 @@ bool Instance::Configure(const Config& config) {
   if (state_ != LifecycleState::kUnconfigured) return false;
   if (!RunHook(Hook::kConfigure, [&] { return ComponentAccess::Configure(*loaded_.component, config); })) return false;
   state_ = LifecycleState::kInactive;
-  ComponentAccess::SetState(*loaded_.component, state_);
+  ComponentAccess::SetState(*loaded_.component, state_.get());
   return true;
 }
 
@@ -79,7 +79,7 @@ bool Instance::Activate(TimeNs now) {
   if (state_ != LifecycleState::kInactive) return false;
   if (!RunHook(Hook::kActivate, [&] { return ComponentAccess::Activate(*loaded_.component); })) return false;
   state_ = LifecycleState::kActive;
-  ComponentAccess::SetState(*loaded_.component, state_);
+  ComponentAccess::SetState(*loaded_.component, state_.get());
   activated_at_ = now;
   return true;
 }
@@ -89,7 +89,7 @@ bool Instance::Deactivate(TimeNs now) {
   stats_.active_ns += now - activated_at_;
   if (!RunHook(Hook::kDeactivate, [&] { return ComponentAccess::Deactivate(*loaded_.component); })) return false;
   state_ = LifecycleState::kInactive;
-  ComponentAccess::SetState(*loaded_.component, state_);
+  ComponentAccess::SetState(*loaded_.component, state_.get());
   return true;
 }
 
@@ -97,7 +97,7 @@ bool Instance::Cleanup() {
   if (state_ != LifecycleState::kInactive) return false;
   if (!RunHook(Hook::kCleanup, [&] { return ComponentAccess::Cleanup(*loaded_.component); })) return false;
   state_ = LifecycleState::kUnconfigured;
-  ComponentAccess::SetState(*loaded_.component, state_);
+  ComponentAccess::SetState(*loaded_.component, state_.get());
   return true;
 }
 
@@ -106,7 +106,7 @@ void Instance::Finalize(TimeNs now) {
   if (state_ == LifecycleState::kInactive) (void)Cleanup();
   if (state_ == LifecycleState::kUnconfigured) {
     state_ = LifecycleState::kFinalized;
-    ComponentAccess::SetState(*loaded_.component, state_);
+    ComponentAccess::SetState(*loaded_.component, state_.get());
   }
 }
 

@@ -10,18 +10,21 @@
 #include <string>
 
 #include "exec/histogram.hpp"
+#include "exec/relaxed.hpp"
 #include "loader/library.hpp"
 #include "manifest/manifest.hpp"
 
 namespace rsoi::framework {
 
+/// Written by the instance's rate-group thread; the counters may be read from any thread while it
+/// runs (the live view), `last_error` only after the run.
 struct InstanceStats {
-  std::uint64_t steps = 0;
-  std::uint64_t errors = 0;
-  std::uint64_t deadline_misses = 0;  ///< of the instance's rate group while it was active
+  Relaxed<std::uint64_t> steps = 0;
+  Relaxed<std::uint64_t> errors = 0;
+  Relaxed<std::uint64_t> deadline_misses = 0;  ///< of the instance's rate group while it was active
   LatencyHistogram step_ns;
   std::string last_error;
-  TimeNs active_ns = 0;  ///< runtime time spent active (for the achieved rate)
+  Relaxed<TimeNs> active_ns = 0;  ///< runtime time spent active (for the achieved rate)
 };
 
 class Instance {
@@ -39,7 +42,7 @@ class Instance {
   std::size_t index() const { return index_; }
   const std::string& plugin_name() const { return plugin_name_; }
   bool critical() const { return critical_; }
-  LifecycleState state() const { return state_; }
+  LifecycleState state() const { return state_.get(); }
   Component& component() { return *loaded_.component; }
   InstanceStats& stats() { return stats_; }
   const InstanceStats& stats() const { return stats_; }
@@ -70,7 +73,7 @@ class Instance {
   std::string plugin_name_;
   bool critical_;
   LoadedComponent loaded_;
-  LifecycleState state_ = LifecycleState::kUnconfigured;
+  Relaxed<LifecycleState> state_ = LifecycleState::kUnconfigured;  ///< read live from other threads
   InstanceStats stats_;
   TimeNs activated_at_ = 0;
   FaultHandler on_fault_;

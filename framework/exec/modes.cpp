@@ -39,6 +39,8 @@ bool ModeCoordinator::InMode(std::size_t i, const std::string& mode) const {
 
 bool ModeCoordinator::ActivateStartMode() {
   mode_ = v_.start_mode;
+  const auto& sets = v_.manifest.modes.sets;
+  if (const auto it = sets.find(mode_); it != sets.end()) live_mode_.store(&it->first, std::memory_order_release);
   bool ok = true;
   for (Instance* inst : order_) {
     if (InMode(inst->index(), mode_) && !inst->Activate(0)) {
@@ -56,21 +58,40 @@ void ModeCoordinator::BeforeTick(TimeNs now) {
     ChangeTo(schedule[next_schedule_].mode, 0, now);
     ++next_schedule_;
   }
-  if (ports_.mode_command.connected() && ports_.mode_command.Read() == ReadStatus::kNew) {
-    const auto& cmd = ports_.mode_command.value();
-    if (bus_ == nullptr) {
-      ChangeTo(cmd.mode, cmd.request_id, now);
-    } else {
-      Pending p;
-      p.command = cmd;
-      p.command.header.frame_id = process_;
-      p.command.header.seq = (std::hash<std::string>{}(process_) << 20) ^ ++requests_;
-      p.give_up_wall_ns = WallNs() + 2 * kNsPerSecond;
-      bus_->Request(p.command);
-      pending_.push_back(std::move(p));
-    }
+  if (ports_.mode_command.connected() && ports_.mode_command.Read() == ReadStatus::kNew)
+    Handle(ports_.mode_command.value(), now);
+  {
+    std::unique_lock<std::mutex> lock(inbox_mutex_, std::try_to_lock);
+    if (lock.owns_lock() && !inbox_.empty()) taken_.swap(inbox_);
   }
+  for (const auto& cmd : taken_) Handle(cmd, now);
+  taken_.clear();
   if (bus_ != nullptr) Exchange(now);
+}
+
+std::uint64_t ModeCoordinator::Submit(const std::string& mode) {
+  msg::ModeCommand cmd;
+  cmd.mode = mode;
+  // Ids of their own, from 10^12 up, so they are not mistaken for a connected sender's (and stay
+  // exact as a JavaScript number).
+  cmd.request_id = kExternalRequestIds + submitted_.fetch_add(1, std::memory_order_relaxed) + 1;
+  std::lock_guard<std::mutex> lock(inbox_mutex_);
+  inbox_.push_back(std::move(cmd));
+  return inbox_.back().request_id;
+}
+
+void ModeCoordinator::Handle(const msg::ModeCommand& cmd, TimeNs now) {
+  if (bus_ == nullptr) {
+    ChangeTo(cmd.mode, cmd.request_id, now);
+    return;
+  }
+  Pending p;
+  p.command = cmd;
+  p.command.header.frame_id = process_;
+  p.command.header.seq = (std::hash<std::string>{}(process_) << 20) ^ ++requests_;
+  p.give_up_wall_ns = WallNs() + 2 * kNsPerSecond;
+  bus_->Request(p.command);
+  pending_.push_back(std::move(p));
 }
 
 void ModeCoordinator::Exchange(TimeNs now) {
@@ -161,6 +182,7 @@ msg::ModeAck ModeCoordinator::Apply(const std::string& mode, std::uint64_t reque
     }
     ack.message = fmt::format("{}", fmt::join(failures, "; "));
     mode_ = mode;
+    live_mode_.store(&v_.manifest.modes.sets.find(mode)->first, std::memory_order_release);
     spdlog::info("mode {} -> {} at t={:.3f} s: {} activated, {} deactivated{}", ack.previous_mode, mode, ToSeconds(now),
                  ack.activated.size(), ack.deactivated.size(), ack.success ? "" : "; " + ack.message);
   }

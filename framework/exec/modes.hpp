@@ -2,9 +2,11 @@
 /// @file
 /// Mode coordination: which instances are active in which mode, and how a mode change happens.
 
+#include <atomic>
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -44,8 +46,20 @@ class ModeCoordinator {
   bool ActivateStartMode();
   /// Before a tick: the schedule, new commands and the bus's traffic.
   void BeforeTick(TimeNs now);
+  /// A mode command from outside the rate groups (the live view's buttons, a Foxglove client),
+  /// handled like one on `runtime.mode_command` at the next tick that finds the inbox free (the
+  /// tick only tries the lock, so it never waits for the caller). Any thread. Returns the
+  /// request id its ModeAck will carry.
+  std::uint64_t Submit(const std::string& mode);
+  static constexpr std::uint64_t kExternalRequestIds = 1'000'000'000'000;
 
+  /// The tick's thread (or after the run).
   const std::string& mode() const { return mode_; }
+  /// The current mode, readable from any thread while the run goes on ("" before the start).
+  std::string LiveMode() const {
+    const std::string* m = live_mode_.load(std::memory_order_acquire);
+    return m ? *m : std::string();
+  }
   const std::vector<Change>& changes() const { return changes_; }
   /// The report's "mode_changes".
   nlohmann::json ChangesSummary() const;
@@ -56,6 +70,7 @@ class ModeCoordinator {
     std::int64_t give_up_wall_ns = 0;
     std::map<std::string, msg::ModeAck> reports;  ///< by process
   };
+  void Handle(const msg::ModeCommand& cmd, TimeNs now);
   void ChangeTo(const std::string& mode, std::uint64_t request_id, TimeNs now);
   msg::ModeAck Apply(const std::string& mode, std::uint64_t request_id, TimeNs now);
   void Exchange(TimeNs now);
@@ -74,6 +89,11 @@ class ModeCoordinator {
   std::uint64_t requests_ = 0;
   std::uint64_t acks_ = 0;
   std::vector<Change> changes_;
+  std::atomic<const std::string*> live_mode_{nullptr};  ///< a key of the manifest's mode sets
+  std::mutex inbox_mutex_;
+  std::vector<msg::ModeCommand> inbox_;  ///< under inbox_mutex_
+  std::vector<msg::ModeCommand> taken_;  ///< the tick's, swapped with inbox_
+  std::atomic<std::uint64_t> submitted_{0};
 };
 
 }  // namespace rsoi::framework

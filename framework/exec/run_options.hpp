@@ -2,6 +2,8 @@
 /// @file
 /// What `rsoi run` asks of a deployment beyond its manifest, and the exit codes it answers with.
 
+#include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -10,6 +12,18 @@
 namespace rsoi::framework {
 
 class ProgressLine;
+
+/// `rsoi run --serve`: the live view (serve/live_view.hpp).
+struct ServeOptions {
+  std::string address = "127.0.0.1";  ///< loopback unless told
+  std::uint16_t port = 8765;          ///< 0: any free port (tests)
+  /// When set, required on the WebSocket, the API and the image streams (`?token=` or
+  /// `Authorization: Bearer`).
+  std::string token;
+  double scalar_rate_hz = 50.0;  ///< at most this many samples/s of a non-image port
+  std::size_t client_queue_frames = 512;
+  std::size_t client_queue_bytes = 32u << 20;
+};
 
 struct RunOptions {
   std::string output_dir;            ///< "" -> manifest outputs.dir -> "out/<name>"
@@ -25,6 +39,8 @@ struct RunOptions {
   std::optional<std::string> partition;  ///< overrides the manifest's partition
   /// Record every output port that feeds a connection to this MCAP file (`rsoi run --record`).
   std::optional<RecordOptions> record;
+  /// Serve the live view (`rsoi run --serve`).
+  std::optional<ServeOptions> serve;
 };
 
 /// Exit codes of `rsoi` (the README's table). A run stopped by SIGINT or SIGTERM exits as a shell

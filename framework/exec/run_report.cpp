@@ -19,7 +19,7 @@ namespace {
 std::string Us(std::uint64_t ns) { return fmt::format("{:.2f}", static_cast<double>(ns) * 1e-3); }
 }  // namespace
 
-json InstancesSummary(const ValidatedDeployment& v, const LocalInstances& local) {
+json InstancesSummary(const ValidatedDeployment& v, const LocalInstances& local, bool live) {
   json instances = json::array();
   for (const auto& inst : local.list()) {
     const InstanceStats& s = inst->stats();
@@ -29,13 +29,13 @@ json InstancesSummary(const ValidatedDeployment& v, const LocalInstances& local)
                {"plugin", inst->plugin_name()},
                {"state", ToString(inst->state())},
                {"trigger", t.kind == TriggerSpec::Kind::kPeriodic ? fmt::format("{} Hz", t.rate_hz) : "on " + t.port},
-               {"steps", s.steps},
-               {"rate_hz", active_s > 0 ? static_cast<double>(s.steps) / active_s : 0.0},
+               {"steps", s.steps.get()},
+               {"rate_hz", active_s > 0 && !live ? static_cast<double>(s.steps) / active_s : 0.0},
                {"step_ns", LatencySummary(s.step_ns)},
-               {"deadline_misses", s.deadline_misses},
-               {"errors", s.errors},
+               {"deadline_misses", s.deadline_misses.get()},
+               {"errors", s.errors.get()},
                {"safe_states", inst->safe_states()}};
-    if (!s.last_error.empty()) ij["last_error"] = s.last_error;
+    if (!live && !s.last_error.empty()) ij["last_error"] = s.last_error;
     instances.push_back(ij);
   }
   return instances;

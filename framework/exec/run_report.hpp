@@ -39,7 +39,9 @@ struct RunOutcome {
 nlohmann::json LatencySummary(const LatencyHistogram& h);
 /// The report's "instances": state, trigger, steps, achieved rate, step times, misses, errors and
 /// safe states of every local instance, in manifest order.
-nlohmann::json InstancesSummary(const ValidatedDeployment& v, const LocalInstances& local);
+/// `live`: while the run goes on, from another thread (the live view): without `last_error`, and
+/// the rate over the time since the first activation as seen so far.
+nlohmann::json InstancesSummary(const ValidatedDeployment& v, const LocalInstances& local, bool live = false);
 /// The summary as the table `rsoi run` prints.
 std::string SummaryText(const nlohmann::json& summary);
 /// Writes <output_dir>/summary.json; logs (and returns false) when it cannot.

@@ -18,3 +18,4 @@ add_subdirectory(palpation)
 add_subdirectory(record)
 add_subdirectory(replay)
 add_subdirectory(ros2)
+add_subdirectory(live_view)  # rsoi run --serve: Foxglove WebSocket and the page

@@ -62,8 +62,12 @@ framework::ValidatedDeployment DeploymentHarness::Validate(const json& manifest)
 framework::Deployment& DeploymentHarness::Create(const json& manifest) {
   framework::RunOptions ro;
   ro.progress = false;
-  ro.output_dir = output_dir_;
-  deployments_.push_back(framework::Deployment::Create(Validate(manifest), ro));
+  return Create(manifest, ro);
+}
+
+framework::Deployment& DeploymentHarness::Create(const json& manifest, framework::RunOptions options) {
+  if (options.output_dir.empty()) options.output_dir = output_dir_;
+  deployments_.push_back(framework::Deployment::Create(Validate(manifest), std::move(options)));
   return *deployments_.back();
 }
 

@@ -26,6 +26,8 @@ class DeploymentHarness {
   framework::Diagnostics Errors(const nlohmann::json& manifest);
   /// Validates and builds; the harness owns the deployment.
   framework::Deployment& Create(const nlohmann::json& manifest);
+  /// The same with run options of the test's own (the output directory is the harness's unless set).
+  framework::Deployment& Create(const nlohmann::json& manifest, framework::RunOptions options);
   /// A deep queue attached to `instance.port`, receiving every sample written.
   framework::IntraChannel& Tap(framework::Deployment& d, const std::string& instance, const std::string& port);
 
