@@ -119,6 +119,10 @@ Manifest ReadModel(const json& doc, const fs::path& path, const std::string& fil
     d.config = j.value("config", json::object());
     d.config_given = j.contains("config");
     if (j.contains("trigger")) d.trigger = ReadTrigger(j.at("trigger"));
+    const json inputs = j.value("inputs", json::object());
+    for (const auto& [port, settings] : inputs.items()) {
+      if (settings.value("remote_input", false)) d.remote_inputs.push_back(port);
+    }
     m.instances.push_back(std::move(d));
   }
   const auto connections = doc.value("connections", json::array());

@@ -38,6 +38,8 @@ struct InstanceDecl {
   nlohmann::json config = nlohmann::json::object();  ///< with the config_schema defaults filled in
   bool config_given = false;                         ///< the manifest has a "config" key
   std::optional<TriggerSpec> trigger;                ///< as written in the manifest
+  /// Inputs marked `"inputs": {"<port>": {"remote_input": true}}`: written by live-view clients.
+  std::vector<std::string> remote_inputs;
   std::string Pointer() const { return "/instances/" + std::to_string(index); }
 };
 
@@ -195,6 +197,11 @@ std::optional<ValidatedDeployment> CheckSemantics(Manifest manifest, PluginRegis
 /// connection feeds.
 void CheckRos2Endpoints(const Manifest& m, const std::vector<const PluginInfo*>& plugin_of,
                         const std::set<std::string>& connected_inputs, Diagnostics& out);
+/// Stage 3 of every instance's `"inputs": {"<port>": {"remote_input": true}}` (ros2_semantics.cpp):
+/// an input of the instance, fed by no connection or ROS 2 subscription, of a type with a
+/// one-part ROS 2 mapping (live-view clients publish its CDR).
+void CheckRemoteInputs(const Manifest& m, const std::vector<const PluginInfo*>& plugin_of,
+                       const std::set<std::string>& fed_inputs, Diagnostics& out);
 Manifest ReadModel(const nlohmann::json& doc, const std::filesystem::path& path, const std::string& file);
 }  // namespace detail
 

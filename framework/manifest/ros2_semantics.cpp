@@ -164,4 +164,44 @@ void CheckRos2Endpoints(const Manifest& m, const std::vector<const PluginInfo*>&
   }
 }
 
+void CheckRemoteInputs(const Manifest& m, const std::vector<const PluginInfo*>& plugin_of,
+                       const std::set<std::string>& fed_inputs, Diagnostics& out) {
+  for (const auto& inst : m.instances) {
+    const PluginInfo* info = plugin_of[inst.index];
+    if (info == nullptr) continue;  // unknown plugin: reported at the instance
+    for (const auto& name : inst.remote_inputs) {
+      const std::string at = inst.Pointer() + "/inputs/" + PointerToken(name) + "/remote_input";
+      const auto inputs = info->PortNames(PortDirection::kInput);
+      const PortInfo* port = info->FindPort(name);
+      const std::string label = Quote(inst.id + "." + name);
+      if (port == nullptr || port->direction != PortDirection::kInput) {
+        out.push_back(Error(m.file, at,
+                            (port == nullptr ? Quote(inst.id) + " (" + info->name + ") has no input " + Quote(name) +
+                                                   DidYouMean(name, inputs)
+                                             : label + " is an output") +
+                                "; its inputs: " + QuotedList(inputs)));
+        continue;
+      }
+      if (fed_inputs.count(inst.id + "." + name) != 0) {
+        out.push_back(Error(m.file, at,
+                            label + " is fed by a connection (or a ROS 2 subscription); a remote input takes "
+                                    "none: remove \"remote_input\" or the connection"));
+        continue;
+      }
+      const ros2::Mapping* mapping = nullptr;
+      if (port->type != kAnyTypeName) {
+        const auto slash = port->type.rfind('/');
+        mapping = ros2::FindMapping(port->type.substr(0, slash), std::stoi(port->type.substr(slash + 1)));
+      }
+      if (mapping == nullptr || mapping->parts.size() != 1) {
+        out.push_back(Error(m.file, at,
+                            label + " is " + (port->type == kAnyTypeName ? std::string("of any type") : port->type) +
+                                ", which clients cannot publish (they send the CDR of a one-message ROS 2 "
+                                "mapping); types that can: " +
+                                MappedTypes()));
+      }
+    }
+  }
+}
+
 }  // namespace rsoi::framework::detail

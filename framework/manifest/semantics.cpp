@@ -286,6 +286,10 @@ struct Checker {
     }
     CheckRos2Endpoints(m, plugin_of, targeted, out);
     for (const auto& e : m.ros2) targeted.insert(e.port.ToString());  // a subscribed input has its source
+    CheckRemoteInputs(m, plugin_of, targeted, out);
+    for (const auto& inst : m.instances) {
+      for (const auto& name : inst.remote_inputs) targeted.insert(inst.id + "." + name);  // fed from outside
+    }
     for (const auto& inst : m.instances) {
       const PluginInfo* info = plugin_of[inst.index];
       if (info == nullptr) continue;

@@ -9,9 +9,11 @@
 #include <set>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
@@ -20,11 +22,14 @@
 
 #include "exec/run_report.hpp"
 #include "record/recorder.hpp"
+#include "rsoi/msg/inspect.hpp"
 #include "rsoi/msg/text.hpp"
 #include "rsoi/msg/vision.hpp"
 #include "rsoi/ros2/mapping.hpp"
 #include "serve/jpeg.hpp"
+#include "serve/live_tap.hpp"
 #include "serve/web_assets.hpp"
+#include "transport/intra/channel.hpp"
 #include "transport/transport.hpp"
 
 namespace rsoi::framework {
@@ -49,64 +54,6 @@ std::int64_t SteadyNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
-
-/// One watched output port: a ChannelWriter on the port's write path. The producer is the port's
-/// rate-group thread, the consumer the server thread; a bounded SPSC ring of values made once.
-class LiveTap final : public rsoi::detail::ChannelWriter {
- public:
-  LiveTap(const TypeOps& type, std::size_t depth, TimeNs min_period_ns)
-      : type_(type), min_period_ns_(min_period_ns), slots_(std::max<std::size_t>(depth, 2)), times_(slots_.size()) {
-    for (auto& s : slots_) s = type_.create();
-  }
-  ~LiveTap() override {
-    for (void* s : slots_) type_.destroy(s);
-  }
-  LiveTap(const LiveTap&) = delete;
-  LiveTap& operator=(const LiveTap&) = delete;
-
-  void Push(const void* value, TimeNs now) override {
-    if (!wanted_.load(std::memory_order_relaxed)) return;
-    if (min_period_ns_ > 0 && have_last_ && now - last_ns_ < min_period_ns_) return;  // decimated
-    const std::uint64_t tail = tail_.load(std::memory_order_relaxed);
-    if (tail - head_.load(std::memory_order_acquire) >= slots_.size()) {
-      dropped_.store(dropped_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
-      return;
-    }
-    const std::size_t i = tail % slots_.size();
-    type_.copy(slots_[i], value);
-    times_[i] = now;
-    last_ns_ = now;
-    have_last_ = true;
-    tail_.store(tail + 1, std::memory_order_release);
-  }
-
-  template <class F>
-  bool Take(F&& f) {
-    const std::uint64_t head = head_.load(std::memory_order_relaxed);
-    if (head == tail_.load(std::memory_order_acquire)) return false;
-    const std::size_t i = head % slots_.size();
-    f(slots_[i], times_[i]);
-    head_.store(head + 1, std::memory_order_release);
-    return true;
-  }
-
-  void set_wanted(bool w) { wanted_.store(w, std::memory_order_relaxed); }
-  bool wanted() const { return wanted_.load(std::memory_order_relaxed); }
-  std::uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
-  const TypeOps& type() const { return type_; }
-
- private:
-  const TypeOps& type_;
-  const TimeNs min_period_ns_;
-  std::vector<void*> slots_;
-  std::vector<TimeNs> times_;
-  TimeNs last_ns_ = 0;  // the producer's
-  bool have_last_ = false;
-  std::atomic<bool> wanted_{false};
-  alignas(64) std::atomic<std::uint64_t> head_{0};
-  alignas(64) std::atomic<std::uint64_t> tail_{0};
-  alignas(64) std::atomic<std::uint64_t> dropped_{0};
-};
 
 enum class ImageKind { kNone, kImage, kStereo };
 
@@ -139,6 +86,37 @@ struct Channel {
   std::shared_ptr<const std::string> jpeg;
   std::uint64_t jpeg_seq = 0;
   std::size_t mjpeg_viewers = 0;
+};
+
+/// An input marked `"remote_input": true`: written by clients (clientPublish, CDR of its ROS 2
+/// type) through a `latest` channel of its own; the server thread is its only writer.
+struct RemoteInput {
+  std::string port;   // "robot.target"
+  std::string topic;  // "/robot/target"
+  std::string ros_type;
+  const TypeOps* type = nullptr;
+  const ros2::Mapping* mapping = nullptr;
+  std::unique_ptr<IntraChannel> channel;
+  void* value = nullptr;  // the decoded sample (server thread)
+  std::uint64_t received = 0;
+  std::uint64_t rejected = 0;  // bad CDR or a non-finite field: never handed to the instance
+  RemoteInput() = default;
+  RemoteInput(RemoteInput&& o) noexcept
+      : port(std::move(o.port)),
+        topic(std::move(o.topic)),
+        ros_type(std::move(o.ros_type)),
+        type(o.type),
+        mapping(o.mapping),
+        channel(std::move(o.channel)),
+        value(std::exchange(o.value, nullptr)),
+        received(o.received),
+        rejected(o.rejected) {}
+  RemoteInput& operator=(RemoteInput&&) = delete;
+  RemoteInput(const RemoteInput&) = delete;
+  RemoteInput& operator=(const RemoteInput&) = delete;
+  ~RemoteInput() {
+    if (value != nullptr) type->destroy(value);
+  }
 };
 
 /// A client's counters, for the summary and the page.
@@ -257,6 +235,7 @@ struct LiveView::Impl {
   ServeOptions options;
   std::vector<TapInfo> taps;
   std::vector<Channel> channels;
+  std::vector<RemoteInput> remote_inputs;
   json advertise;  // the advertise message, made once
   json info;       // /api/info, made once
 
@@ -294,6 +273,8 @@ struct LiveView::Impl {
   json SummaryNow() const;
   void Forget(const WsSession* s);
   void Forget(const MjpegSession* s);
+  /// A client's sample for remote input `i`; "" when it was handed over, else why not.
+  std::string Deliver(std::size_t i, std::string_view payload);
 };
 
 // A Foxglove WebSocket client.
@@ -429,12 +410,27 @@ class LiveView::Impl::WsSession : public std::enable_shared_from_this<WsSession>
           const auto id = c.at("id").get<std::uint32_t>();
           const std::string topic = c.at("topic");
           const std::string encoding = c.at("encoding");
-          if (topic != "/runtime/mode_command") {
-            Status(1, "only /runtime/mode_command takes client messages here; " + topic + " is ignored");
-          } else if (encoding != "json") {
-            Status(2, "/runtime/mode_command takes json, not " + encoding);
+          const auto& remote = impl_.remote_inputs;
+          const auto r = std::find_if(remote.begin(), remote.end(), [&](const auto& x) { return x.topic == topic; });
+          if (topic == "/runtime/mode_command") {
+            if (encoding != "json") {
+              Status(2, "/runtime/mode_command takes json, not " + encoding);
+            } else {
+              client_channels_[id] = kModeCommand;
+            }
+          } else if (r != remote.end()) {
+            const std::string schema = c.value("schemaName", r->ros_type);
+            if (encoding != "cdr" || schema != r->ros_type) {
+              Status(2,
+                     topic + " (" + r->port + ") takes cdr of " + r->ros_type + ", not " + encoding + " of " + schema);
+            } else {
+              client_channels_[id] = static_cast<std::size_t>(r - remote.begin());
+            }
           } else {
-            client_channels_[id] = topic;
+            std::vector<std::string> takes{"/runtime/mode_command"};
+            for (const auto& x : remote) takes.push_back(x.topic);
+            Status(1, topic + " takes no client messages here (these do: " + fmt::format("{}", fmt::join(takes, ", ")) +
+                          "; an input takes them when the manifest marks it \"remote_input\": true)");
           }
         }
       } else if (op == "unadvertise") {
@@ -452,8 +448,14 @@ class LiveView::Impl::WsSession : public std::enable_shared_from_this<WsSession>
     std::uint32_t channel = 0;
     for (int i = 0; i < 4; ++i)
       channel |= static_cast<std::uint32_t>(static_cast<std::uint8_t>(data[1 + i])) << (8 * i);
-    if (client_channels_.count(channel) == 0)
+    const auto target = client_channels_.find(channel);
+    if (target == client_channels_.end())
       return Status(2, "client channel " + std::to_string(channel) + " not advertised");
+    if (target->second != kModeCommand) {
+      const std::string why = impl_.Deliver(target->second, data.substr(5));
+      if (!why.empty()) Status(2, why);
+      return;
+    }
     const json msg = json::parse(data.substr(5), nullptr, false);
     if (!msg.is_object() || !msg.contains("mode") || !msg["mode"].is_string())
       return Status(2, "a ModeCommand is {\"mode\": \"<name>\"}");
@@ -511,7 +513,8 @@ class LiveView::Impl::WsSession : public std::enable_shared_from_this<WsSession>
   std::size_t data_frames_ = 0;
   std::size_t data_bytes_ = 0;
   std::map<std::uint32_t, std::uint32_t> subscriptions_;  // subscription id -> channel id
-  std::map<std::uint32_t, std::string> client_channels_;  // client channel id -> topic
+  static constexpr std::size_t kModeCommand = static_cast<std::size_t>(-1);
+  std::map<std::uint32_t, std::size_t> client_channels_;  // client channel id -> remote input (or kModeCommand)
   ClientStats stats_;
 };
 
@@ -746,6 +749,28 @@ void LiveView::Impl::BuildChannels() {
   }
   add("runtime.mode_ack", "/runtime/mode_ack", sources.modes->ports().mode_ack, true);
 
+  // Inputs the manifest lets clients write: a `latest` channel of their own, bound to the port.
+  json remote = json::array();
+  for (const auto& inst : sources.local->list()) {
+    for (const auto& name : m.instances[inst->index()].remote_inputs) {
+      auto* in = dynamic_cast<InputPortBase*>(inst->component().FindPort(name));
+      const TypeOps* type = in ? PortAccess::DeclaredType(*in) : nullptr;
+      const ros2::Mapping* mapping = type ? ros2::FindMapping(type->name, type->version) : nullptr;
+      if (mapping == nullptr) continue;  // refused by validation
+      RemoteInput r;
+      r.port = inst->id() + "." + name;
+      r.topic = RosTopicName(inst->id(), name);
+      r.ros_type = std::string(mapping->parts[0].type);
+      r.type = type;
+      r.mapping = mapping;
+      r.channel = std::make_unique<IntraChannel>(*type, Policy::kLatest, 1, false);
+      r.value = type->create();
+      PortAccess::BindReader(*in, r.channel.get(), 0);
+      remote.push_back({{"port", r.port}, {"topic", r.topic}, {"ros_type", r.ros_type}});
+      remote_inputs.push_back(std::move(r));
+    }
+  }
+
   json list = json::array();
   json page_channels = json::array();
   for (const auto& c : channels) {
@@ -775,6 +800,7 @@ void LiveView::Impl::BuildChannels() {
           {"modes", modes},
           {"start_mode", sources.validated->start_mode},
           {"channels", page_channels},
+          {"remote_inputs", remote},
           {"token_required", !options.token.empty()},
           {"graph", !sources.graph_svg.empty()}};
 }
@@ -978,6 +1004,24 @@ http::response<http::string_body> LiveView::Impl::Handle(const http::request<htt
                "not allowed: " + std::string(req.method_string()) + " " + std::string(path));
 }
 
+std::string LiveView::Impl::Deliver(std::size_t i, std::string_view payload) {
+  RemoteInput& r = remote_inputs[i];
+  try {
+    ros2::CdrReader reader(reinterpret_cast<const std::uint8_t*>(payload.data()), payload.size());
+    r.mapping->decode(reader, 0, 0, r.value);
+  } catch (const std::exception& e) {
+    ++r.rejected;
+    return r.topic + ": not a " + r.ros_type + " in CDR (" + e.what() + "); not delivered";
+  }
+  if (const std::string bad = msg::FirstNonFinite(*r.type, r.value); !bad.empty()) {
+    ++r.rejected;
+    return r.topic + ": " + bad + "; not delivered";
+  }
+  r.channel->Push(r.value, sources.now->load(std::memory_order_relaxed));
+  ++r.received;
+  return "";
+}
+
 void LiveView::Impl::Forget(const WsSession* s) {
   const auto it = std::find_if(ws_sessions.begin(), ws_sessions.end(), [&](const auto& p) { return p.get() == s; });
   if (it == ws_sessions.end()) return;
@@ -1017,16 +1061,23 @@ json LiveView::Impl::SummaryNow() const {
   for (const auto& s : mjpeg_sessions) add(s->stats());
   std::uint64_t tap_drops = 0;
   for (const auto& t : taps) tap_drops += t.tap->dropped();
-  return {{"url",
-           fmt::format("http://{}:{}/",
-                       options.address.find(':') != std::string::npos ? "[" + options.address + "]" : options.address,
-                       bound_port)},
-          {"channels", channels.size()},
-          {"clients_total", clients_total},
-          {"clients", clients},
-          {"client_drops", dropped},
-          {"tap_drops", tap_drops},
-          {"refused", refused}};
+  return {
+      {"url",
+       fmt::format("http://{}:{}/",
+                   options.address.find(':') != std::string::npos ? "[" + options.address + "]" : options.address,
+                   bound_port)},
+      {"channels", channels.size()},
+      {"clients_total", clients_total},
+      {"clients", clients},
+      {"client_drops", dropped},
+      {"tap_drops", tap_drops},
+      {"refused", refused},
+      {"remote_inputs", [&] {
+         json list = json::array();
+         for (const auto& r : remote_inputs)
+           list.push_back({{"port", r.port}, {"topic", r.topic}, {"received", r.received}, {"rejected", r.rejected}});
+         return list;
+       }()}};
 }
 
 LiveView::LiveView(LiveSources sources, ServeOptions options)

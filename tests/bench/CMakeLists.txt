@@ -78,3 +78,8 @@ if(TARGET openigtlink AND TARGET test_igtl_scene)
   add_dependencies(rsoi_igtl_bench openigtlink test_igtl_scene openigtlink_examples)
   set_target_properties(rsoi_igtl_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
+# rsoi_live_view_bench: the live view's tap on a port write (unwatched, decimated, every write)
+# and the server thread's per-sample work (a CDR frame, a JPEG).
+add_executable(rsoi_live_view_bench live_view_bench.cpp alloc_counter.cpp)
+target_link_libraries(rsoi_live_view_bench PRIVATE rsoi_exec benchmark::benchmark rsoi_build_flags)
+set_target_properties(rsoi_live_view_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

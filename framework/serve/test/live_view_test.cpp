@@ -12,6 +12,12 @@
 
 #include "exec/deployment.hpp"
 #include "harness.hpp"
+#include "rsoi/msg/all.hpp"
+#include "rsoi/ros2/mapping.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <thread>
 
 namespace rsoi::framework {
 namespace {
@@ -196,6 +202,92 @@ TEST_F(LiveViewTest, APortAlreadyTakenIsASetupErrorThatSaysSo) {
     EXPECT_EQ(e.diagnostics()[0].message, "--serve: cannot listen on 127.0.0.1:" + std::to_string(ro.serve->port) +
                                               ": Address already in use (choose another with --serve PORT)");
   }
+}
+
+json RemoteManifest() {
+  json m = testing::DeploymentHarness::Manifest(0.01);
+  m["instances"] = {{{"id", "robot"}, {"plugin", "test_follower"}, {"inputs", {{"target", {{"remote_input", true}}}}}}};
+  return m;
+}
+
+TEST_F(LiveViewTest, ARemoteInputTakesWhatAClientPublishesAndNothingNonFinite) {
+  Deployment& d = h_.Create(RemoteManifest(), Options());
+  const std::uint16_t port = d.live_view()->port();
+  const json info = json::parse(Request(port, http::verb::get, "/api/info").body);
+  EXPECT_EQ(
+      info["remote_inputs"],
+      json::parse(
+          R"([{"port": "robot.target", "topic": "/robot/target", "ros_type": "geometry_msgs/msg/Vector3Stamped"}])"));
+
+  boost::asio::io_context ioc;
+  beast::websocket::stream<beast::tcp_stream> ws(ioc);
+  beast::get_lowest_layer(ws).connect(tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), port));
+  ws.set_option(beast::websocket::stream_base::decorator([](beast::websocket::request_type& req) {
+    req.set(http::field::sec_websocket_protocol, "foxglove.websocket.v1");
+  }));
+  ws.handshake("127.0.0.1", "/");
+  beast::flat_buffer in;
+  ws.read(in);  // serverInfo
+  ws.read(in);  // advertise
+  ws.text(true);
+  ws.write(boost::asio::buffer(std::string(
+      R"({"op": "advertise", "channels": [{"id": 7, "topic": "/robot/target", "encoding": "cdr", "schemaName": "geometry_msgs/msg/Vector3Stamped"}]})")));
+  auto publish = [&](const msg::Vector3& v) {
+    std::vector<std::uint8_t> cdr;
+    ros2::CdrWriter w(cdr);
+    ros2::Encode(v, w);
+    std::vector<std::uint8_t> frame{0x01, 7, 0, 0, 0};
+    frame.insert(frame.end(), cdr.begin(), cdr.end());
+    ws.binary(true);
+    ws.write(boost::asio::buffer(frame));
+  };
+  msg::Vector3 bad;
+  bad.value = {std::nan(""), 0.0, 0.0};
+  publish(bad);
+  in.clear();
+  ws.read(in);  // the refusal, as a status message
+  const json status = json::parse(beast::buffers_to_string(in.data()));
+  EXPECT_EQ(status["op"], "status");
+  EXPECT_EQ(status["level"], 2);
+  EXPECT_EQ(status["message"], "/robot/target: Vector3.value.x is NaN; not delivered");
+  msg::Vector3 good;
+  good.value = {0.01, 0.02, 0.03};
+  publish(good);
+  json remote;
+  for (int i = 0; i < 200; ++i) {  // the server thread hands it over as it arrives
+    remote = d.Summary()["serve"]["remote_inputs"][0];
+    if (remote["received"] == 1) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_EQ(remote["received"], 1);
+  EXPECT_EQ(remote["rejected"], 1);
+
+  IntraChannel& position = h_.Tap(d, "robot", "position");
+  ASSERT_EQ(d.Run(), ExitCode::kOk);
+  const auto positions = testing::Drain<msg::Vector3>(position);
+  ASSERT_FALSE(positions.empty());
+  EXPECT_EQ(positions.back().value, good.value) << "the follower followed the client's target";
+}
+
+TEST_F(LiveViewTest, ARemoteInputMustBeAnUnconnectedInputOfAPublishableType) {
+  auto message = [&](const json& m) {
+    const Diagnostics d = h_.Errors(m);
+    return d.empty() ? std::string("valid") : d[0].pointer + ": " + d[0].message;
+  };
+  json m = RemoteManifest();
+  m["instances"][0]["inputs"] = {{"targt", {{"remote_input", true}}}};
+  EXPECT_EQ(message(m),
+            "/instances/0/inputs/targt/remote_input: \"robot\" (test_follower) has no input \"targt\" (did you mean "
+            "\"target\"?); its inputs: \"target\"");
+  m["instances"][0]["inputs"] = {{"position", {{"remote_input", true}}}};
+  EXPECT_EQ(message(m),
+            "/instances/0/inputs/position/remote_input: \"robot.position\" is an output; its inputs: \"target\"");
+  m = RemoteManifest();
+  m["instances"].push_back({{"id", "cmd"}, {"plugin", "test_relay"}});
+  m["connections"] = {{{"from", "cmd.out"}, {"to", "robot.target"}}};
+  EXPECT_EQ(message(m),
+            "/instances/0/inputs/target/remote_input: \"robot.target\" is fed by a connection (or a ROS 2 "
+            "subscription); a remote input takes none: remove \"remote_input\" or the connection");
 }
 
 }  // namespace

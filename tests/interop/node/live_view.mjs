@@ -39,6 +39,8 @@ for (let i = 3; i < process.argv.length; i += 2) {
   else if (k === "--out") args.out = v;
   else if (k === "--plugin-path") args.pluginPath.push(v);
   else if (k === "--chromium") args.chromium = v;
+  else if (k === "--clients") args.clients = Number(v);
+  else if (k === "--seconds") args.seconds = Number(v);
   else fail(`unknown option ${k}`);
 }
 if (!args.rsoi || !args.manifest || !args.out) fail("--rsoi, --manifest and --out are required");
@@ -284,6 +286,47 @@ async function page() {
   check(end.code === 130, `rsoi exited with ${end.code} after SIGINT:\n${rsoi.stderrText()}`);
 }
 
-const scenarios = { foxglove, "slow-clients": slowClients, page };
+// Not a test: the deployment's step times and deadline misses with N clients subscribed to every
+// channel, and the frames/s one page stream receives (tests/bench/live_view_load.sh).
+async function load() {
+  const n = args.clients ?? 0;
+  const seconds = args.seconds ?? 15;
+  const rsoi = await startRsoi([], seconds + 30);
+  const clients = [];
+  for (let i = 0; i < n; ++i) clients.push(connect(rsoi.port));
+  await Promise.all(clients.map((c) => c.ready));
+  let messages = 0;
+  for (const c of clients) {
+    for (const ch of c.channels.values()) c.client.subscribe(ch.id);
+    c.client.on("message", () => ++messages);
+  }
+  // One page stream of the left image, its frames counted by their part boundary.
+  let frames = 0;
+  const http = await import("node:http");
+  const info = await (await fetch(`http://127.0.0.1:${rsoi.port}/api/info`)).json();
+  const left = info.channels.find((c) => c.topic === "/camera/stereo/left");
+  const req = http.get(`http://127.0.0.1:${rsoi.port}/stream/${left.id}.mjpeg`, (res) => {
+    res.on("data", (d) => { frames += d.toString("latin1").split("--rsoiframe").length - 1; });
+  });
+  const t0 = Date.now();
+  await sleep(seconds * 1000);
+  const fps = frames / ((Date.now() - t0) / 1000);
+  req.destroy();
+  for (const c of clients) c.client.close();
+  await sleep(200);
+  rsoi.kill("SIGINT");
+  await rsoi.done;
+  const summary = JSON.parse(fs.readFileSync(path.join(args.out, "summary.json"), "utf8"));
+  const fast = summary.instances.filter((i) => i.id !== "camera");
+  const p99 = Math.max(...fast.map((i) => i.step_ns.p99)) / 1000;
+  const misses = Math.max(...fast.map((i) => i.deadline_misses));
+  const steps = Math.max(...fast.map((i) => i.steps));
+  const drops = summary.serve.clients.reduce((k, c) => k + c.dropped, 0);
+  log(JSON.stringify({ clients: n, seconds, steps, max_p99_step_us: p99, deadline_misses: misses,
+    miss_fraction: misses / steps, camera_p99_ms: summary.instances.find((i) => i.id === "camera").step_ns.p99 / 1e6,
+    messages_received: messages, client_drops: drops, page_stream_fps: Number(fps.toFixed(1)) }));
+}
+
+const scenarios = { foxglove, "slow-clients": slowClients, page, load };
 if (!scenarios[args.scenario]) fail(`unknown scenario ${args.scenario} (${Object.keys(scenarios).join(", ")})`);
 scenarios[args.scenario]().then(() => process.exit(0), (e) => fail(e.message));
