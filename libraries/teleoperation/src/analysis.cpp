@@ -89,13 +89,36 @@ double AveragedTrackingError(const Rational& t, const Eigen::VectorXd& band_rad_
   return amplitude * sum / static_cast<double>(band_rad_s.size());
 }
 
+Mode LightestMode(const Polynomial& characteristic) {
+  Mode m;
+  for (const std::complex<double>& r : characteristic.Roots()) {
+    const double zeta = std::abs(r) == 0.0 ? 0.0 : -r.real() / std::abs(r);
+    if (zeta < m.damping_ratio) m = {zeta, std::abs(r)};
+  }
+  return m;
+}
+
+Plant PureMasses(Plant plant) {
+  plant.master_damping_ns_per_m = plant.slave_damping_ns_per_m = 0.0;
+  return plant;
+}
+
+bool ControllerIIStableByEq345(const Plant& p, const Estimates& e) {
+  const double dm = (1.0 - e.alpha) * p.master_mass_kg, dke = (1.0 - e.delta) * p.env_stiffness_n_per_m;
+  const double ms_err = (e.beta - 1.0) * p.slave_mass_kg;
+  const double r31 = dm * (p.slave_kp_n_per_m + e.gamma * p.env_stiffness_n_per_m) + ms_err * dke;
+  return dm > 0.0 && r31 > 0.0 && e.gamma * dm + ms_err > 0.0;
+}
+
 PointResult Analyse(const Plant& plant, const Estimates& e, const SweepSettings& s) {
   PointResult r;
-  const Loop loop = MakeLoop(s.kind, plant, e, s.master_pd);
+  const double b_contact =
+      s.master_damping.AlongAxis(e.alpha, plant.master_mass_kg, e.delta * plant.env_stiffness_n_per_m);
+  const Loop loop = MakeLoop(s.kind, plant, e, s.master_pd, b_contact);
   r.stable = RouthHurwitz(loop.CharacteristicPolynomial()).stable;
-  const Loop free = MakeLoop(s.kind, FreeSpace(plant), e, s.master_pd);
+  const Loop free = MakeLoop(s.kind, FreeSpace(plant), e, s.master_pd, s.master_damping.floor_ns_per_m);
   r.free_space_stable = RouthHurwitz(free.CharacteristicPolynomialWithOperator(plant.Zh())).stable;
-  const Rational l = loop.OpenLoop();
+  const Rational l = loop.OpenLoopBrokenAt(s.loop_break);
   r.stability_radius = StabilityRadius(l, s.omega_rad_s);
   r.margins = MarginsOf(l, s.omega_rad_s);
   r.position_error_m = AveragedTrackingError(loop.PositionTracking(), s.band_rad_s, s.position_amplitude_m);

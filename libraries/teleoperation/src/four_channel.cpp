@@ -33,6 +33,28 @@ Rational Loop::ForceTracking() const {
 
 Rational Loop::OpenLoop() const { return {Coupling(*this) * c1, (zm + cm) * SlaveImpedance(*this)}; }
 
+Rational Loop::OpenLoopBrokenAt(LoopBreak where) const {
+  const Polynomial zcm = zm + cm, s = SlaveImpedance(*this);
+  Polynomial p;
+  switch (where) {
+    case LoopBreak::kCoupling:
+      return OpenLoop();
+    case LoopBreak::kMasterInput:
+      p = zm * s;
+      break;
+    case LoopBreak::kSlaveInput:
+      p = zcm * (zs + ze);
+      break;
+    case LoopBreak::kForceChannel:
+      p = zcm * s + c4 * c1;
+      break;
+    case LoopBreak::kPositionChannel:
+      p = zcm * s + c2 * ze * c1;
+      break;
+  }
+  return {CharacteristicPolynomial() - p, p};
+}
+
 Plant FreeSpace(Plant plant) {
   plant.env_stiffness_n_per_m = 0.0;
   plant.env_damping_ns_per_m = 0.0;
@@ -55,13 +77,13 @@ Loop ControllerI(const Plant& plant, const Estimates& e, bool master_pd) {
   return l;
 }
 
-Loop ControllerII(const Plant& plant, const Estimates& e) {
+Loop ControllerII(const Plant& plant, const Estimates& e, double master_damping_ns_per_m) {
   Loop l;
   l.zm = plant.Zm();
   l.zs = plant.Zs();
   l.ze = plant.Ze();
   const Polynomial ze_hat = e.delta * l.ze;
-  l.cm = ze_hat - e.alpha * l.zm;
+  l.cm = ze_hat - e.alpha * l.zm + Polynomial({0.0, master_damping_ns_per_m});
   l.cs = plant.Cs();
   l.c1 = e.beta * l.zs + l.cs;
   l.c2 = kOne;
@@ -72,8 +94,10 @@ Loop ControllerII(const Plant& plant, const Estimates& e) {
   return l;
 }
 
-Loop MakeLoop(ControllerKind kind, const Plant& plant, const Estimates& e, bool master_pd) {
-  return kind == ControllerKind::kI ? ControllerI(plant, e, master_pd) : ControllerII(plant, e);
+Loop MakeLoop(ControllerKind kind, const Plant& plant, const Estimates& e, bool master_pd,
+              double controller_2_master_damping_ns_per_m) {
+  return kind == ControllerKind::kI ? ControllerI(plant, e, master_pd)
+                                    : ControllerII(plant, e, controller_2_master_damping_ns_per_m);
 }
 
 }  // namespace rsoi::teleoperation

@@ -68,6 +68,78 @@ TEST(Findings, ControllerTwoIsStableOverTheBoxAndRobustAtAlphaOne) {
   }
 }
 
+// The dissertation's "radius >= 1 with infinite margins for alpha in [0.6, 1]" does not hold for
+// the text's Controller II (3.37) when alpha < 1, wherever the loop is broken: the closed loop has
+// a mode that only the tiny coupling (1 - delta) K_e damps, near sqrt((Khat_e + beta dK_e) / Dm)
+// with Dm = (1 - alpha) M_m, and 1 + L = D / P is small wherever D is.
+TEST(Findings, ControllerTwoOfEq337HasARadiusBelowOneAtEveryLoopBreakWhenAlphaIsBelowOne) {
+  for (LoopBreak where : {LoopBreak::kCoupling, LoopBreak::kMasterInput, LoopBreak::kSlaveInput,
+                          LoopBreak::kForceChannel, LoopBreak::kPositionChannel}) {
+    SweepSettings s = Coarse(ControllerKind::kII);
+    s.loop_break = where;
+    const Sweep two = RunSweep(s);
+    for (std::size_t i = 0; i + 1 < two.results.size(); ++i) {  // alpha < 1
+      for (const PointResult& p : two.results[i]) {
+        ASSERT_TRUE(p.stable);
+        EXPECT_LT(p.stability_radius, 0.5) << static_cast<int>(where) << " alpha " << two.settings.alphas[i];
+        EXPECT_TRUE(std::isfinite(p.margins.phase_margin_deg)) << static_cast<int>(where);
+      }
+    }
+  }
+}
+
+TEST(Findings, ControllerTwoOfEq337HasALightlyDampedMasterModeWhenAlphaIsBelowOne) {
+  const Plant plant;
+  for (double alpha : {0.6, 0.8, 0.9}) {
+    for (double beta : {0.6, 1.0, 1.4}) {
+      const Estimates e{alpha, beta, 0.9, 0.03};
+      const Mode m = LightestMode(ControllerII(plant, e).CharacteristicPolynomial());
+      const double dm = (1.0 - alpha) * plant.master_mass_kg;
+      const double expected = std::sqrt((0.9 + 0.1 * beta) * plant.env_stiffness_n_per_m / dm);
+      EXPECT_GT(m.damping_ratio, 0.0);
+      EXPECT_LT(m.damping_ratio, 0.04) << alpha << " " << beta;
+      EXPECT_NEAR(m.frequency_rad_s, expected, 0.03 * expected) << alpha << " " << beta;
+    }
+  }
+}
+
+// On the text's own plant (Z = M s^2: no damping but the slave PD's, the s^3 coefficient of
+// (3.45) is Dm Ds) the Routh table (3.45) says more: stable only where gamma (1 - alpha) M_m +
+// (beta - 1) M_s > 0, so for beta below about 1 Controller II is not even stable.
+TEST(Findings, ControllerTwoOnTheTextsPlantIsStableExactlyWhereEq345Says) {
+  const Plant pure = PureMasses(Plant());
+  int unstable = 0;
+  for (double alpha : {0.6, 0.7, 0.8, 0.9, 0.95}) {
+    for (double beta : {0.6, 0.8, 0.9, 0.98, 1.0, 1.1, 1.4}) {
+      const Estimates e{alpha, beta, 0.9, 0.03};
+      const bool routh = RouthHurwitz(ControllerII(pure, e).CharacteristicPolynomial()).stable;
+      EXPECT_EQ(routh, ControllerIIStableByEq345(pure, e)) << alpha << " " << beta;
+      EXPECT_EQ(routh, beta >= 1.0) << alpha << " " << beta;
+      unstable += routh ? 0 : 1;
+    }
+  }
+  EXPECT_EQ(unstable, 5 * 4);
+}
+
+// With the D part of C'_m that the text suggests after (3.45), sized as the plugin sizes it, the
+// dissertation's picture comes back over the whole box: radius about 1 (L -> 0 at high
+// frequency, so not above it), gain and phase margins infinite.
+TEST(Findings, ControllerTwoWithThePluginsMasterDampingHasRadiusAboutOneAndInfiniteMargins) {
+  SweepSettings s = Coarse(ControllerKind::kII);
+  s.master_damping = {2.0, 1.0};
+  const Sweep two = RunSweep(s);
+  EXPECT_DOUBLE_EQ(two.StableFraction(), 1.0);
+  for (const auto& row : two.results) {
+    for (const PointResult& p : row) {
+      EXPECT_GT(p.stability_radius, 0.98);
+      EXPECT_LT(p.stability_radius, 1.01);
+      EXPECT_TRUE(std::isinf(p.margins.gain_margin));
+      EXPECT_TRUE(std::isinf(p.margins.phase_margin_deg));
+      EXPECT_TRUE(p.free_space_stable);
+    }
+  }
+}
+
 TEST(Findings, ControllerOneHasASmallStableRegionAndARadiusBelowTheDissertationsBound) {
   const Sweep one = RunSweep(Coarse(ControllerKind::kI)), two = RunSweep(Coarse(ControllerKind::kII));
   EXPECT_LT(one.StableFraction(), 0.6);
@@ -124,9 +196,10 @@ TEST(AnalysisTool, WritesTheSummaryCsvAndFigures) {
   EXPECT_GT(s.at("controller_2").at("stability_radius_max").get<double>(), 1.0);  // at alpha = 1
   EXPECT_LT(s.at("controller_1").at("stability_radius_max").get<double>(), 0.24);
   EXPECT_DOUBLE_EQ(s.at("controller_2").at("stable_fraction").get<double>(), 1.0);
-  for (const char* f :
-       {"stability_maps.png", "fig3_4_position_tracking.png", "fig3_5_force_tracking_alpha.png",
-        "fig3_13_stability_radius.png", "fig3_14_margins_controller_1.png", "sweep_controller_1.csv", "bode.csv"}) {
+  for (const char* f : {"stability_maps.png", "fig3_4_position_tracking.png", "fig3_5_force_tracking_alpha.png",
+                        "fig3_13_stability_radius.png", "fig3_14_margins_controller_1.png",
+                        "fig3_14_margins_controller_2_with_master_damping.png", "sweep_controller_1.csv",
+                        "sweep_controller_2_with_master_damping.csv", "bode.csv"}) {
     EXPECT_GT(fs::file_size(dir / f), 1000u) << f;
   }
   fs::remove_all(dir);

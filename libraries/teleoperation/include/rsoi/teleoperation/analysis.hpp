@@ -40,6 +40,24 @@ Margins MarginsOf(const Rational& open_loop, const Eigen::VectorXd& omega_rad_s)
 /// amplitude, averaged over log-spaced frequencies (the dissertation's "averaged tracking error").
 double AveragedTrackingError(const Rational& t, const Eigen::VectorXd& band_rad_s, double amplitude);
 
+/// The least damped root of a characteristic polynomial: damping ratio -Re(s)/|s| (negative when
+/// unstable) and natural frequency |s|.
+struct Mode {
+  double damping_ratio = std::numeric_limits<double>::infinity();
+  double frequency_rad_s = 0.0;
+};
+Mode LightestMode(const Polynomial& characteristic);
+
+/// The dissertation's plant: Z_m = M_m s^2, Z_s = M_s s^2 (no physical damping; (3.40), (3.45)).
+Plant PureMasses(Plant plant);
+
+/// Condition 3 for Controller II in closed form, from the text's Routh table (3.45) (pure masses,
+/// alpha < 1, delta < 1): its first column is Dm Ms, Dm Ds, R31 = Dm (Ps + gamma Ke) + (Mhat_s - Ms)
+/// dKe, R41 = Ds Ke dKe (gamma Dm + Mhat_s - Ms) / R31, (Ps + gamma Khat_e) Ke with Dm = (1 - alpha)
+/// M_m, dKe = (1 - delta) K_e; so the loop is stable exactly when both R31 > 0 and
+/// gamma (1 - alpha) M_m + (beta - 1) M_s > 0: the slave mass must be overestimated.
+bool ControllerIIStableByEq345(const Plant& plant, const Estimates& e);
+
 /// What the sweep computes at one (alpha, beta).
 struct PointResult {
   bool stable = false;             ///< condition 3: Routh-Hurwitz of the operator-off loop in contact
@@ -57,6 +75,11 @@ struct SweepSettings {
   double gamma = 0.0;
   /// Controller I's master PD C_m; 3.2.3 removes it (D_m = P_m = 0) to relax (3.41) to (3.42).
   bool master_pd = false;
+  /// Controller II's added master damping C'_m (none: the text's 3.37), sized at Khat_e = delta K_e
+  /// in contact and at Khat_e = 0 in free space, as the plugins do.
+  MasterDamping master_damping;
+  /// Where L is taken (the coupling: Figure 3.3's one loop between master and slave).
+  LoopBreak loop_break = LoopBreak::kCoupling;
   Eigen::VectorXd alphas;
   Eigen::VectorXd betas;
   Eigen::VectorXd omega_rad_s = LogFrequencies(1e-2, 1e5, 1500);  ///< radius and margins

@@ -14,6 +14,9 @@
 /// Controller I (3.22) and Controller II (3.37) are built from the estimates Zhat_m = alpha Z_m,
 /// Zhat_s = beta Z_s and Zhat_e = delta Z_e.
 
+#include <algorithm>
+#include <cmath>
+
 #include "rsoi/teleoperation/polynomial.hpp"
 
 namespace rsoi::teleoperation {
@@ -54,6 +57,34 @@ struct Estimates {
 
 enum class ControllerKind { kI, kII };
 
+/// Where the loop of Figures 3.2 / 3.3 is broken to take the open-loop transfer function L: the
+/// return difference is 1 + L = D / P, with D the closed loop's characteristic polynomial and P
+/// that of the diagram with the broken branch removed.
+enum class LoopBreak {
+  kCoupling,         ///< the master-slave coupling (C1 forward, C2 Z_e + C4 back): P = Z_cm S
+  kMasterInput,      ///< all of F_cm at the master's input: P = Z_m S
+  kSlaveInput,       ///< all of F_cs at the slave's input: P = Z_cm (Z_s + Z_e)
+  kForceChannel,     ///< C2 F_e only: P = Z_cm S + C4 C1
+  kPositionChannel,  ///< C4 X_s only: P = Z_cm S + C2 Z_e C1
+};
+
+/// The D part of a master local controller C'_m = b s added to Controller II, as the text
+/// suggests after (3.45) (a D or PD controller whose gain follows the contact state). Controller
+/// II cancels the master's inertia and renders Zhat_e, so the master is left as the spring Zhat_e
+/// on the mass the cancellation misses; a causal acceleration estimate gives alpha M_m back with a
+/// lag, which on that spring is negative damping. b = floor + 2 zeta sqrt(alpha M_m Khat_e) damps
+/// the cancelled inertia alpha M_m on the rendered stiffness at ratio zeta (the floor on every
+/// axis, the rest along the push axis where Zhat_e acts; Khat_e = 0 in free space).
+struct MasterDamping {
+  double floor_ns_per_m = 0.0;
+  double damping_ratio = 0.0;
+  /// b along the push axis (N s/m) for the mass estimate alpha M_m and rendered stiffness khat_e.
+  double AlongAxis(double alpha, double master_mass_kg, double khat_e_n_per_m) const {
+    return floor_ns_per_m +
+           2.0 * damping_ratio * std::sqrt(std::max(alpha * master_mass_kg, 0.0) * std::max(khat_e_n_per_m, 0.0));
+  }
+};
+
 /// A closed loop: plant impedances and the eight controller blocks, all polynomials in s.
 struct Loop {
   Polynomial zm, zs, ze;
@@ -72,6 +103,8 @@ struct Loop {
   Rational ForceTracking() const;
   /// The loop gain L with 1 + L = D / (Z_cm S): the master-slave coupling, broken at the master.
   Rational OpenLoop() const;
+  /// L for the loop broken elsewhere (kCoupling is OpenLoop()).
+  Rational OpenLoopBrokenAt(LoopBreak where) const;
 };
 
 /// The plant in free space: no environment, so Zhat_e = delta Z_e = 0 as well (the plugins use
@@ -82,9 +115,11 @@ Plant FreeSpace(Plant plant);
 /// C4 = -(Zhat_m + C_m), C5 = gamma - 1, C6 = 0. `master_pd = false` sets C_m = 0.
 Loop ControllerI(const Plant& plant, const Estimates& e, bool master_pd = true);
 /// Controller II (3.37): C1 = Zhat_s + C_s, C2 = 1, C3 = 0, C_m = Zhat_e - Zhat_m so that
-/// C4 = -(Zhat_m + C_m) = -Zhat_e, C5 = gamma - 1, C6 = 0.
-Loop ControllerII(const Plant& plant, const Estimates& e);
-/// `master_pd` applies to Controller I only.
-Loop MakeLoop(ControllerKind kind, const Plant& plant, const Estimates& e, bool master_pd = true);
+/// C4 = -(Zhat_m + C_m) = -Zhat_e, C5 = gamma - 1, C6 = 0. `master_damping_ns_per_m` > 0 adds
+/// C'_m = b s to C_m only (C4 stays -Zhat_e): the plugins' law (MasterDamping).
+Loop ControllerII(const Plant& plant, const Estimates& e, double master_damping_ns_per_m = 0.0);
+/// `master_pd` applies to Controller I only, `controller_2_master_damping_ns_per_m` to II only.
+Loop MakeLoop(ControllerKind kind, const Plant& plant, const Estimates& e, bool master_pd = true,
+              double controller_2_master_damping_ns_per_m = 0.0);
 
 }  // namespace rsoi::teleoperation
