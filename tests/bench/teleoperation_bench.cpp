@@ -41,6 +41,7 @@ void Law(benchmark::State& state, ControllerKind kind, bool hunt_crossley) {
   s.beta = 1.0;
   s.gamma = 0.03;
   s.acceleration_filter_s = 0.005;
+  if (kind == ControllerKind::kII) s.master_damping = {2.0, 1.0};  // model_based's defaults: one sqrt a tick
   teleoperation::TeleopLaw law;
   law.Configure(s, 0.001);
   auto inputs = Inputs();

@@ -83,7 +83,8 @@ CallbackReturn TeleoperationController::OnConfigure(const Config& config) {
     s.plant.master_kp_n_per_m = config.Get<double>("master_kp_n_per_m");
     s.plant.master_kd_ns_per_m = config.Get<double>("master_kd_ns_per_m");
   } else {
-    s.master_damping_ns_per_m = config.Get<double>("added_master_damping_ns_per_m");
+    s.master_damping.floor_ns_per_m = config.Get<double>("added_master_damping_ns_per_m");
+    s.master_damping.damping_ratio = config.Get<double>("master_damping_ratio");
     environment_scale_ = config.Get<double>("environment_scale");
     max_env_stiffness_ = config.Get<double>("max_environment_stiffness_n_per_m");
     axis_ = config.Get<Eigen::Vector3d>("palpation_axis");

@@ -50,8 +50,12 @@ LawOutput TeleopLaw::Step(const LawInput& in) {
   } else {
     // C_m = Zhat_e - Zhat_m, C4 = -Zhat_e: Zhat_m X_m + Zhat_e (X_s - X_m) + f_tool.
     const double along = -(in.env_stiffness_n_per_m * e.dot(in.axis) + in.env_damping_ns_per_m * e_dot.dot(in.axis));
+    // C'_m: the floor on every axis, the stiffness-sized part along the axis (one sqrt a tick).
+    const double floor = s_.master_damping.floor_ns_per_m;
+    const double b_axis = s_.master_damping.AlongAxis(s_.alpha, p.master_mass_kg, in.env_stiffness_n_per_m) - floor;
     out.master_force = s_.alpha * (p.master_mass_kg * am + p.master_damping_ns_per_m * in.master_velocity) +
-                       along * in.axis + in.tool_force - s_.master_damping_ns_per_m * in.master_velocity;
+                       (along - b_axis * in.master_velocity.dot(in.axis)) * in.axis + in.tool_force -
+                       floor * in.master_velocity;
   }
   return out;
 }

@@ -1,5 +1,7 @@
 #include "rsoi/teleoperation/discrete.hpp"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 namespace rsoi::teleoperation {
@@ -37,17 +39,44 @@ TEST(TeleopLaw, ControllerTwoRendersTheEstimateAlongTheAxisAndCancelsTheToolForc
   EXPECT_LT((out.tracking_error - e).norm(), 1e-15);
 }
 
-// The discrete 1 kHz loop (the plugins' defaults: tau = 5 ms, 2 N s/m on the master for
-// Controller II) against the continuous verdicts, at the points the plugin tests run.
-bool DiscreteStable(ControllerKind kind, double alpha, double beta, bool hand) {
-  const Plant plant;
-  const LawSettings law{kind, plant, alpha, beta, 0.03, false, 0.005, kind == ControllerKind::kII ? 2.0 : 0.0};
+// The discrete 1 kHz loop (the plugins' defaults: tau = 5 ms; for Controller II the master
+// damping C'_m, 2 N s/m on every axis plus 2 zeta sqrt(alpha M_m Khat_e) along the axis, zeta = 1)
+// against the continuous verdicts of the same controller.
+const MasterDamping kPluginDamping{2.0, 1.0};
+
+bool DiscreteStable(ControllerKind kind, double alpha, double beta, bool hand, const Plant& plant = {},
+                    MasterDamping damping = kPluginDamping) {
+  if (kind == ControllerKind::kI) damping = {};
+  const LawSettings law{kind, plant, alpha, beta, 0.03, false, 0.005, damping};
   return SpectralRadius(DiscreteLoopPoles(law, plant, 0.9, 0.001, hand)) < 1.0;
 }
-bool ContinuousStable(ControllerKind kind, double alpha, double beta, bool hand) {
-  const Plant plant;
-  const Loop l = MakeLoop(kind, plant, {alpha, beta, 0.9, 0.03}, false);
+bool ContinuousStable(ControllerKind kind, double alpha, double beta, bool hand, const Plant& plant = {},
+                      MasterDamping damping = kPluginDamping) {
+  const double b = damping.AlongAxis(alpha, plant.master_mass_kg, 0.9 * plant.env_stiffness_n_per_m);
+  const Loop l = MakeLoop(kind, plant, {alpha, beta, 0.9, 0.03}, false, b);
   return RouthHurwitz(hand ? l.CharacteristicPolynomialWithOperator(plant.Zh()) : l.CharacteristicPolynomial()).stable;
+}
+
+TEST(TeleopLaw, ControllerTwoDampsTheMasterOnEveryAxisAndMoreAlongThePushAxis) {
+  LawSettings s;
+  s.kind = ControllerKind::kII;
+  s.alpha = 0.81;
+  s.master_damping = {2.0, 1.0};
+  TeleopLaw law;
+  law.Configure(s, 0.001);
+  LawInput in;
+  in.master_velocity = {0.1, 0.0, -0.2};
+  in.slave_velocity = in.master_velocity;  // no relative motion: Zhat_e's damping adds nothing
+  in.env_stiffness_n_per_m = 400.0;
+  law.Reset(in);
+  const LawOutput out = law.Step(in);  // constant velocity: no acceleration terms
+  // b_k = 2 sqrt(0.81 * 0.075 * 400) = 2 * 4.93 = 9.86 N s/m along d = -z.
+  const double bk = 2.0 * std::sqrt(0.81 * 0.075 * 400.0);
+  const Eigen::Vector3d expected =
+      0.81 * 0.5 * in.master_velocity - 2.0 * in.master_velocity - bk * Eigen::Vector3d(0.0, 0.0, -0.2);
+  EXPECT_LT((out.master_force - expected).norm(), 1e-12);
+  EXPECT_DOUBLE_EQ(MasterDamping({2.0, 1.0}).AlongAxis(0.81, 0.075, 400.0), 2.0 + bk);
+  EXPECT_DOUBLE_EQ(MasterDamping({2.0, 1.0}).AlongAxis(0.81, 0.075, 0.0), 2.0);  // free space: the floor
 }
 
 TEST(DiscreteLoop, ControllerTwoAtPerfectMassEstimatesIsStableWithTheHandBothWays) {
@@ -63,11 +92,34 @@ TEST(DiscreteLoop, ControllerOneWhereTheAnalysisSaysUnstableIsUnstableAt1kHz) {
   EXPECT_TRUE(DiscreteStable(ControllerKind::kI, 0.9, 0.7, true));
 }
 
-// What the continuous analysis misses: with the operator off, the master's uncancelled mass is
-// (1 - alpha) M_m, and the acceleration estimate's lag turns alpha M_m a_m into negative damping.
-TEST(DiscreteLoop, WithTheOperatorOffControllerTwoNeedsMoreThanTheContinuousAnalysisSays) {
-  EXPECT_TRUE(ContinuousStable(ControllerKind::kII, 1.0, 1.0, false));
-  EXPECT_FALSE(DiscreteStable(ControllerKind::kII, 1.0, 1.0, false));
+// What the continuous analysis misses: with the operator off, the acceleration estimate's lag
+// turns alpha M_m a_m into negative damping on the rendered spring. The 2 N s/m floor alone does
+// not pay for it (the continuous loop with the same damping is stable, the 1 kHz one is not).
+TEST(DiscreteLoop, WithTheOperatorOffTheDampingFloorAloneLeavesControllerTwoUnstableAt1kHz) {
+  const MasterDamping floor_only{2.0, 0.0};
+  EXPECT_TRUE(ContinuousStable(ControllerKind::kII, 1.0, 1.0, false, {}, floor_only));
+  EXPECT_FALSE(DiscreteStable(ControllerKind::kII, 1.0, 1.0, false, {}, floor_only));
+  EXPECT_TRUE(DiscreteStable(ControllerKind::kII, 1.0, 1.0, false));
+}
+
+// With the plugins' C'_m the 1 kHz loop is stable wherever the continuous analysis says so, with
+// the operator off and with the hand, over a coarse grid of the box and up to the plugin's
+// stiffness clamp (5000 N/m).
+TEST(DiscreteLoop, ControllerTwoWithThePluginsDampingAgreesWithTheContinuousVerdictOverTheBox) {
+  for (double ke : {530.0, 5000.0}) {
+    Plant plant;
+    plant.env_stiffness_n_per_m = ke;
+    for (double alpha : {0.6, 0.7, 0.8, 0.9, 1.0}) {
+      for (double beta : {0.6, 0.8, 1.0, 1.2, 1.4}) {
+        for (bool hand : {false, true}) {
+          const bool c = ContinuousStable(ControllerKind::kII, alpha, beta, hand, plant);
+          EXPECT_TRUE(c) << ke << " " << alpha << " " << beta << " " << hand;
+          EXPECT_EQ(DiscreteStable(ControllerKind::kII, alpha, beta, hand, plant), c)
+              << ke << " " << alpha << " " << beta << " " << hand;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -48,12 +48,13 @@ struct LawSettings {
   double gamma = 0.0;
   bool master_pd = true;  ///< Controller I only
   double acceleration_filter_s = 0.002;
-  /// Controller II only: damping added on the master, -b v_m (a D part of the C'_m suggested
-  /// after (3.45)). It pays for the negative damping that a causal acceleration estimate (filter
-  /// lag plus the sample of delay) adds to the master-inertia cancellation alpha M_m a_m: without
-  /// it the uncancelled master mass and the rendered Zhat_e form a resonance that the 1 kHz
-  /// loop destabilises even where the continuous analysis is stable.
-  double master_damping_ns_per_m = 0.0;
+  /// Controller II only: the master damping C'_m of MasterDamping, -floor v_m on every axis and
+  /// -2 zeta sqrt(alpha M_m Khat_e) (v_m.d) d along the push axis, Khat_e this tick's rendered
+  /// stiffness. It pays for the negative damping that a causal acceleration estimate (filter lag
+  /// plus the sample of delay) adds to the master-inertia cancellation alpha M_m a_m on the
+  /// rendered spring: without it the 1 kHz loop is unstable with the operator off the master
+  /// where the continuous analysis of 3.37 is stable.
+  MasterDamping master_damping;
 };
 
 struct LawInput {
@@ -76,7 +77,7 @@ struct LawOutput {
 /// Controllers I and II in the arms' force inputs (servo_cf), SI, three axes:
 ///   slave  = beta Z_s(a_m, v_m) + C_s(x_m - x_s) - (1 - gamma) f_tool
 ///   master = I:  alpha Z_m(a_s, v_s) + C_m(x_s - x_m) + f_tool
-///            II: alpha Z_m(a_m, v_m) + Zhat_e((x_s - x_m).d) d + f_tool - b_inj v_m
+///            II: alpha Z_m(a_m, v_m) + Zhat_e((x_s - x_m).d) d + f_tool - b_0 v_m - b_k (v_m.d) d
 /// Does not allocate.
 class TeleopLaw {
  public:
