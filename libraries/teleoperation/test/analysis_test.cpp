@@ -196,6 +196,22 @@ TEST(AnalysisTool, WritesTheSummaryCsvAndFigures) {
   EXPECT_GT(s.at("controller_2").at("stability_radius_max").get<double>(), 1.0);  // at alpha = 1
   EXPECT_LT(s.at("controller_1").at("stability_radius_max").get<double>(), 0.24);
   EXPECT_DOUBLE_EQ(s.at("controller_2").at("stable_fraction").get<double>(), 1.0);
+  EXPECT_LT(s.at("controller_2").at("stability_radius_alpha_below_1").at("max").get<double>(), 0.45);
+  const nlohmann::json& damped = s.at("controller_2_with_master_damping");
+  EXPECT_GT(damped.at("stability_radius_min").get<double>(), 0.98);
+  EXPECT_TRUE(damped.at("gain_margin_min").is_null());
+  EXPECT_TRUE(damped.at("phase_margin_min_deg").is_null());
+  const nlohmann::json& why = s.at("controller_2_why_not_radius_1");
+  for (const char* b : {"coupling", "master_input", "slave_input", "force_channel", "position_channel"}) {
+    EXPECT_LT(why.at("loop_breaks").at(b).at("alpha_below_1").at("max").get<double>(), 0.5) << b;
+  }
+  EXPECT_DOUBLE_EQ(why.at("closed_loop").at("pure_masses").at("routh_agrees_with_eq_3_45_closed_form").get<double>(),
+                   1.0);
+  for (const char* c : {"operator_off", "hand_on_master"}) {
+    EXPECT_DOUBLE_EQ(s.at("discrete_check").at("controller_2").at(c).at("agreement").get<double>(), 1.0) << c;
+    EXPECT_DOUBLE_EQ(s.at("discrete_check").at("controller_2").at(c).at("agreement_with_eq_3_37").get<double>(), 1.0)
+        << c;
+  }
   for (const char* f : {"stability_maps.png", "fig3_4_position_tracking.png", "fig3_5_force_tracking_alpha.png",
                         "fig3_13_stability_radius.png", "fig3_14_margins_controller_1.png",
                         "fig3_14_margins_controller_2_with_master_damping.png", "sweep_controller_1.csv",

@@ -31,7 +31,8 @@ struct Options {
   double delta = 0.9;
   double period_s = 0.001;
   double acceleration_filter_s = 0.005;  ///< the plugins' defaults
-  double master_damping_ns_per_m = 2.0;
+  /// Controller II's C'_m as the plugin runs it (model_based's defaults).
+  tp::MasterDamping master_damping{2.0, 1.0};
   bool master_pd = false;  ///< Controller I's master PD (3.2.3 removes it)
   tp::Plant plant;
 };
@@ -127,11 +128,19 @@ void WriteBodeFigures(const Options& o) {
 
 // --- Sweeps over (alpha, beta) ---------------------------------------------------------------
 
-tp::Sweep Sweep(const Options& o, tp::ControllerKind kind, double delta, bool master_pd) {
+struct Variant {
+  tp::MasterDamping master_damping;  ///< Controller II's C'_m (none: the text's 3.37)
+  tp::LoopBreak loop_break = tp::LoopBreak::kCoupling;
+  bool pure_masses = false;  ///< the dissertation's plant (no physical damping)
+};
+
+tp::Sweep Sweep(const Options& o, tp::ControllerKind kind, double delta, bool master_pd, const Variant& v = {}) {
   tp::SweepSettings s;
   s.master_pd = master_pd;
+  s.master_damping = v.master_damping;
+  s.loop_break = v.loop_break;
   s.kind = kind;
-  s.plant = o.plant;
+  s.plant = v.pure_masses ? tp::PureMasses(o.plant) : o.plant;
   s.delta = delta;
   s.gamma = o.gamma;
   s.alphas = tp::Range(0.6, 1.0, o.alpha_step);
@@ -181,7 +190,20 @@ json SummaryOf(const tp::Sweep& s) {
     }
   }
   const bool any = stable > 0;
+  // The radius where the master mass is underestimated (alpha < 1) and where it is exact.
+  double below_min = std::numeric_limits<double>::infinity(), below_max = -below_min, at_min = below_min,
+         at_max = -below_min;
+  for (std::size_t i = 0; i < s.results.size(); ++i) {
+    const bool exact = std::abs(s.settings.alphas[static_cast<Eigen::Index>(i)] - 1.0) < 1e-9;
+    for (const tp::PointResult& p : s.results[i]) {
+      if (!p.stable) continue;
+      (exact ? at_min : below_min) = std::min(exact ? at_min : below_min, p.stability_radius);
+      (exact ? at_max : below_max) = std::max(exact ? at_max : below_max, p.stability_radius);
+    }
+  }
   return {{"stability_radius_min", any ? Finite(rmin) : json(nullptr)},
+          {"stability_radius_alpha_below_1", {{"min", Finite(below_min)}, {"max", Finite(below_max)}}},
+          {"stability_radius_alpha_1", {{"min", Finite(at_min)}, {"max", Finite(at_max)}}},
           {"stability_radius_max", any ? Finite(rmax) : json(nullptr)},
           {"stable_fraction", static_cast<double>(stable) / static_cast<double>(all)},
           {"free_space_stable_fraction", static_cast<double>(free) / static_cast<double>(all)},
@@ -235,24 +257,27 @@ json WriteDifferences(const Options& o, const tp::Sweep& one) {
 json DiscreteCheck(const Options& o, tp::ControllerKind kind) {
   json out;
   for (bool hand : {false, true}) {
-    int agree = 0, discrete_stable = 0, continuous_stable = 0, n = 0;
+    int agree = 0, agree_text = 0, discrete_stable = 0, continuous_stable = 0, n = 0;
+    double rho_max = 0.0;
     json disagreements = json::array();
     for (double alpha : tp::Range(0.6, 1.0, 0.05)) {
       for (double beta : tp::Range(0.6, 1.4, 0.1)) {
         const tp::Estimates e{alpha, beta, o.delta, o.gamma};
-        const tp::Loop loop = tp::MakeLoop(kind, o.plant, e, o.master_pd);
-        const tp::Polynomial d =
-            hand ? loop.CharacteristicPolynomialWithOperator(o.plant.Zh()) : loop.CharacteristicPolynomial();
-        const bool continuous = tp::RouthHurwitz(d).stable;
-        tp::LawSettings law{kind,
-                            o.plant,
-                            alpha,
-                            beta,
-                            o.gamma,
-                            o.master_pd,
-                            o.acceleration_filter_s,
-                            kind == tp::ControllerKind::kII ? o.master_damping_ns_per_m : 0.0};
+        // The continuous loop of the same controller: Controller II with the plugin's C'_m.
+        const bool two = kind == tp::ControllerKind::kII;
+        const tp::MasterDamping damping = two ? o.master_damping : tp::MasterDamping{};
+        const double b = damping.AlongAxis(alpha, o.plant.master_mass_kg, o.delta * o.plant.env_stiffness_n_per_m);
+        auto verdict = [&](const tp::Loop& loop) {
+          return tp::RouthHurwitz(hand ? loop.CharacteristicPolynomialWithOperator(o.plant.Zh())
+                                       : loop.CharacteristicPolynomial())
+              .stable;
+        };
+        const bool continuous = verdict(tp::MakeLoop(kind, o.plant, e, o.master_pd, b));
+        const bool text = verdict(tp::MakeLoop(kind, o.plant, e, o.master_pd));
+        const tp::LawSettings law{kind, o.plant, alpha, beta, o.gamma, o.master_pd, o.acceleration_filter_s, damping};
         const double rho = tp::SpectralRadius(tp::DiscreteLoopPoles(law, o.plant, o.delta, o.period_s, hand));
+        rho_max = std::max(rho_max, rho);
+        agree_text += (rho < 1.0) == text ? 1 : 0;
         ++n;
         continuous_stable += continuous ? 1 : 0;
         discrete_stable += rho < 1.0 ? 1 : 0;
@@ -267,9 +292,14 @@ json DiscreteCheck(const Options& o, tp::ControllerKind kind) {
     out[hand ? "hand_on_master" : "operator_off"] = {
         {"points", n},
         {"agreement", static_cast<double>(agree) / n},
+        {"spectral_radius_max", rho_max},
         {"continuous_stable_fraction", static_cast<double>(continuous_stable) / n},
         {"discrete_stable_fraction", static_cast<double>(discrete_stable) / n},
         {"first_disagreements", disagreements}};
+    // Controller II's continuous verdict above includes C'_m; this one is the text's 3.37 alone.
+    if (kind == tp::ControllerKind::kII) {
+      out[hand ? "hand_on_master" : "operator_off"]["agreement_with_eq_3_37"] = static_cast<double>(agree_text) / n;
+    }
   }
   return out;
 }
@@ -286,7 +316,55 @@ json FreeSpacePoles(const tp::Plant& plant) {
           {"master_damping_ns_per_m", plant.master_damping_ns_per_m}};
 }
 
-void WriteMapFigures(const Options& o, const tp::Sweep& one, const tp::Sweep& two) {
+// Why the text's Controller II cannot have a stability radius of 1 for alpha < 1: the radius at
+// every loop break of Figure 3.3, the closed loop's least damped mode, and the text's own Routh
+// table (3.45) on the text's plant (pure masses).
+json WhyNotRadiusOne(const Options& o) {
+  json breaks = json::object();
+  const std::pair<const char*, tp::LoopBreak> all[] = {{"coupling", tp::LoopBreak::kCoupling},
+                                                       {"master_input", tp::LoopBreak::kMasterInput},
+                                                       {"slave_input", tp::LoopBreak::kSlaveInput},
+                                                       {"force_channel", tp::LoopBreak::kForceChannel},
+                                                       {"position_channel", tp::LoopBreak::kPositionChannel}};
+  for (const auto& [name, where] : all) {
+    Variant v;
+    v.loop_break = where;
+    const json sum = SummaryOf(Sweep(o, tp::ControllerKind::kII, o.delta, false, v));
+    breaks[name] = {{"alpha_below_1", sum.at("stability_radius_alpha_below_1")},
+                    {"alpha_1", sum.at("stability_radius_alpha_1")}};
+  }
+  json modes = json::object();
+  for (bool pure : {false, true}) {
+    const tp::Plant plant = pure ? tp::PureMasses(o.plant) : o.plant;
+    double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin, wmin = zmin, wmax = 0.0;
+    int eq345_agree = 0, n = 0, stable = 0;
+    for (double alpha : tp::Range(0.6, 0.99, o.alpha_step)) {
+      for (double beta : tp::Range(0.6, 1.4, o.beta_step)) {
+        const tp::Estimates e{alpha, beta, o.delta, o.gamma};
+        const tp::Polynomial d = tp::ControllerII(plant, e).CharacteristicPolynomial();
+        const bool routh = tp::RouthHurwitz(d).stable;
+        ++n;
+        stable += routh ? 1 : 0;
+        eq345_agree += routh == tp::ControllerIIStableByEq345(plant, e) ? 1 : 0;
+        if (!routh) continue;
+        const tp::Mode m = tp::LightestMode(d);
+        zmin = std::min(zmin, m.damping_ratio);
+        zmax = std::max(zmax, m.damping_ratio);
+        wmin = std::min(wmin, m.frequency_rad_s);
+        wmax = std::max(wmax, m.frequency_rad_s);
+      }
+    }
+    json entry = {{"points_alpha_below_1", n},
+                  {"stable_fraction_alpha_below_1", static_cast<double>(stable) / n},
+                  {"lightest_mode_damping_ratio", {{"min", Finite(zmin)}, {"max", Finite(zmax)}}},
+                  {"lightest_mode_rad_s", {{"min", Finite(wmin)}, {"max", wmax}}}};
+    if (pure) entry["routh_agrees_with_eq_3_45_closed_form"] = static_cast<double>(eq345_agree) / n;
+    modes[pure ? "pure_masses" : "sim_arm_damping"] = entry;
+  }
+  return {{"loop_breaks", breaks}, {"closed_loop", modes}};
+}
+
+void WriteMapFigures(const Options& o, const tp::Sweep& one, const tp::Sweep& two, const tp::Sweep& damped) {
   auto stable = [](const tp::PointResult& p) { return p.stable ? 1.0 : kNaN; };
   auto free = [](const tp::PointResult& p) { return p.free_space_stable ? 1.0 : kNaN; };
   const Eigen::VectorXd& a = one.settings.alphas;
@@ -304,9 +382,10 @@ void WriteMapFigures(const Options& o, const tp::Sweep& one, const tp::Sweep& tw
                         {"I force error (N)", a, b, Field(one, force)},
                         {"II force error (N)", a, b, Field(two, force)}});
   auto radius = [](const tp::PointResult& p) { return p.stability_radius; };
-  tp::plots::WriteMaps(
-      (o.out / "fig3_13_stability_radius.png").string(),
-      {{"I stability radius", a, b, Field(one, radius)}, {"II stability radius", a, b, Field(two, radius)}});
+  tp::plots::WriteMaps((o.out / "fig3_13_stability_radius.png").string(),
+                       {{"I stability radius", a, b, Field(one, radius)},
+                        {"II (3.37) stability radius", a, b, Field(two, radius)},
+                        {"II with C'_m (plugin) radius", a, b, Field(damped, radius)}});
   auto gm = [](const tp::PointResult& p) { return 20.0 * std::log10(p.margins.gain_margin); };
   auto pm = [](const tp::PointResult& p) { return p.margins.phase_margin_deg; };
   tp::plots::WriteMaps((o.out / "fig3_14_margins_controller_1.png").string(),
@@ -314,6 +393,9 @@ void WriteMapFigures(const Options& o, const tp::Sweep& one, const tp::Sweep& tw
   tp::plots::WriteMaps(
       (o.out / "fig3_14_margins_controller_2.png").string(),
       {{"II gain margin (dB)", a, b, Field(two, gm)}, {"II phase margin (deg)", a, b, Field(two, pm)}});
+  tp::plots::WriteMaps((o.out / "fig3_14_margins_controller_2_with_master_damping.png").string(),
+                       {{"II with C'_m gain margin (dB)", a, b, Field(damped, gm)},
+                        {"II with C'_m phase margin (deg)", a, b, Field(damped, pm)}});
 }
 
 json PlantJson(const tp::Plant& p) {
@@ -341,6 +423,14 @@ int main(int argc, char** argv) {
   app.add_flag("--controller-1-master-pd", o.master_pd,
                "Keep Controller I's master PD C_m in the maps and Bode plots (3.2.3 removes it; default off)");
   app.add_option("--env-stiffness", o.plant.env_stiffness_n_per_m, "k_e (N/m)")->check(CLI::PositiveNumber);
+  app.add_option(
+         "--controller-2-damping-floor", o.master_damping.floor_ns_per_m,
+         "Controller II's master damping on every axis, b_0 (N s/m; model_based's added_master_damping_ns_per_m)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--controller-2-damping-ratio", o.master_damping.damping_ratio,
+                 "zeta of Controller II's master damping along the axis, 2 zeta sqrt(alpha M_m Khat_e) "
+                 "(model_based's master_damping_ratio)")
+      ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
   const auto start = std::chrono::steady_clock::now();
   try {
@@ -352,12 +442,24 @@ int main(int argc, char** argv) {
     const tp::Sweep two = Sweep(o, tp::ControllerKind::kII, o.delta, false);
     const auto grid_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - grid_start).count();
     const tp::Sweep one_other = Sweep(o, tp::ControllerKind::kI, o.delta, !o.master_pd);
+    const tp::Sweep damped = Sweep(o, tp::ControllerKind::kII, o.delta, false, {o.master_damping});
+    const tp::Sweep two_pure = Sweep(o, tp::ControllerKind::kII, o.delta, false, {.pure_masses = true});
     WriteSweepCsv(o.out / "sweep_controller_1.csv", one);
     WriteSweepCsv(o.out / "sweep_controller_2.csv", two);
-    WriteMapFigures(o, one, two);
+    WriteSweepCsv(o.out / "sweep_controller_2_with_master_damping.csv", damped);
+    WriteMapFigures(o, one, two, damped);
     summary["controller_1"] = SummaryOf(one);
     summary["controller_1"]["master_pd"] = o.master_pd;
     summary["controller_2"] = SummaryOf(two);
+    summary["controller_2"]["controller"] = "eq. 3.37 (C_m = Zhat_e - Zhat_m, no master damping)";
+    summary["controller_2_with_master_damping"] = SummaryOf(damped);
+    summary["controller_2_with_master_damping"]["controller"] =
+        "eq. 3.37 plus C'_m = b s on the master (model_based's law)";
+    summary["controller_2_with_master_damping"]["master_damping"] = {
+        {"floor_ns_per_m", o.master_damping.floor_ns_per_m}, {"damping_ratio", o.master_damping.damping_ratio}};
+    summary["controller_2_pure_masses"] = SummaryOf(two_pure);
+    summary["controller_2_pure_masses"]["controller"] = "eq. 3.37 on the text's plant Z = M s^2 (eq. 3.45)";
+    summary["controller_2_why_not_radius_1"] = WhyNotRadiusOne(o);
     summary[o.master_pd ? "controller_1_without_master_pd" : "controller_1_with_master_pd"] = SummaryOf(one_other);
     WriteSweepCsv(
         o.out / (o.master_pd ? "sweep_controller_1_without_master_pd.csv" : "sweep_controller_1_with_master_pd.csv"),
@@ -367,12 +469,14 @@ int main(int argc, char** argv) {
     pure.master_damping_ns_per_m = pure.slave_damping_ns_per_m = 0.0;
     summary["controller_1_free_space_without_master_pd"] = {{"pure_masses", FreeSpacePoles(pure)},
                                                             {"sim_arm_damping", FreeSpacePoles(o.plant)}};
-    summary["discrete_check"] = {{"period_s", o.period_s},
-                                 {"acceleration_filter_s", o.acceleration_filter_s},
-                                 {"controller_2_master_damping_ns_per_m", o.master_damping_ns_per_m},
-                                 {"grid", "alpha 0.6:0.05:1.0, beta 0.6:0.1:1.4"},
-                                 {"controller_1", DiscreteCheck(o, tp::ControllerKind::kI)},
-                                 {"controller_2", DiscreteCheck(o, tp::ControllerKind::kII)}};
+    summary["discrete_check"] = {
+        {"period_s", o.period_s},
+        {"acceleration_filter_s", o.acceleration_filter_s},
+        {"controller_2_master_damping",
+         {{"floor_ns_per_m", o.master_damping.floor_ns_per_m}, {"damping_ratio", o.master_damping.damping_ratio}}},
+        {"grid", "alpha 0.6:0.05:1.0, beta 0.6:0.1:1.4"},
+        {"controller_1", DiscreteCheck(o, tp::ControllerKind::kI)},
+        {"controller_2", DiscreteCheck(o, tp::ControllerKind::kII)}};
     summary["plant"] = PlantJson(o.plant);
     summary["grid"] = {{"alpha", {0.6, 1.0, o.alpha_step}}, {"beta", {0.6, 1.4, o.beta_step}}};
     summary["grid_seconds"] = grid_time;  // the two full grids, Controllers I and II
