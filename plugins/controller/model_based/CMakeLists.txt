@@ -2,7 +2,8 @@ rsoi_add_plugin(model_based MANIFEST plugin.json SOURCES src/model_based.cpp LIN
 rsoi_add_plugin_test(model_based test/model_based_test.cpp)
 if(TARGET model_based_test)
   target_include_directories(model_based_test PRIVATE ${PROJECT_SOURCE_DIR}/libraries/teleoperation/test)
-  add_dependencies(model_based_test sim_arm mock_robot tissue_phantom force_sensor rls_kelvin_voigt rls_hunt_crossley)
+  add_dependencies(model_based_test sim_arm mock_robot tissue_phantom force_sensor rls_kelvin_voigt rls_hunt_crossley
+                                    scripted)
 endif()
 if(TARGET model_based_test)
   target_link_libraries(model_based_test PRIVATE rsoi_teleoperation_component)

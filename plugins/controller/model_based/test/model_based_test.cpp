@@ -78,6 +78,102 @@ TEST_F(ModelBasedTest, RendersTheHuntCrossleyEstimateLinearisedAtTheCurrentInden
   EXPECT_NEAR(r.back().value.y(), 0.9 * lambda * std::pow(x, n), 1e-9 * r.back().value.y());
 }
 
+// The operator lets go of the master in contact: the scripted hand (800 N/m, 10 N s/m on the
+// master's external_wrench, no servo_cp) presses the tool 4 mm into the soft hill and holds, then
+// a mode change removes it at 2 s, so from then on the loop is condition 3's, operator off.
+json OperatorLetsGoInContact(const json& controller_config, double duration_s) {
+  json m = Testbed("model_based", controller_config, {0.0, 0.0, 0.0}, duration_s);
+  json instances = json::array(), connections = json::array();
+  std::vector<std::string> all, without;
+  for (auto& i : m["instances"]) {
+    if (i["id"] == "target") continue;
+    instances.push_back(i);
+  }
+  instances.push_back({{"id", "hand"},
+                       {"plugin", "scripted"},
+                       {"config",
+                        {{"script",
+                          {{{"action", "move"}, {"to", {-0.035, 0.0, -0.014}}, {"duration_s", 0.8}},
+                           {{"action", "hold"}, {"duration_s", 10.0}}}}}}});
+  for (const auto& i : instances) {
+    all.push_back(i["id"]);
+    if (i["id"] != "hand") without.push_back(i["id"]);
+  }
+  for (auto& c : m["connections"]) {
+    if (c["from"] != "target.measured_cp") connections.push_back(c);
+  }
+  connections.push_back({{"from", "hand.hand_wrench"}, {"to", "master.external_wrench"}, {"max_age", 0.002}});
+  connections.push_back({{"from", "master.measured_cp"}, {"to", "hand.master_cp"}, {"delay", 1}});
+  connections.push_back({{"from", "master.measured_cv"}, {"to", "hand.master_cv"}, {"delay", 1}});
+  m["instances"] = instances;
+  m["connections"] = connections;
+  m["modes"] = {{"initial", "held"},
+                {"sets", {{"held", all}, {"let_go", without}}},
+                {"schedule", {{{"at", 2.0}, {"mode", "let_go"}}}}};
+  return m;
+}
+
+double MaxSpeed(const std::vector<msg::Twist>& v, double from_s, double to_s) {
+  double most = 0.0;
+  for (const auto& t : v) {
+    const double s = static_cast<double>(t.header.stamp_ns) * 1e-9;
+    if (s >= from_s && s < to_s) most = std::max(most, t.linear.norm());
+  }
+  return most;
+}
+
+struct LetGoRun {
+  std::vector<msg::Twist> master_cv;
+  std::vector<msg::Pose> master_cp;
+  std::vector<msg::Wrench> force;
+  std::vector<msg::Vector3> rendered;
+  std::uint64_t controller_errors = 0;
+};
+
+LetGoRun RunLetGo(testing::DeploymentHarness& h, double master_damping_ratio) {
+  auto& d = h.Create(OperatorLetsGoInContact(
+      {{"alpha", 1.0}, {"beta", 1.0}, {"environment_scale", 0.9}, {"master_damping_ratio", master_damping_ratio}},
+      3.5));
+  auto& cv = h.Tap(d, "master", "measured_cv");
+  auto& cp = h.Tap(d, "master", "measured_cp");
+  auto& force = h.Tap(d, "sensor", "wrench");
+  auto& rendered = h.Tap(d, "ctl", "rendered_impedance");
+  EXPECT_EQ(d.Run(), framework::ExitCode::kOk);
+  LetGoRun r{testing::Drain<msg::Twist>(cv), testing::Drain<msg::Pose>(cp), testing::Drain<msg::Wrench>(force),
+             testing::Drain<msg::Vector3>(rendered), d.FindInstance("ctl")->stats().errors};
+  return r;
+}
+
+// At alpha = beta = 1, delta = 0.9 with the plugin's default master damping: held in contact it
+// settles; let go, the tissue pushes both arms back out, and the motion in contact dies out
+// (what is left at the surface is the force sensor's noise through C2 = 1: about 1 mm/s).
+TEST_F(ModelBasedTest, WhenTheOperatorLetsGoInContactTheLoopStaysBoundedAndDecays) {
+  const LetGoRun r = RunLetGo(h_, 1.0);
+  EXPECT_EQ(r.controller_errors, 0u);
+  ASSERT_GE(r.force.size(), 3400u);
+  EXPECT_GT(r.force[1900].force.z(), 0.5);  // held 3 mm in, 0.8 N
+  EXPECT_GT(r.rendered[1900].value.x(), 100.0);
+  EXPECT_LT(MaxSpeed(r.master_cv, 1.5, 2.0), 1e-3);
+  // Let go at 2 s: still in contact for a while, the estimate rendered, the motion decaying.
+  EXPECT_GT(r.force[2100].force.z(), 0.05);
+  EXPECT_GT(r.rendered[2100].value.x(), 100.0);
+  EXPECT_LT(MaxSpeed(r.master_cv, 2.1, 2.2), 0.5 * MaxSpeed(r.master_cv, 2.0, 2.1));
+  EXPECT_LT(MaxSpeed(r.master_cv, 2.0, 3.5), 0.08);
+  EXPECT_LT(MaxSpeed(r.master_cv, 3.0, 3.5), 5e-3);
+  for (const auto& p : r.master_cp) ASSERT_LT(std::abs(p.position.z() + 0.007), 0.008);  // between 1 mm and 15 mm down
+}
+
+// The same with only the 2 N s/m floor (master_damping_ratio 0): held by the hand it is stable,
+// as the discrete check says; let go in contact, the 1 kHz loop is not (the acceleration
+// estimate's lag on the rendered spring): the tool is thrown off the tissue within 20 ms, the
+// estimate drops out of contact, and the arms bounce at over 0.1 m/s before free space damps them.
+TEST_F(ModelBasedTest, WithOnlyTheDampingFloorTheToolIsThrownOffTheTissueWhenLetGo) {
+  const LetGoRun r = RunLetGo(h_, 0.0);
+  EXPECT_LT(MaxSpeed(r.master_cv, 1.5, 2.0), 1e-3);
+  EXPECT_GT(MaxSpeed(r.master_cv, 2.0, 2.2), 0.1);
+  EXPECT_EQ(r.rendered[2030].value.x(), 0.0);
+}
+
 TEST_F(ModelBasedTest, ClampsTheRenderedStiffnessToItsLimit) {
   auto& d = h_.Create(Testbed("model_based", {{"environment_scale", 0.9}, {"max_environment_stiffness_n_per_m", 50.0}},
                               {-0.035, 0.0, -0.015}, 2.0));
