@@ -176,6 +176,7 @@ void WriteSweepCsv(const fs::path& path, const tp::Sweep& s) {
 
 json SummaryOf(const tp::Sweep& s) {
   double rmin = std::numeric_limits<double>::infinity(), rmax = -rmin, gm = rmin, pm = rmin;
+  double position_error = 0.0, force_error = 0.0;
   std::size_t stable = 0, free = 0, all = 0;
   for (const auto& row : s.results) {
     for (const tp::PointResult& p : row) {
@@ -183,6 +184,8 @@ json SummaryOf(const tp::Sweep& s) {
       free += p.free_space_stable ? 1 : 0;
       if (!p.stable) continue;
       ++stable;
+      position_error += p.position_error_m;
+      force_error += p.force_error_n;
       rmin = std::min(rmin, p.stability_radius);
       rmax = std::max(rmax, p.stability_radius);
       gm = std::min(gm, p.margins.gain_margin);
@@ -210,6 +213,8 @@ json SummaryOf(const tp::Sweep& s) {
           {"gain_margin_min", any ? Finite(gm) : json(nullptr)},
           {"gain_margin_min_db", any && std::isfinite(gm) ? json(20.0 * std::log10(gm)) : json(nullptr)},
           {"phase_margin_min_deg", any ? Finite(pm) : json(nullptr)},
+          {"position_error_mean_m", any ? json(position_error / static_cast<double>(stable)) : json(nullptr)},
+          {"force_error_mean_n", any ? json(force_error / static_cast<double>(stable)) : json(nullptr)},
           {"grid_points", all},
           {"stable_points", stable},
           {"delta", s.settings.kind == tp::ControllerKind::kII ? json(s.settings.delta) : json(nullptr)},
