@@ -49,6 +49,7 @@ constexpr auto kPollPeriod = std::chrono::milliseconds(5);
 constexpr auto kPlotInterest = std::chrono::seconds(5);  // a plot keeps its channel watched this long
 constexpr std::size_t kPlotSamples = 1000;               // per channel, for the page's plot
 constexpr std::size_t kAcksKept = 20;
+constexpr std::size_t kMaxClients = 32;  // WebSocket and image-stream clients at once
 
 std::int64_t SteadyNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
@@ -610,6 +611,12 @@ class LiveView::Impl::HttpSession : public std::enable_shared_from_this<HttpSess
  private:
   void OnRequest() {
     const std::string target(req_.target());
+    const bool stream = websocket::is_upgrade(req_) || PathOf(target).starts_with("/stream/");
+    if (stream && impl_.ws_sessions.size() + impl_.mjpeg_sessions.size() >= kMaxClients) {
+      ++impl_.refused;
+      return Respond(Error(http::status::service_unavailable,
+                           fmt::format("{} clients are connected, the most the live view takes", kMaxClients)));
+    }
     if (websocket::is_upgrade(req_)) {
       const std::string protocols(req_[http::field::sec_websocket_protocol]);
       if (protocols.find(kSubprotocol) == std::string::npos || !impl_.Authorized(req_)) {
