@@ -87,6 +87,7 @@ struct Channel {
   std::shared_ptr<const std::string> jpeg;
   std::uint64_t jpeg_seq = 0;
   std::size_t mjpeg_viewers = 0;
+  bool jpeg_warned = false;
 };
 
 /// An input marked `"remote_input": true`: written by clients (clientPublish, CDR of its ROS 2
@@ -865,7 +866,14 @@ void LiveView::Impl::Drain(TapInfo& t) {
           }
           if (img != nullptr && !img->empty()) {
             std::string jpeg;
-            if (EncodeJpeg(*img, 80, jpeg)) {
+            bool encoded = false;
+            try {
+              encoded = EncodeJpeg(*img, 80, jpeg);
+            } catch (const std::exception& e) {
+              if (!c.jpeg_warned) spdlog::warn("live view: {} not shown: {}", c.topic, e.what());
+              c.jpeg_warned = true;
+            }
+            if (encoded) {
               c.jpeg = std::make_shared<const std::string>(std::move(jpeg));
               ++c.jpeg_seq;
             }
@@ -1114,7 +1122,18 @@ void LiveView::Start() {
   d.Accept();
   d.Poll();
   d.started = true;
-  d.thread = std::thread([&d] { d.ioc.run(); });
+  d.thread = std::thread([&d] {
+    // A handler that throws (a bad sample, a renderer) costs that request or frame, never the
+    // server, let alone the deployment: log it and run on.
+    for (;;) {
+      try {
+        d.ioc.run();
+        return;
+      } catch (const std::exception& e) {
+        spdlog::error("live view: {}", e.what());
+      }
+    }
+  });
 }
 
 void LiveView::Stop() {

@@ -252,10 +252,13 @@ async function page() {
     log("the graph renders");
     const steps = async () => p.evaluate(() => Number(document.querySelector('#instances tr[data-instance="slave"] .steps')?.textContent || 0));
     await p.waitForFunction(() => document.querySelectorAll("#instances tbody tr").length === 9, null, { timeout: 20000 });
+    // The page may open before the first tick (every instance still configuring, 0 steps).
+    await p.waitForFunction(() => Number(document.querySelector('#instances tr[data-instance="slave"] .steps')?.textContent || 0) > 0,
+      null, { timeout: 20000 });
     const s0 = await steps();
     await sleep(1500);
     const s1 = await steps();
-    check(s1 > s0 && s0 > 0, `the slave's steps did not go up (${s0} -> ${s1})`);
+    check(s1 > s0, `the slave's steps did not go up (${s0} -> ${s1})`);
     const rate = await p.evaluate(() => document.querySelector('#instances tr[data-instance="slave"] .rate').textContent);
     check(Number(rate) > 100, `the slave's live rate reads ${rate}`);
     log(`the table updates: slave steps ${s0} -> ${s1}, ${rate} Hz`);
