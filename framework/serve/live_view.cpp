@@ -350,15 +350,15 @@ class LiveView::Impl::WsSession : public std::enable_shared_from_this<WsSession>
   };
 
   void OnOpen() {
-    json info = {{"op", "serverInfo"},
-                 {"name", "rsoi " + impl_.sources.validated->manifest.name},
-                 {"capabilities", json::array({"clientPublish"})},
-                 {"supportedEncodings", json::array({"json"})},
-                 {"metadata",
-                  {{"manifest", impl_.sources.validated->manifest.file},
-                   {"clock", impl_.sources.validated->manifest.clock == ClockKind::kSim ? "sim" : "real"}}},
-                 {"sessionId", std::to_string(impl_.t0_ns)}};
-    SendText(info.dump());
+    json server_info = {{"op", "serverInfo"},
+                        {"name", "rsoi " + impl_.sources.validated->manifest.name},
+                        {"capabilities", json::array({"clientPublish"})},
+                        {"supportedEncodings", json::array({"json"})},
+                        {"metadata",
+                         {{"manifest", impl_.sources.validated->manifest.file},
+                          {"clock", impl_.sources.validated->manifest.clock == ClockKind::kSim ? "sim" : "real"}}},
+                        {"sessionId", std::to_string(impl_.t0_ns)}};
+    SendText(server_info.dump());
     SendText(impl_.advertise.dump());
     Read();
   }
@@ -423,8 +423,8 @@ class LiveView::Impl::WsSession : public std::enable_shared_from_this<WsSession>
           } else if (r != remote.end()) {
             const std::string schema = c.value("schemaName", r->ros_type);
             if (encoding != "cdr" || schema != r->ros_type) {
-              Status(2,
-                     topic + " (" + r->port + ") takes cdr of " + r->ros_type + ", not " + encoding + " of " + schema);
+              Status(2, fmt::format("{} ({}) takes cdr of {}, not {} of {}", topic, r->port, r->ros_type, encoding,
+                                    schema));
             } else {
               client_channels_[id] = static_cast<std::size_t>(r - remote.begin());
             }
@@ -465,10 +465,10 @@ class LiveView::Impl::WsSession : public std::enable_shared_from_this<WsSession>
     Status(0, "mode " + msg["mode"].get<std::string>() + " requested (request_id " + std::to_string(id) + ")");
   }
 
-  void SendText(std::string text) {
+  void SendText(std::string message) {
     Out o;
     o.text = true;
-    o.text_data = std::move(text);
+    o.text_data = std::move(message);
     Queue(std::move(o));
   }
 
