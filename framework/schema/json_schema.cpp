@@ -83,11 +83,77 @@ std::string SyntaxMessage(std::string_view text, const json::parse_error& e) {
   return message;
 }
 
+/// Follows a SAX parse to know the JSON pointer of the value being read, so that a number that
+/// overflows a double (nlohmann throws out_of_range 406 for "1e999", with no position) can be
+/// reported where it is.
+class PointerTracker final : public nlohmann::json_sax<json> {
+ public:
+  std::string Pointer() const {
+    std::string p;
+    for (const auto& f : frames_) p += "/" + (f.array ? std::to_string(f.index) : PointerToken(f.key));
+    return p;
+  }
+  bool null() override { return Value(); }
+  bool boolean(bool) override { return Value(); }
+  bool number_integer(number_integer_t) override { return Value(); }
+  bool number_unsigned(number_unsigned_t) override { return Value(); }
+  bool number_float(number_float_t, const string_t&) override { return Value(); }
+  bool string(string_t&) override { return Value(); }
+  bool binary(binary_t&) override { return Value(); }
+  bool start_object(std::size_t) override {
+    frames_.push_back({false, 0, ""});
+    return true;
+  }
+  bool key(string_t& k) override {
+    frames_.back().key = k;
+    return true;
+  }
+  bool end_object() override { return End(); }
+  bool start_array(std::size_t) override {
+    frames_.push_back({true, 0, ""});
+    return true;
+  }
+  bool end_array() override { return End(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
+
+ private:
+  struct Frame {
+    bool array;
+    std::size_t index;
+    std::string key;
+  };
+  bool Value() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+    return true;
+  }
+  bool End() {
+    frames_.pop_back();
+    return Value();
+  }
+  std::vector<Frame> frames_;
+};
+
 }  // namespace
 
 std::optional<json> ParseJson(std::string_view text, const std::string& file, Diagnostics& out) {
   try {
     return json::parse(text);
+  } catch (const json::out_of_range& e) {
+    // A number beyond a double ("duration": 1e999): where it is, and what would do instead.
+    PointerTracker where;
+    try {
+      (void)json::sax_parse(text, &where);
+    } catch (const json::exception&) {
+      // the same overflow, met where `where` stands
+    }
+    std::string literal;
+    const std::string what = e.what();
+    if (const auto q = what.find('\''); q != std::string::npos)
+      literal = what.substr(q + 1, what.find('\'', q + 1) - q - 1);
+    out.push_back(Error(file, where.Pointer(),
+                        "the number " + (literal.empty() ? std::string("here") : literal) +
+                            " is too large for a double (at most about 1.8e308); write a finite number"));
+    return std::nullopt;
   } catch (const json::parse_error& e) {
     Diagnostic d = Error(file, "", SyntaxMessage(text, e));
     LineColumn(text, e.byte, d.line, d.column);

@@ -211,6 +211,8 @@ Phantom Phantom::Load(const std::string& path) {
     doc = json::parse(in);
   } catch (const json::parse_error& e) {
     throw std::runtime_error(path + ": JSON syntax error: " + e.what());
+  } catch (const json::exception& e) {  // a number too large for a double ("1e999")
+    throw std::runtime_error(path + ": not a valid phantom: " + e.what());
   }
   const Reader reader(path);
   return FromSpec(ReadSpec(reader, doc), path);

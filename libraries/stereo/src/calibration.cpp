@@ -126,6 +126,8 @@ StereoCalibration LoadCalibration(const std::filesystem::path& path) {
     root = json::parse(in);
   } catch (const json::parse_error& e) {
     throw std::runtime_error(file + ": not JSON: " + e.what());
+  } catch (const json::exception& e) {  // a number too large for a double ("1e999")
+    throw std::runtime_error(file + ": not a valid stereo calibration: " + e.what());
   }
   StereoCalibration c;
   const auto size = Matrix<1, 2>(root, "/image_size", file);
