@@ -1,7 +1,7 @@
 # rsoi_frvf: the point-cloud forbidden-region virtual fixture (offline filters with PCL, a
 # warm-started k-d tree for the 1 kHz force query, the stiffness bound). A static,
 # position-independent library linked into the virtual_fixture plugins, like rsoi_phantom.
-find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree filters)
+find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search features filters surface)
 
 add_library(rsoi_frvf STATIC src/kd_tree.cpp src/fixture.cpp)
 set_target_properties(rsoi_frvf PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden

@@ -1,7 +1,8 @@
 // FRVF force query at N = 1k, 10k, 100k points: this project's warm-started k-d tree (the
 // plugin's per-tick call), the same tree without the hint, PCL's KdTreeFLANN (k = 1), and the
 // dissertation's method (the distance to every point, quicksort, take the first). The tool moves
-// continuously over the surface (50 um per query, as at 5 cm/s and 1 kHz).
+// continuously over the surface (50 um per query, as at 5 cm/s and 1 kHz). And the offline
+// build of a wall (off the control loop) from a demo-sized cloud with each normal method.
 #include <cmath>
 #include <random>
 
@@ -109,8 +110,27 @@ void BM_SortAll(benchmark::State& state) {
 
 }  // namespace
 
+// The wall built from a 1,000-point, 40 x 50 mm patch of the hill (the demo's cloud is 956 points),
+// 3 mm cell: the normal method's cost is paid once per cloud, on the plugin's worker.
+void BM_FrvfBuild(benchmark::State& state) {
+  std::vector<Eigen::Vector3d> cloud;
+  for (const auto& p : MakeSurface(5000).points) {
+    if (p.x() > 0.03 && p.x() < 0.08 && p.y() > 0.03 && p.y() < 0.07) cloud.push_back(p);
+  }
+  frvf::OfflineParams params;
+  params.leaf_m = 0.003;
+  params.normal_method = static_cast<frvf::NormalMethod>(state.range(0));
+  params.normal_radius_m = 0.012;
+  for (auto _ : state) benchmark::DoNotOptimize(frvf::Process(cloud, params));
+  state.SetLabel(std::to_string(cloud.size()) + " points, " +
+                 (state.range(0) == 0   ? "planes"
+                  : state.range(0) == 1 ? "plane_fit"
+                                        : "mls"));
+}
+
 BENCHMARK(BM_FrvfQueryWarmStarted)->Arg(1000)->Arg(10000)->Arg(100000);
 BENCHMARK(BM_KdTreeNoHint)->Arg(1000)->Arg(10000)->Arg(100000);
 BENCHMARK(BM_PclKdTreeFlann)->Arg(1000)->Arg(10000)->Arg(100000);
 BENCHMARK(BM_SortAll)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FrvfBuild)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

@@ -7,10 +7,13 @@
 #include <string>
 #include <utility>
 
+#include <pcl/features/normal_3d.h>
 #include <pcl/filters/uniform_sampling.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/surface/mls.h>
 
 namespace rsoi::frvf {
 namespace {
@@ -26,8 +29,13 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr ToPcl(const std::vector<Eigen::Vector3d>& po
 
 }  // namespace
 
-std::vector<Eigen::Vector3d> UniformDownsample(const std::vector<Eigen::Vector3d>& points, double leaf_m) {
-  if (!(leaf_m > 0.0) || points.empty()) return points;
+std::vector<int> UniformDownsampleIndices(const std::vector<Eigen::Vector3d>& points, double leaf_m) {
+  std::vector<int> kept;
+  if (!(leaf_m > 0.0) || points.empty()) {
+    kept.resize(points.size());
+    std::iota(kept.begin(), kept.end(), 0);
+    return kept;
+  }
   // UniformSampling is a Filter (not a FilterIndices): the kept points are the complement of
   // its removed indices, which lets us return the original double coordinates, not float copies.
   pcl::UniformSampling<pcl::PointXYZ> sampler(true);
@@ -37,12 +45,20 @@ std::vector<Eigen::Vector3d> UniformDownsample(const std::vector<Eigen::Vector3d
   sampler.filter(filtered);
   std::vector<char> removed(points.size(), 0);
   for (const int i : *sampler.getRemovedIndices()) removed[static_cast<std::size_t>(i)] = 1;
-  std::vector<Eigen::Vector3d> out;
-  out.reserve(filtered.size());
+  kept.reserve(filtered.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!removed[i]) out.push_back(points[i]);
+    if (!removed[i]) kept.push_back(static_cast<int>(i));
   }
-  if (out.size() != filtered.size()) throw std::logic_error("UniformSampling: kept and removed indices disagree");
+  if (kept.size() != filtered.size()) throw std::logic_error("UniformSampling: kept and removed indices disagree");
+  return kept;
+}
+
+std::vector<Eigen::Vector3d> UniformDownsample(const std::vector<Eigen::Vector3d>& points, double leaf_m) {
+  if (!(leaf_m > 0.0) || points.empty()) return points;
+  std::vector<Eigen::Vector3d> out;
+  const std::vector<int> kept = UniformDownsampleIndices(points, leaf_m);
+  out.reserve(kept.size());
+  for (const int i : kept) out.push_back(points[static_cast<std::size_t>(i)]);
   return out;
 }
 
@@ -131,14 +147,99 @@ std::vector<Eigen::Vector3d> Normals(const std::vector<Eigen::Vector3d>& points,
   return out;
 }
 
+std::vector<Eigen::Vector3d> PlaneFitNormals(const std::vector<Eigen::Vector3d>& at,
+                                             const std::vector<Eigen::Vector3d>& surface, double radius_m,
+                                             const Eigen::Vector3d& up, const std::optional<Eigen::Vector3d>& viewpoint,
+                                             std::size_t* fallbacks) {
+  if (!(radius_m > 0.0))
+    throw std::invalid_argument("normal radius: expected a number > 0, got " + std::to_string(radius_m));
+  std::vector<Eigen::Vector3d> out(at.size(), up);
+  if (fallbacks) *fallbacks = 0;
+  if (at.empty()) return out;
+  pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> estimation;
+  estimation.setInputCloud(ToPcl(at));
+  estimation.setSearchSurface(ToPcl(surface));
+  estimation.setSearchMethod(std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());
+  estimation.setRadiusSearch(radius_m);
+  if (viewpoint) {
+    estimation.setViewPoint(static_cast<float>(viewpoint->x()), static_cast<float>(viewpoint->y()),
+                            static_cast<float>(viewpoint->z()));
+  }
+  pcl::PointCloud<pcl::Normal> normals;
+  estimation.compute(normals);
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    const Eigen::Vector3d n = normals[i].getNormalVector3fMap().cast<double>();
+    if (!n.allFinite() || !(n.norm() > 0.5)) {  // PCL writes NaN for fewer than 3 neighbours
+      if (fallbacks) ++*fallbacks;
+      continue;
+    }
+    // Without a viewpoint PCL turned it toward the frame's origin; turn it toward `up` instead.
+    const Eigen::Vector3d toward = viewpoint ? Eigen::Vector3d(*viewpoint - at[i]) : up;
+    out[i] = (n.dot(toward) < 0.0 ? -n : n).normalized();
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector3d> MlsNormals(const std::vector<Eigen::Vector3d>& surface, const std::vector<int>& at,
+                                        double radius_m, const Eigen::Vector3d& up,
+                                        const std::optional<Eigen::Vector3d>& viewpoint, std::size_t* fallbacks) {
+  if (!(radius_m > 0.0))
+    throw std::invalid_argument("normal radius: expected a number > 0, got " + std::to_string(radius_m));
+  for (const int i : at) {
+    if (i < 0 || static_cast<std::size_t>(i) >= surface.size())
+      throw std::invalid_argument("MLS normals: index " + std::to_string(i) + " outside a cloud of " +
+                                  std::to_string(surface.size()) + " points");
+  }
+  std::vector<Eigen::Vector3d> out(at.size(), up);
+  if (fallbacks) *fallbacks = 0;
+  if (at.empty()) return out;
+  pcl::MovingLeastSquares<pcl::PointXYZ, pcl::PointNormal> mls;
+  mls.setInputCloud(ToPcl(surface));
+  mls.setIndices(std::make_shared<pcl::Indices>(at.begin(), at.end()));
+  mls.setSearchMethod(std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());
+  mls.setSearchRadius(radius_m);
+  mls.setSqrGaussParam(radius_m * radius_m / 4.0);
+  mls.setPolynomialOrder(2);
+  mls.setComputeNormals(true);
+  pcl::PointCloud<pcl::PointNormal> fitted;
+  mls.process(fitted);
+  // Output point k belongs to input point corresponding[k]; points MLS skipped keep `up`.
+  std::vector<std::size_t> slot(surface.size(), at.size());
+  for (std::size_t i = 0; i < at.size(); ++i) slot[static_cast<std::size_t>(at[i])] = i;
+  std::vector<char> done(at.size(), 0);
+  const auto& corresponding = mls.getCorrespondingIndices()->indices;
+  for (std::size_t k = 0; k < fitted.size() && k < corresponding.size(); ++k) {
+    const std::size_t i = slot[static_cast<std::size_t>(corresponding[k])];
+    const Eigen::Vector3d n = fitted[k].getNormalVector3fMap().cast<double>();
+    if (i >= at.size() || !n.allFinite() || !(n.norm() > 0.5)) continue;
+    const Eigen::Vector3d toward =
+        viewpoint ? Eigen::Vector3d(*viewpoint - surface[static_cast<std::size_t>(at[i])]) : up;
+    out[i] = (n.dot(toward) < 0.0 ? -n : n).normalized();
+    done[i] = 1;
+  }
+  if (fallbacks) *fallbacks = static_cast<std::size_t>(std::count(done.begin(), done.end(), 0));
+  return out;
+}
+
 Surface Process(const std::vector<Eigen::Vector3d>& cloud, const OfflineParams& params) {
   Surface s;
   const Eigen::Vector3d up = params.up.normalized();
-  const std::vector<Eigen::Vector3d> sampled = UniformDownsample(cloud, params.leaf_m);
+  const std::vector<int> kept = UniformDownsampleIndices(cloud, params.leaf_m);
+  std::vector<Eigen::Vector3d> sampled;
+  sampled.reserve(kept.size());
+  for (const int i : kept) sampled.push_back(cloud[static_cast<std::size_t>(i)]);
   const auto neighbours = NearestNeighbours(sampled, params.neighbours);
   s.points =
       params.position_filter ? PositionFilter(sampled, neighbours, params.alpha, params.position_mode, up) : sampled;
-  s.normals = Normals(s.points, neighbours, params.normal_filter, up, params.area_weighted);
+  if (params.normal_method == NormalMethod::kPlaneFit) {
+    s.normals = PlaneFitNormals(s.points, cloud, params.normal_radius_m, up, params.viewpoint, &s.normal_fallbacks);
+  } else if (params.normal_method == NormalMethod::kMls) {
+    // At the sampled points as measured: the position filter moved them by a fraction of a mm
+    // along up, over which the normal does not change.
+    s.normals = MlsNormals(cloud, kept, params.normal_radius_m, up, params.viewpoint, &s.normal_fallbacks);
+  } else {
+    s.normals = Normals(s.points, neighbours, params.normal_filter, up, params.area_weighted);
+  }
   s.wall.reserve(s.points.size());
   for (const auto& p : s.points) s.wall.push_back(p + params.offset_m * up);
   return s;

@@ -1,5 +1,6 @@
 // The offline filters and the online force on clouds whose answers are known.
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -47,6 +48,72 @@ TEST(Frvf, NormalFilterReducesTheNormalErrorOnANoisyPlane) {
     filtered += AngleDeg(n1[i], Eigen::Vector3d::UnitZ());
   }
   EXPECT_LT(filtered, 0.7 * raw);
+}
+
+TEST(Frvf, PlaneFitNormalsOfATiltedPlaneAreExactAndFaceTheViewpoint) {
+  const auto pts = Plane(20, 0.001, 0.5, 0.0, 1);
+  const Eigen::Vector3d truth = Eigen::Vector3d(-0.5, 0.0, 1.0).normalized();
+  std::size_t fallbacks = 99;
+  for (const auto& v : PlaneFitNormals(pts, pts, 0.003, Eigen::Vector3d::UnitZ(), std::nullopt, &fallbacks)) {
+    ASSERT_LT(AngleDeg(v, truth), 1e-3);  // PCL fits in float
+  }
+  EXPECT_EQ(fallbacks, 0u);
+  // A viewpoint below the plane turns every normal toward it, i.e. down.
+  for (const auto& v : PlaneFitNormals(pts, pts, 0.003, Eigen::Vector3d::UnitZ(), Eigen::Vector3d(0.01, 0.01, -1.0))) {
+    ASSERT_LT(AngleDeg(v, -truth), 1e-3);
+  }
+}
+
+TEST(Frvf, PlaneFitNormalsOverADenseCloudBeatTheNormalFilterOnANoisyDome) {
+  // A dome z = 0.01 - (x^2 + y^2) / 0.1 sampled every 0.5 mm with 0.2 mm height noise; normals
+  // at a 3 mm downsampling of it, against the true ones.
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> g(0.0, 2e-4);
+  std::vector<Eigen::Vector3d> dense;
+  for (int i = -40; i <= 40; ++i) {
+    for (int j = -40; j <= 40; ++j) {
+      const double x = 0.0005 * i, y = 0.0005 * j;
+      dense.emplace_back(x, y, 0.01 - (x * x + y * y) / 0.1 + g(rng));
+    }
+  }
+  const auto truth = [](const Eigen::Vector3d& p) { return Eigen::Vector3d(p.x() / 0.05, p.y() / 0.05, 1.0); };
+  const auto pts = UniformDownsample(dense, 0.003);
+  const auto planes = Normals(pts, NearestNeighbours(pts, 6), true, Eigen::Vector3d::UnitZ(), true);
+  std::size_t fallbacks = 99;
+  const auto fit = PlaneFitNormals(pts, dense, 0.004, Eigen::Vector3d::UnitZ(), std::nullopt, &fallbacks);
+  EXPECT_EQ(fallbacks, 0u);
+  double e_planes = 0.0, e_fit = 0.0, worst_fit = 0.0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    e_planes += AngleDeg(planes[i], truth(pts[i])) / static_cast<double>(pts.size());
+    const double e = AngleDeg(fit[i], truth(pts[i]));
+    e_fit += e / static_cast<double>(pts.size());
+    worst_fit = std::max(worst_fit, e);
+  }
+  EXPECT_LT(e_fit, 0.5 * e_planes) << e_fit << " vs " << e_planes;
+  EXPECT_LT(e_fit, 3.0);
+  EXPECT_LT(worst_fit, 10.0);
+  // MLS at the same points (a second-order polynomial over the same radius) also beats the filter.
+  const auto mls = MlsNormals(dense, UniformDownsampleIndices(dense, 0.003), 0.004, Eigen::Vector3d::UnitZ(),
+                              std::nullopt, &fallbacks);
+  EXPECT_EQ(fallbacks, 0u);
+  double e_mls = 0.0;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    e_mls += AngleDeg(mls[i], truth(pts[i])) / static_cast<double>(pts.size());
+  EXPECT_LT(e_mls, 0.5 * e_planes) << e_mls << " vs " << e_planes;
+}
+
+TEST(Frvf, PlaneFitNormalsWithoutNeighboursFallBackToUpAndAreCounted) {
+  const std::vector<Eigen::Vector3d> lonely{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  std::size_t fallbacks = 0;
+  const auto n = PlaneFitNormals(lonely, lonely, 0.01, Eigen::Vector3d::UnitZ(), std::nullopt, &fallbacks);
+  EXPECT_EQ(fallbacks, 3u);
+  for (const auto& v : n) EXPECT_EQ(v, Eigen::Vector3d::UnitZ());
+  try {
+    (void)PlaneFitNormals(lonely, lonely, 0.0, Eigen::Vector3d::UnitZ());
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "normal radius: expected a number > 0, got 0.000000");
+  }
 }
 
 TEST(Frvf, PositionFilterInHeightModeMovesPointsAlongUpOnly) {

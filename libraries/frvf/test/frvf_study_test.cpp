@@ -153,6 +153,19 @@ void FilterStudy(const Study& s, const std::vector<Eigen::Vector3d>& cloud, cons
     EXPECT_LT(normal_only.first, none.first) << w;
   }
   std::cout << "(dissertation: mean/max 25.9/105.7 without, 9.2/42.1 with both, 15.6/50.5 normal filter alone)\n";
+  // Plane fits over a radius on the dense cloud (PCL NormalEstimation), at the position-filtered
+  // points: the plugin's default (normal_method "plane_fit").
+  for (const double radius : {0.003, 0.005, 0.008, 0.012}) {
+    const auto e = NormalError(s, filtered, PlaneFitNormals(filtered, cloud, radius, up));
+    csv << "plane_fit_r" << radius * 1000.0 << "mm,position_filter_and_plane_fit," << e.first << "," << e.second
+        << "\n";
+    std::cout << "normals (plane fit, radius " << radius * 1000.0 << " mm on the dense cloud): mean " << e.first
+              << " deg, max " << e.second << " deg\n";
+    if (radius == 0.005) {
+      const auto planes = NormalError(s, filtered, Normals(filtered, nb, true, up, true));
+      EXPECT_LT(e.first, planes.first) << "the plane fit beats the normal average filter";
+    }
+  }
   // The filter halves the height scatter, but the 6th-order fit of a slice already averages the
   // scatter out, so R^2 barely moves (here it drops in the 5th digit: the filter also flattens
   // the hill's top a little). Both must stay close to 1.

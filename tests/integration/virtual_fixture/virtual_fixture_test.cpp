@@ -59,8 +59,12 @@ TEST(VirtualFixtureDemo, TheFixtureKeepsTheSlaveAboveTheWallAndTeleoperationAlon
             kSpringM + m["surface_below_truth_max_m"].get<double>() + kOvershootM);
   EXPECT_EQ(m["tissue_penetration_max_m"].get<double>(), 0.0) << "inside the region the slave never touches the tissue";
   EXPECT_GT(m["cloud_points"].get<int>(), 100);
-  EXPECT_LT(m["normal_error_deg_mean"].get<double>(), 10.0);
-  EXPECT_LT(m["normal_error_deg_max"].get<double>(), 45.0);
+  // Plane fits over 12 mm of the dense cloud (the plugin's default normal_method): 5.14 / 12.1
+  // degrees on this cloud (the dissertation's normal average filter: 9.26 / 26.8). The issue's
+  // target is 5 / 30; what is left of the mean is the reconstructed surface's own shape error
+  // (libraries/frvf/README.md).
+  EXPECT_LT(m["normal_error_deg_mean"].get<double>(), 5.3);
+  EXPECT_LT(m["normal_error_deg_max"].get<double>(), 13.0);
 
   EXPECT_FALSE(t["fixture_active"].get<bool>());
   EXPECT_GT(t["ticks_inside_region"].get<int>(), 3000);

@@ -22,6 +22,7 @@ using rsoi::msg::PointCloudData;
 struct Built {
   std::unique_ptr<frvf::Fixture> fixture;
   std::shared_ptr<const PointCloudData> surface;
+  std::size_t normal_fallbacks = 0;
   std::string error;
 };
 
@@ -64,6 +65,13 @@ class PointCloudFrvf final : public rsoi::Component {
                                 : frvf::PositionFilterMode::kHeight;
     params_.normal_filter = config.Get<bool>("normal_filter");
     params_.area_weighted = config.Get<std::string>("normal_weighting") == "area";
+    const std::string method = config.Get<std::string>("normal_method");
+    params_.normal_method = method == "planes"      ? frvf::NormalMethod::kPlanes
+                            : method == "plane_fit" ? frvf::NormalMethod::kPlaneFit
+                                                    : frvf::NormalMethod::kMls;
+    params_.normal_radius_m = config.Get<double>("normal_radius_m");
+    params_.viewpoint.reset();
+    if (config.Has("viewpoint")) params_.viewpoint = config.Get<Eigen::Vector3d>("viewpoint");
     params_.offset_m = config.Get<double>("offset_m");
     const Eigen::Vector3d up = config.Get<Eigen::Vector3d>("up");
     if (!(up.norm() > 1e-9)) config.Fail("up", "expected a non-zero vector, got [0, 0, 0]");
@@ -84,7 +92,7 @@ class PointCloudFrvf final : public rsoi::Component {
     last_cloud_.reset();
     pending_ = false;
     hint_ = frvf::KdTree::kNone;
-    refused_ = built_ = 0;
+    refused_ = built_ = normal_fallbacks_ = 0;
     last_error_.clear();
     {
       std::lock_guard lock(mutex_);
@@ -112,9 +120,10 @@ class PointCloudFrvf final : public rsoi::Component {
 
   rsoi::CallbackReturn OnDeactivate() override {
     StopWorker();
-    Log(rsoi::LogLevel::kInfo, "walls built: " + std::to_string(built_) +
-                                   ", clouds refused: " + std::to_string(refused_) +
-                                   (last_error_.empty() ? "" : " (last: " + last_error_ + ")"));
+    Log(rsoi::LogLevel::kInfo,
+        "walls built: " + std::to_string(built_) + ", clouds refused: " + std::to_string(refused_) +
+            ", normals with too few points in the radius (set to up): " + std::to_string(normal_fallbacks_) +
+            (last_error_.empty() ? "" : " (last: " + last_error_ + ")"));
     current_.reset();
     return rsoi::CallbackReturn::kSuccess;
   }
@@ -149,6 +158,7 @@ class PointCloudFrvf final : public rsoi::Component {
       return;
     }
     ++built_;
+    normal_fallbacks_ += result_.normal_fallbacks;
     trash_ = std::move(current_);  // freed by the worker, not here
     current_ = std::move(result_.fixture);
     surface_msg_.header.frame_id = cloud_.value().header.frame_id;  // the robot frame
@@ -207,6 +217,7 @@ class PointCloudFrvf final : public rsoi::Component {
         msg->normals.push_back(s.normals[i].cast<float>());
       }
       out.surface = std::move(msg);
+      out.normal_fallbacks = s.normal_fallbacks;
       out.fixture = std::make_unique<frvf::Fixture>(std::move(s), k_, edge_margin_);
     } catch (const std::exception& e) {
       out.error = e.what();
@@ -256,7 +267,7 @@ class PointCloudFrvf final : public rsoi::Component {
   bool pending_ = false;
   rsoi::TimeNs due_ = 0;
   std::uint32_t hint_ = frvf::KdTree::kNone;
-  std::uint64_t built_ = 0, refused_ = 0, seq_ = 0;
+  std::uint64_t built_ = 0, refused_ = 0, normal_fallbacks_ = 0, seq_ = 0;
   std::string last_error_;
   rsoi::msg::Wrench wrench_msg_;
   rsoi::msg::ContactEvent contact_msg_;

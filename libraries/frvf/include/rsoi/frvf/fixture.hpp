@@ -6,11 +6,14 @@
 /// (PCL UniformSampling), n nearest neighbours of every point (PCL KdTreeFLANN), the position
 /// average filter P'_m = a P_m + (1 - a) mean(P_mi), the normal average filter (mean of the
 /// n - 1 plane normals (P_m, P_mi, P_m(i+1)), each oriented outward), and an offset along the
-/// outward (up) direction. Online, every tick: the closest filtered point P_l to the tool X,
+/// outward (up) direction. Instead of the normal average filter the normals can come from plane
+/// fits over a radius on the dense cloud (PCL NormalEstimation), which is what the plugin uses.
+/// Online, every tick: the closest filtered point P_l to the tool X,
 /// D = n_l . (X - P_l), and f = -k D n_l while D < 0, else zero.
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +27,15 @@ namespace rsoi::frvf {
 /// `up` only) or all three.
 enum class PositionFilterMode : std::uint8_t { kHeight, kXyz };
 
+/// Where the normals come from: the dissertation's average of the n - 1 triangle normals among
+/// the n nearest downsampled points (kPlanes), or a least-squares plane through every point of
+/// the dense cloud within `normal_radius_m` of the downsampled point (kPlaneFit, PCL's
+/// NormalEstimation: the covariance's smallest eigenvector), or the normal of a second-order
+/// polynomial fitted over that radius by moving least squares (kMls, PCL's MovingLeastSquares,
+/// Gaussian weights): unlike the plane, the polynomial follows the hill's curvature, so the
+/// radius can be large enough to average out block-matching error.
+enum class NormalMethod : std::uint8_t { kPlanes, kPlaneFit, kMls };
+
 struct OfflineParams {
   double leaf_m = 0.0;  ///< uniform-sampling cell (m); 0: no downsampling
   int neighbours = 6;   ///< n
@@ -35,6 +47,10 @@ struct OfflineParams {
   /// are) instead of as unit vectors (the dissertation): a nearly collinear triple then counts
   /// for little instead of adding a unit vector in a random direction.
   bool area_weighted = false;
+  NormalMethod normal_method = NormalMethod::kPlanes;
+  double normal_radius_m = 0.012;  ///< kPlaneFit, kMls: the fit's radius on the dense cloud
+  /// Normals are turned toward this point (the camera, robot frame) when given, else toward `up`.
+  std::optional<Eigen::Vector3d> viewpoint;
   double offset_m = 0.01;                         ///< wall offset along `up`
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  ///< outward / local vertical, unit
 };
@@ -44,11 +60,16 @@ struct Surface {
   std::vector<Eigen::Vector3d> points;   ///< filtered surface points, before the offset
   std::vector<Eigen::Vector3d> wall;     ///< points + offset * up
   std::vector<Eigen::Vector3d> normals;  ///< unit, outward (n . up > 0 unless exactly vertical)
+  /// kPlaneFit, kMls: points with too few dense points within the radius, whose normal is `up`.
+  std::size_t normal_fallbacks = 0;
 };
 
 /// PCL UniformSampling: the input point nearest each occupied cell's centre, in input order of
 /// the chosen points. leaf_m <= 0 returns the input unchanged.
 std::vector<Eigen::Vector3d> UniformDownsample(const std::vector<Eigen::Vector3d>& points, double leaf_m);
+
+/// The indices of the points UniformDownsample keeps, ascending.
+std::vector<int> UniformDownsampleIndices(const std::vector<Eigen::Vector3d>& points, double leaf_m);
 
 /// The leaf size whose UniformDownsample keeps the count closest to `target` (bisection on a
 /// log scale), for studies that fix the number of points.
@@ -71,6 +92,27 @@ std::vector<Eigen::Vector3d> PositionFilter(const std::vector<Eigen::Vector3d>& 
 std::vector<Eigen::Vector3d> Normals(const std::vector<Eigen::Vector3d>& points,
                                      const std::vector<std::vector<int>>& neighbours, bool average,
                                      const Eigen::Vector3d& up, bool area_weighted = false);
+
+/// Unit normals at `at` from PCL's NormalEstimation over `surface` (the dense cloud, searched
+/// with a k-d tree within `radius_m`): the plane through the neighbourhood's centroid normal to
+/// its covariance's smallest eigenvector. Each is turned toward `viewpoint` when given (as PCL's
+/// flipNormalTowardsViewpoint), else toward `up`. A point with fewer than 3 neighbours gets `up`
+/// and is counted in `fallbacks`. Throws std::invalid_argument when radius_m <= 0.
+std::vector<Eigen::Vector3d> PlaneFitNormals(const std::vector<Eigen::Vector3d>& at,
+                                             const std::vector<Eigen::Vector3d>& surface, double radius_m,
+                                             const Eigen::Vector3d& up,
+                                             const std::optional<Eigen::Vector3d>& viewpoint = std::nullopt,
+                                             std::size_t* fallbacks = nullptr);
+
+/// Unit normals at `surface[at]` of the second-order polynomial that PCL's MovingLeastSquares
+/// fits over `surface` within `radius_m` (Gaussian weights of scale radius_m / 2), turned toward
+/// `viewpoint` or `up` as PlaneFitNormals. A point with fewer than 6 neighbours (too few for
+/// the polynomial) gets `up` and is counted in `fallbacks`. Throws std::invalid_argument when
+/// radius_m <= 0 or an index is out of range.
+std::vector<Eigen::Vector3d> MlsNormals(const std::vector<Eigen::Vector3d>& surface, const std::vector<int>& at,
+                                        double radius_m, const Eigen::Vector3d& up,
+                                        const std::optional<Eigen::Vector3d>& viewpoint = std::nullopt,
+                                        std::size_t* fallbacks = nullptr);
 
 /// All offline steps. Throws std::invalid_argument (saying why) when the cloud is too small for
 /// the neighbour count after downsampling.
