@@ -1,5 +1,13 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
+# The per-frame noise loop (renderer.cpp, Levels) is vectorised with the dynamic cost model
+# (GCC's -O2 default, "very cheap", leaves it scalar), and no version may fuse a multiply and
+# an add, so every clone writes the same bytes. Both targets below compile this file.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/renderer.cpp PROPERTIES COMPILE_OPTIONS "-fvect-cost-model=dynamic;-ffp-contract=off"
+                                                         SKIP_PRECOMPILE_HEADERS ON)
+endif()
+
 rsoi_add_plugin(stereo_camera_sim MANIFEST plugin.json
                 SOURCES src/stereo_camera_sim.cpp src/renderer.cpp
                 LINK rsoi_phantom rsoi_camera_sim)

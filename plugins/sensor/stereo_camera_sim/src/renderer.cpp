@@ -1,5 +1,6 @@
 #include "renderer.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -11,19 +12,47 @@ namespace {
 
 constexpr float kNoSurface = std::numeric_limits<float>::quiet_NaN();
 
-std::uint64_t Mix(std::uint64_t z) {  // splitmix64
+// Inlined into every clone of Levels (GCC does not inline a default-target function into a
+// target clone on its own, and a call per channel value would cost more than the work).
+#if defined(__GNUC__)
+#define RSOI_NOISE_INLINE [[gnu::always_inline]] inline
+#else
+#define RSOI_NOISE_INLINE inline
+#endif
+
+RSOI_NOISE_INLINE std::uint64_t Mix(std::uint64_t z) {  // splitmix64
   z += 0x9e3779b97f4a7c15ULL;
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
   return z ^ (z >> 31);
 }
 
-// Unit-variance, zero-mean noise from one hash: four 16-bit uniforms summed (Irwin-Hall).
-float NoiseSample(std::uint64_t h) {
+// Unit-variance, zero-mean noise from one hash: four 16-bit uniforms summed (Irwin-Hall). The
+// sum fits in 32 bits, so it is added there (the same value as in 64, and it vectorises).
+RSOI_NOISE_INLINE float NoiseSample(std::uint64_t h) {
   constexpr float kScale = 1.7320508f / 65536.0f;  // sqrt(3): the sum of 4 U(0, 1) has variance 1/3
-  const auto sum = static_cast<std::int64_t>(h & 0xffffU) + static_cast<std::int64_t>((h >> 16) & 0xffffU) +
-                   static_cast<std::int64_t>((h >> 32) & 0xffffU) + static_cast<std::int64_t>(h >> 48);
+  const auto sum = static_cast<std::int32_t>(h & 0xffffU) + static_cast<std::int32_t>((h >> 16) & 0xffffU) +
+                   static_cast<std::int32_t>((h >> 32) & 0xffffU) + static_cast<std::int32_t>(h >> 48);
   return static_cast<float>(sum - 2 * 65536) * kScale;
+}
+
+// Grey level of channel value i (of the frame keyed `key`) whose linear colour is c.
+RSOI_NOISE_INLINE std::uint8_t Level(std::uint64_t key, float spread, std::size_t i, float c) {
+  const float x = 255.0f * c + spread * NoiseSample(Mix(key + i));
+  return static_cast<std::uint8_t>(std::clamp(x, 0.0f, 255.0f) + 0.5f);  // < 256
+}
+
+// Level() over a whole image: 3 x width x height hashes a frame, the camera's per-frame cost. On
+// x86-64 it is also compiled for AVX2 and AVX-512 (picked at load time), where the loop
+// vectorises (8 lanes of 64-bit multiplies with AVX-512); every version gives the same bytes:
+// the arithmetic is integer, then IEEE float multiplies and adds in the same order, and this
+// file is compiled with -ffp-contract=off so that no version fuses them (CMakeLists.txt).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
+void Levels(const float* __restrict linear, std::size_t count, std::uint64_t key, float spread,
+            std::uint8_t* __restrict out) {
+  for (std::size_t i = 0; i < count; ++i) out[i] = Level(key, spread, i, linear[i]);
 }
 
 // Smooth value noise in [0, 1] with unit lattice spacing (the table's cloth texture).
@@ -166,14 +195,11 @@ PixelBox SphereBox(const Pinhole& camera, const ToolTip& tool) {
 void ComposeRgb(const View& view, const std::optional<ToolTip>& tool, const Lighting& lighting, const Noise& noise,
                 std::uint64_t frame, std::uint64_t camera_index, std::vector<std::uint8_t>& out) {
   const std::uint64_t key = Mix(noise.seed ^ Mix(2 * frame + camera_index));
-  const auto spread = static_cast<float>(noise.std_levels);
-  // Channel value i (0..3 n) of the frame, from its linear colour c.
-  const auto level = [&](std::size_t i, float c) {
-    const float x = 255.0f * c + (spread > 0.0f ? spread * NoiseSample(Mix(key + i)) : 0.0f);
-    return static_cast<std::uint8_t>(std::clamp(x, 0.0f, 255.0f) + 0.5f);  // < 256
-  };
+  // spread 0 multiplies finite noise: 255 c + (+-0) is 255 c, so one formula serves both.
+  const auto spread = static_cast<float>(std::max(0.0, noise.std_levels));
+  const auto level = [&](std::size_t i, float c) { return Level(key, spread, i, c); };
   out.resize(view.rgb.size());
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = level(i, view.rgb[i]);
+  Levels(view.rgb.data(), out.size(), key, spread, out.data());
   const Pinhole& cam = view.camera;
   const PixelBox box = BoxOf(cam, tool);
   for (int v = box.v0; v < box.v1; ++v) {

@@ -1,4 +1,5 @@
 // The renderer called directly: geometry, timing and sample PNGs.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -70,6 +71,49 @@ TEST(StereoSimRenderer, Timing) {
     std::cout << w << "x" << h << ": static ray cast (both cameras, once) " << Ms(t1 - t0) << " ms; per frame "
               << Ms(t2 - t1) / kFrames << " ms\n";
     RecordProperty("frame_ms_" + std::to_string(w), std::to_string(Ms(t2 - t1) / kFrames));
+  }
+}
+
+// The per-frame noise and quantisation as first written (scalar, 64-bit sums, the noise term
+// skipped when the spread is 0), to hold the vectorised renderer to the same bytes.
+std::uint64_t ReferenceMix(std::uint64_t z) {
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+std::vector<std::uint8_t> ReferenceLevels(const View& view, const Noise& noise, std::uint64_t frame,
+                                          std::uint64_t camera_index) {
+  const std::uint64_t key = ReferenceMix(noise.seed ^ ReferenceMix(2 * frame + camera_index));
+  const auto spread = static_cast<float>(noise.std_levels);
+  std::vector<std::uint8_t> out(view.rgb.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const std::uint64_t h = ReferenceMix(key + i);
+    const auto sum = static_cast<std::int64_t>(h & 0xffffU) + static_cast<std::int64_t>((h >> 16) & 0xffffU) +
+                     static_cast<std::int64_t>((h >> 32) & 0xffffU) + static_cast<std::int64_t>(h >> 48);
+    const float sample = static_cast<float>(sum - 2 * 65536) * (1.7320508f / 65536.0f);
+    const float x = 255.0f * view.rgb[i] + (spread > 0.0f ? spread * sample : 0.0f);
+    out[i] = static_cast<std::uint8_t>(std::clamp(x, 0.0f, 255.0f) + 0.5f);
+  }
+  return out;
+}
+
+TEST(StereoSimRenderer, TheVectorisedNoiseGivesTheScalarRenderersBytes) {
+  const auto phantom = phantom::Phantom::Load(kPhantom);
+  // 321 x 193: a channel count that is no multiple of any vector width, so the loop's tail runs too.
+  for (const auto& [w, h] : {std::pair{321, 193}, std::pair{640, 384}}) {
+    SceneOptions scene = DefaultScene();
+    scene.supersample = 1;
+    const View view = RenderStatic(phantom, DefaultLeft(w, h), scene);
+    for (const double spread : {0.0, 2.0, 40.0}) {  // 40: many values clamp at 0 and 255
+      const Noise noise{spread, 7};
+      for (const std::uint64_t frame : {0ULL, 1ULL, 123456789ULL}) {
+        std::vector<std::uint8_t> out;
+        ComposeRgb(view, std::nullopt, scene.lighting, noise, frame, 1, out);
+        ASSERT_EQ(out, ReferenceLevels(view, noise, frame, 1)) << w << "x" << h << " spread " << spread;
+      }
+    }
   }
 }
 
