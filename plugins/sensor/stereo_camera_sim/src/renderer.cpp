@@ -4,7 +4,9 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <limits>
+#include <thread>
 #include <utility>
 
 namespace rsoi::stereo_camera_sim {
@@ -112,15 +114,17 @@ struct Sample {
   Eigen::Vector3d rgb;
 };
 
-// The first surface (phantom or table) along the unit ray o + t d, shaded.
+// The first surface (phantom or table) along the unit ray o + t d, shaded unless `shade` is
+// false (then rgb is left zero: the pixel-centre ray of a supersampled pixel only gives depth).
 Sample Cast(const phantom::Phantom& phantom, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-            const SceneOptions& options) {
+            const SceneOptions& options, bool shade = true) {
   double t_far = options.max_range_m;
   const bool sees_table = options.table && o.z() > 0.0 && d.z() < 0.0 && -o.z() / d.z() < t_far;
   if (sees_table) t_far = -o.z() / d.z();
   const auto t_phantom = phantom.Intersect(o, d, t_far);
   if (!t_phantom && !sees_table) return {std::numeric_limits<double>::quiet_NaN(), options.background_rgb};
   const double t = t_phantom ? *t_phantom : t_far;
+  if (!shade) return {t, Eigen::Vector3d::Zero()};
   const Eigen::Vector3d p = o + t * d;
   const bool on_phantom = t_phantom && phantom.InFootprint(p.x(), p.y());
   const Eigen::Vector3d albedo =
@@ -144,7 +148,7 @@ View RenderStatic(const phantom::Phantom& phantom, const Pinhole& camera, const 
     for (int u = 0; u < camera.width; ++u) {
       // Depth along the ray through the pixel centre; colour averaged over an s x s grid.
       const Eigen::Vector3d d = camera.RayDirection(u, v);
-      const Sample centre = Cast(phantom, o, d, options);
+      const Sample centre = Cast(phantom, o, d, options, s == 1);
       Eigen::Vector3d rgb = centre.rgb;
       if (s > 1) {
         rgb.setZero();
@@ -192,26 +196,38 @@ PixelBox SphereBox(const Pinhole& camera, const ToolTip& tool) {
   return box;
 }
 
-void ComposeRgb(const View& view, const std::optional<ToolTip>& tool, const Lighting& lighting, const Noise& noise,
-                std::uint64_t frame, std::uint64_t camera_index, std::vector<std::uint8_t>& out) {
+void ComposeBackground(const View& view, const Noise& noise, std::uint64_t frame, std::uint64_t camera_index,
+                       std::vector<std::uint8_t>& out) {
   const std::uint64_t key = Mix(noise.seed ^ Mix(2 * frame + camera_index));
   // spread 0 multiplies finite noise: 255 c + (+-0) is 255 c, so one formula serves both.
   const auto spread = static_cast<float>(std::max(0.0, noise.std_levels));
-  const auto level = [&](std::size_t i, float c) { return Level(key, spread, i, c); };
   out.resize(view.rgb.size());
   Levels(view.rgb.data(), out.size(), key, spread, out.data());
+}
+
+void DrawTool(const View& view, const ToolTip& tool, const Lighting& lighting, const Noise& noise, std::uint64_t frame,
+              std::uint64_t camera_index, std::vector<std::uint8_t>& out) {
+  const std::uint64_t key = Mix(noise.seed ^ Mix(2 * frame + camera_index));
+  const auto spread = static_cast<float>(std::max(0.0, noise.std_levels));
   const Pinhole& cam = view.camera;
-  const PixelBox box = BoxOf(cam, tool);
+  const PixelBox box = SphereBox(cam, tool);
   for (int v = box.v0; v < box.v1; ++v) {
     for (int u = box.u0; u < box.u1; ++u) {
       const std::size_t k =
           static_cast<std::size_t>(v) * static_cast<std::size_t>(cam.width) + static_cast<std::size_t>(u);
-      const auto hit = ToolAt(cam, *tool, lighting, u, v, view.depth[k]);
+      const auto hit = ToolAt(cam, tool, lighting, u, v, view.depth[k]);
       if (!hit) continue;
-      for (std::size_t c = 0; c < 3; ++c)
-        out[3 * k + c] = level(3 * k + c, static_cast<float>(hit->rgb[static_cast<Eigen::Index>(c)]));
+      for (std::size_t c = 0; c < 3; ++c) {
+        out[3 * k + c] = Level(key, spread, 3 * k + c, static_cast<float>(hit->rgb[static_cast<Eigen::Index>(c)]));
+      }
     }
   }
+}
+
+void ComposeRgb(const View& view, const std::optional<ToolTip>& tool, const Lighting& lighting, const Noise& noise,
+                std::uint64_t frame, std::uint64_t camera_index, std::vector<std::uint8_t>& out) {
+  ComposeBackground(view, noise, frame, camera_index, out);
+  if (tool) DrawTool(view, *tool, lighting, noise, frame, camera_index, out);
 }
 
 void ComposeDepth(const View& view, const std::optional<ToolTip>& tool, std::vector<std::uint8_t>& out) {
@@ -244,21 +260,113 @@ std::shared_ptr<std::vector<std::uint8_t>> BufferPool::Take() {
   return fresh;
 }
 
+namespace {
+
+// Both cameras' static scenes, the right one on a second thread (the phantom is read only).
+std::pair<View, View> RenderBoth(const phantom::Phantom& phantom, const Pinhole& left, double baseline_m,
+                                 const SceneOptions& options) {
+  View right;
+  std::exception_ptr failed;
+  std::thread thread([&] {
+    try {
+      right = RenderStatic(phantom, RightOf(left, baseline_m), options);
+    } catch (...) {
+      failed = std::current_exception();
+    }
+  });
+  View l;
+  try {
+    l = RenderStatic(phantom, left, options);
+  } catch (...) {
+    thread.join();
+    throw;
+  }
+  thread.join();
+  if (failed) std::rethrow_exception(failed);
+  return {std::move(l), std::move(right)};
+}
+
+}  // namespace
+
 StereoRenderer::StereoRenderer(const phantom::Phantom& phantom, const Pinhole& left, double baseline_m,
-                               SceneOptions options, Noise noise)
-    : left_(RenderStatic(phantom, left, options)),
-      right_(RenderStatic(phantom, RightOf(left, baseline_m), options)),
-      baseline_m_(baseline_m),
-      options_(std::move(options)),
-      noise_(noise) {}
+                               SceneOptions options, Noise noise, bool render_ahead)
+    : baseline_m_(baseline_m), options_(std::move(options)), noise_(noise), render_ahead_(render_ahead) {
+  auto views = RenderBoth(phantom, left, baseline_m_, options_);
+  left_ = std::move(views.first);
+  right_ = std::move(views.second);
+  if (render_ahead_) worker_ = std::thread([this] { WorkerLoop(); });
+}
+
+StereoRenderer::~StereoRenderer() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  if (worker_.joinable()) worker_.join();
+}
+
+void StereoRenderer::WorkerLoop() {
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    cv_.wait(lock, [this] { return stop_ || (job_ && !done_); });
+    if (stop_) return;
+    const std::uint64_t frame = job_frame_;
+    std::vector<std::uint8_t>& left = *job_left_;
+    std::vector<std::uint8_t>& right = *job_right_;
+    lock.unlock();
+    ComposeBackground(left_, noise_, frame, 0, left);
+    ComposeBackground(right_, noise_, frame, 1, right);
+    lock.lock();
+    done_ = true;
+    cv_.notify_all();
+  }
+}
+
+void StereoRenderer::TakeBackgrounds(std::uint64_t frame, Buffer& left, Buffer& right) {
+  if (render_ahead_) {
+    std::unique_lock lock(mutex_);
+    if (job_) {
+      cv_.wait(lock, [this] { return done_; });  // also for a frame not asked for: its buffers are in use
+      job_ = false;
+      if (job_frame_ == frame) {
+        left = std::move(job_left_);
+        right = std::move(job_right_);
+        return;
+      }
+      job_left_.reset();
+      job_right_.reset();
+    }
+  }
+  left = rgb_pool_.Take();
+  ComposeBackground(left_, noise_, frame, 0, *left);
+  right = rgb_pool_.Take();
+  ComposeBackground(right_, noise_, frame, 1, *right);
+}
 
 StereoFrame StereoRenderer::Render(std::uint64_t frame, const std::optional<ToolTip>& tool) {
-  auto left = rgb_pool_.Take();
-  ComposeRgb(left_, tool, options_.lighting, noise_, frame, 0, *left);
-  auto right = rgb_pool_.Take();
-  ComposeRgb(right_, tool, options_.lighting, noise_, frame, 1, *right);
+  Buffer left;
+  Buffer right;
+  TakeBackgrounds(frame, left, right);
+  if (tool) {
+    DrawTool(left_, *tool, options_.lighting, noise_, frame, 0, *left);
+    DrawTool(right_, *tool, options_.lighting, noise_, frame, 1, *right);
+  }
   auto depth = depth_pool_.Take();
   ComposeDepth(left_, tool, *depth);
+  if (render_ahead_) {
+    Buffer next_left = rgb_pool_.Take();
+    Buffer next_right = rgb_pool_.Take();
+    {
+      std::lock_guard lock(mutex_);
+      job_ = true;
+      done_ = false;
+      job_frame_ = frame + 1;
+      job_left_ = std::move(next_left);
+      job_right_ = std::move(next_right);
+    }
+    cv_.notify_all();
+  }
   return {std::move(left), std::move(right), std::move(depth)};
 }
 

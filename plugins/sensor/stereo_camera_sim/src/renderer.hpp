@@ -4,13 +4,19 @@
 /// pair, with the tool tip drawn as a sphere and seeded per-pixel noise.
 ///
 /// The phantom and the cameras do not move, so the static scene is ray cast once per camera
-/// (RenderStatic, at configure time); a frame (StereoRenderer::Render) only composites the tool
-/// tip into the pixels its sphere can cover, adds noise and quantises to rgb8.
+/// (RenderStatic, at configure time, the two cameras on two threads); a frame
+/// (StereoRenderer::Render) only composites the tool tip into the pixels its sphere can cover,
+/// adds noise and quantises to rgb8. The noisy background of a frame depends on nothing but its
+/// number, so with `render_ahead` a worker thread makes frame k + 1's while the rest of the
+/// deployment runs, and Render only draws the tool into it: the same bytes, sooner.
 
 #include <algorithm>
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <thread>
 #include <vector>
 
 #include <Eigen/Core>
@@ -73,6 +79,16 @@ struct Noise {
 void ComposeRgb(const View& view, const std::optional<ToolTip>& tool, const Lighting& lighting, const Noise& noise,
                 std::uint64_t frame, std::uint64_t camera_index, std::vector<std::uint8_t>& out);
 
+/// Writes into `out` (resized to 3 bytes a pixel) the rgb8 image of `view` with noise added and
+/// no tool: the part of a frame that does not depend on the scene's moving parts.
+void ComposeBackground(const View& view, const Noise& noise, std::uint64_t frame, std::uint64_t camera_index,
+                       std::vector<std::uint8_t>& out);
+
+/// Draws `tool` into `out`, an rgb8 image of `view` made by ComposeBackground for the same frame
+/// and camera: ComposeBackground then DrawTool gives ComposeRgb's bytes.
+void DrawTool(const View& view, const ToolTip& tool, const Lighting& lighting, const Noise& noise, std::uint64_t frame,
+              std::uint64_t camera_index, std::vector<std::uint8_t>& out);
+
 /// Writes into `out` (resized to 4 bytes a pixel) `view`'s depth with `tool` composited: 32FC1,
 /// stride 4 * width, native byte order.
 void ComposeDepth(const View& view, const std::optional<ToolTip>& tool, std::vector<std::uint8_t>& out);
@@ -85,7 +101,7 @@ class BufferPool {
   std::shared_ptr<std::vector<std::uint8_t>> Take();
 
  private:
-  static constexpr std::size_t kMaxKept = 8;
+  static constexpr std::size_t kMaxKept = 12;  // a frame, the next one ahead, a queue of 4
   std::vector<std::shared_ptr<std::vector<std::uint8_t>>> buffers_;
 };
 
@@ -107,11 +123,16 @@ struct StereoFrame {
 
 class StereoRenderer {
  public:
-  /// Ray casts the static scene for both cameras (the expensive part).
+  /// Ray casts the static scene for both cameras (the expensive part, one thread per camera).
+  /// `render_ahead`: after each frame a worker thread makes the next frame's background.
   StereoRenderer(const phantom::Phantom& phantom, const Pinhole& left, double baseline_m, SceneOptions options,
-                 Noise noise);
+                 Noise noise, bool render_ahead = false);
+  ~StereoRenderer();
+  StereoRenderer(const StereoRenderer&) = delete;
+  StereoRenderer& operator=(const StereoRenderer&) = delete;
 
-  /// Frame number `frame` (it keys the noise), with the tool tip if given.
+  /// Frame number `frame` (it keys the noise), with the tool tip if given. The same bytes with
+  /// or without render_ahead, whatever frame numbers are asked for in whatever order.
   StereoFrame Render(std::uint64_t frame, const std::optional<ToolTip>& tool);
 
   const Pinhole& left() const { return left_.camera; }
@@ -119,6 +140,12 @@ class StereoRenderer {
   double baseline() const { return baseline_m_; }
 
  private:
+  using Buffer = std::shared_ptr<std::vector<std::uint8_t>>;
+  void WorkerLoop();
+  // The backgrounds of `frame`: the worker's if it was making that frame (waiting for it),
+  // else made here.
+  void TakeBackgrounds(std::uint64_t frame, Buffer& left, Buffer& right);
+
   View left_;
   View right_;
   double baseline_m_;
@@ -126,6 +153,18 @@ class StereoRenderer {
   Noise noise_;
   BufferPool rgb_pool_;
   BufferPool depth_pool_;
+
+  // The worker and its one job, under mutex_: the frame, its two buffers, done or not.
+  bool render_ahead_ = false;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::thread worker_;
+  bool stop_ = false;
+  bool job_ = false;  ///< a job was handed over (and its buffers are the worker's until done_)
+  bool done_ = false;
+  std::uint64_t job_frame_ = 0;
+  Buffer job_left_;
+  Buffer job_right_;
 };
 
 }  // namespace rsoi::stereo_camera_sim

@@ -74,7 +74,8 @@ class StereoCameraSim final : public rsoi::Component {
     phantom_origin_ = config.Get<Eigen::Vector3d>("phantom_origin_m");
     const Pinhole left = rsoi::camera_sim::MakePinhole(width, height, focal, pose);
     const double baseline = config.Get<double>("baseline_m");
-    renderer_ = std::make_unique<StereoRenderer>(phantom, left, baseline, scene, noise);
+    renderer_ =
+        std::make_unique<StereoRenderer>(phantom, left, baseline, scene, noise, config.Get<bool>("render_ahead"));
 
     const std::string left_frame = config.Get<std::string>("frame_id");
     const std::string right_frame = config.Get<std::string>("right_frame_id");

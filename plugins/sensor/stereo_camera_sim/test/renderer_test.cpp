@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 #include <iostream>
+#include <optional>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -114,6 +116,27 @@ TEST(StereoSimRenderer, TheVectorisedNoiseGivesTheScalarRenderersBytes) {
         ASSERT_EQ(out, ReferenceLevels(view, noise, frame, 1)) << w << "x" << h << " spread " << spread;
       }
     }
+  }
+}
+
+TEST(StereoSimRenderer, RenderingAheadOnAWorkerGivesTheSameFramesInAnyOrder) {
+  const auto phantom = phantom::Phantom::Load(kPhantom);
+  SceneOptions scene = DefaultScene();
+  scene.supersample = 1;
+  StereoRenderer inline_renderer(phantom, DefaultLeft(160, 96), 0.12, scene, {2.0, 3}, false);
+  StereoRenderer ahead(phantom, DefaultLeft(160, 96), 0.12, scene, {2.0, 3}, true);
+  const ToolTip tool{{0.08, 0.05, 0.03}, 0.01, {0.75, 0.75, 0.78}};
+  // In order (the worker's guess right), jumps and repeats (wrong), with and without the tool.
+  std::vector<StereoFrame> kept;  // held, so that the pools must hand out other buffers
+  int k = 0;
+  for (const std::uint64_t frame : {0, 1, 2, 3, 7, 7, 4, 5, 0, 1}) {
+    const std::optional<ToolTip> t = k++ % 3 == 2 ? std::nullopt : std::optional<ToolTip>(tool);
+    const StereoFrame a = inline_renderer.Render(frame, t);
+    const StereoFrame b = ahead.Render(frame, t);
+    ASSERT_EQ(*a.left, *b.left) << "frame " << frame;
+    ASSERT_EQ(*a.right, *b.right) << "frame " << frame;
+    ASSERT_EQ(*a.depth, *b.depth) << "frame " << frame;
+    kept.push_back(b);
   }
 }
 
