@@ -48,8 +48,11 @@ RSOI_NOISE_INLINE std::uint8_t Level(std::uint64_t key, float spread, std::size_
 // x86-64 it is also compiled for AVX2 and AVX-512 (picked at load time), where the loop
 // vectorises (8 lanes of 64-bit multiplies with AVX-512); every version gives the same bytes:
 // the arithmetic is integer, then IEEE float multiplies and adds in the same order, and this
-// file is compiled with -ffp-contract=off so that no version fuses them (CMakeLists.txt).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+// file is compiled with -ffp-contract=off so that no version fuses them (CMakeLists.txt). Not
+// under a sanitizer: the clones' resolver runs before the sanitizer's runtime is up (a TSan
+// build crashed at load).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(__SANITIZE_THREAD__)
 __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #endif
 void Levels(const float* __restrict linear, std::size_t count, std::uint64_t key, float spread,
