@@ -73,16 +73,17 @@ std::string SummaryText(const json& j) {
     }
   }
   if (j.contains("ros2")) {
-    o << fmt::format("{:<52} {:>10} {:>8} {:>8} {:>6}\n",
+    o << fmt::format("{:<52} {:>10} {:>8} {:>8} {:>8} {:>6}\n",
                      "ROS 2 endpoint (domain " + std::to_string(j["ros2"]["domain_id"].get<int>()) + ")", "samples",
-                     "matched", "errors", "stale");
+                     "matched", "errors", "dropped", "stale");
     for (const auto& e : j["ros2"]["endpoints"]) {
       const bool pub = e["direction"] == "publish";
-      o << fmt::format("{:<52} {:>10} {:>8} {:>8} {:>6}\n",
+      o << fmt::format("{:<52} {:>10} {:>8} {:>8} {:>8} {:>6}\n",
                        e["port"].get<std::string>() + (pub ? " -> " : " <- ") + e["topic"].get<std::string>(),
                        (pub ? e["written"] : e["read"]).get<std::uint64_t>(),
                        (pub ? e["matched_subscribers"] : e["matched_publishers"]).get<std::uint32_t>(),
                        (pub ? e["write_errors"] : e["undecodable"]).get<std::uint64_t>(),
+                       pub ? e["queue_drops"].get<std::uint64_t>() : std::uint64_t{0},
                        pub ? std::uint64_t{0} : e["stale_events"].get<std::uint64_t>());
     }
   }

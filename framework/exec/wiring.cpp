@@ -42,6 +42,11 @@ TimeNs MaxAge(double max_age_s, const QosDecl& qos) {
   return s > 0 ? FromSeconds(s) : 0;
 }
 
+/// Real clock: the ticks hand their writes to each transport's publisher thread. Sim clock: the
+/// tick writes (virtual time has no deadline to protect, and local readers then see a sample
+/// within the write, so runs stay deterministic).
+Handoff HandoffFor(ClockKind clock) { return clock == ClockKind::kReal ? Handoff::kThread : Handoff::kInline; }
+
 }  // namespace
 
 bool NeedsTransport(const ValidatedDeployment& v, const std::string& process) {
@@ -78,7 +83,7 @@ void Wiring::WireConnections(Component& runtime, const std::string& process, con
   partition_ = network.partition.value_or(m.partition);
   if (NeedsTransport(v_, process)) {
     try {
-      transport_ = CreateDdsTransport(domain_id_, partition_);
+      transport_ = CreateDdsTransport(domain_id_, partition_, HandoffFor(m.clock));
     } catch (const std::exception& e) {
       throw SetupError(Error(m.file, "", e.what()));
     }
@@ -167,7 +172,7 @@ void Wiring::WireRos2(const NetworkOptions& network) {
   if (!any) return;
   const int domain = ros2_domain_ = Ros2Domain(m, network);
   try {
-    ros2_ = CreateRos2Transport(domain, m.clock == ClockKind::kSim);
+    ros2_ = CreateRos2Transport(domain, m.clock == ClockKind::kSim, HandoffFor(m.clock));
   } catch (const std::exception& e) {
     throw SetupError(Error(m.file, "/ros2", e.what()));
   }
@@ -219,7 +224,7 @@ nlohmann::json Wiring::ConnectionsSummary() const {
                            {"delay", 0},
                            {"samples", w.written},
                            {"read", r.read},
-                           {"drops", w.write_errors},
+                           {"drops", w.write_errors + w.queue_drops},
                            {"overwritten", 0},
                            {"stale_events", r.stale_events}};
       if (r_end) {
@@ -227,7 +232,11 @@ nlohmann::json Wiring::ConnectionsSummary() const {
         cj["peers_lost"] = r.peers_lost;
         cj["matched_writers"] = r.matched;
       }
-      if (w_end) cj["matched_readers"] = w.matched;
+      if (w_end) {
+        cj["matched_readers"] = w.matched;
+        cj["queue_drops"] = w.queue_drops;
+        cj["queue_slots"] = w.queue_slots;
+      }
       connections.push_back(cj);
       continue;
     }
@@ -258,6 +267,8 @@ nlohmann::json Wiring::Ros2Summary() const {
       j["direction"] = "publish";
       j["written"] = s.written;
       j["write_errors"] = s.write_errors;
+      j["queue_drops"] = s.queue_drops;
+      j["queue_slots"] = s.queue_slots;
       j["matched_subscribers"] = s.matched;
     } else {
       const RemoteStats s = r->stats();

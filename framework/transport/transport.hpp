@@ -12,6 +12,7 @@
 #include "manifest/manifest.hpp"
 #include "rsoi/msg/mode.hpp"
 #include "rsoi/ports.hpp"
+#include "transport/handoff.hpp"
 
 namespace rsoi::framework {
 
@@ -19,6 +20,8 @@ namespace rsoi::framework {
 struct RemoteStats {
   std::uint64_t written = 0;          ///< writer: samples handed to the middleware
   std::uint64_t write_errors = 0;     ///< writer: samples the middleware refused
+  std::uint64_t queue_drops = 0;      ///< writer: samples dropped on the tick, the hand-off queue full
+  std::uint32_t queue_slots = 0;      ///< writer: the hand-off queue's slots (0: written on the tick)
   std::uint64_t read = 0;             ///< reader: samples taken
   std::uint64_t deadline_missed = 0;  ///< reader: requested-deadline-missed events
   std::uint64_t peers_lost = 0;       ///< reader: times the last live writer went away
@@ -27,6 +30,8 @@ struct RemoteStats {
 };
 
 /// The writing end of a connection whose reader is in another process (or on another host).
+/// Push is called on the tick: with Handoff::kThread it only copies the value into the writer's
+/// hand-off queue (handoff.hpp), and the transport's publisher thread writes it.
 class RemoteWriter : public rsoi::detail::ChannelWriter {
  public:
   virtual RemoteStats stats() const = 0;

@@ -33,9 +33,11 @@ target_link_libraries(rsoi_transport_dds PUBLIC rsoi_manifest rsoi::sdk CycloneD
                       PRIVATE spdlog::spdlog fmt::fmt rsoi_build_flags)
 
 if(RSOI_BUILD_TESTS)
-  add_executable(rsoi_dds_test test/wire_types_test.cpp test/dds_transport_test.cpp)
+  # With the hand-off's own tests (framework/transport/test), which need no middleware.
+  add_executable(rsoi_dds_test test/wire_types_test.cpp test/dds_transport_test.cpp ../test/handoff_test.cpp
+                 ../test/malloc_probe.cpp)
   target_link_libraries(rsoi_dds_test PRIVATE rsoi_transport_dds rsoi_build_flags GTest::gtest_main)
-  target_include_directories(rsoi_dds_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+  target_include_directories(rsoi_dds_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../test)
   gtest_discover_tests(rsoi_dds_test DISCOVERY_MODE PRE_TEST
                        PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/tests/support/cyclonedds_loopback.xml")
 endif()

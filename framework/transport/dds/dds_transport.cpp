@@ -1,10 +1,11 @@
 // Connections over Cyclone DDS: one participant per process, a publisher and a subscriber in
 // the deployment's partition, one topic per manifest topic, one writer per (output port, topic)
-// and one reader per input.
+// and one reader per input. Writes go through a publisher thread (handoff.hpp) unless inline.
 #include "transport/dds/dds_transport.hpp"
 
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -25,24 +26,80 @@ using dds::Apply;
 using dds::Qos;
 using dds::Reason;
 
-/// Aligned storage for one generated struct.
+/// Aligned, zeroed storage for one generated struct (null strings and empty sequences).
 class WireSample {
  public:
   explicit WireSample(const WireType& t)
-      : storage_((t.descriptor->m_size + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t)) {}
+      : storage_((t.descriptor->m_size + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t)) {
+    // Value-initialised max_align_t elements are copies of one, and a copy leaves the padding
+    // between its members as it finds it: zero the bytes themselves.
+    std::memset(storage_.data(), 0, storage_.size() * sizeof(std::max_align_t));
+  }
   void* get() { return storage_.data(); }
 
  private:
   std::vector<std::max_align_t> storage_;
 };
 
-class DdsWriter final : public RemoteWriter {
+/// A writer of one topic. Handoff::kThread: Push copies into the ring, the transport's publisher
+/// thread converts and writes (Drain); kInline: Push converts and writes.
+class DdsWriter final : public RemoteWriter, public Drainable {
  public:
-  DdsWriter(dds_entity_t writer, const WireType& type, std::string topic)
-      : writer_(writer), type_(type), sample_(type), topic_(std::move(topic)) {}
-  ~DdsWriter() override { dds_delete(writer_); }
+  DdsWriter(dds_entity_t writer, const WireType& type, std::string topic, PublisherThread* publisher)
+      : writer_(writer), type_(type), sample_(type), topic_(std::move(topic)), publisher_(publisher) {
+    if (publisher_ != nullptr) {
+      ring_ = std::make_unique<SampleRing>(*type_.ops, kHandoffSlots);
+      publisher_->Add(this);
+    }
+  }
+  ~DdsWriter() override {
+    if (publisher_ != nullptr) publisher_->Remove(this);  // writes what is still queued
+    dds_delete(writer_);
+  }
+  DdsWriter(const DdsWriter&) = delete;
+  DdsWriter& operator=(const DdsWriter&) = delete;
 
-  void Push(const void* value, TimeNs) override {
+  void Push(const void* value, TimeNs t) override {
+    if (ring_ == nullptr) {
+      Write(value);
+    } else if (ring_->TryPush(value, t)) {
+      publisher_->Wake();
+    }
+  }
+
+  std::size_t Drain() override {
+    std::size_t n = 0;
+    TimeNs t = 0;
+    while (const void* v = ring_->Front(&t)) {
+      Write(v);
+      ring_->Release();
+      ++n;
+    }
+    if (const std::uint64_t d = ring_->drops(); d > drops_logged_) {
+      if (drops_logged_ == 0)
+        spdlog::warn("dds topic '{}': the hand-off queue ({} slots) was full; samples dropped", topic_,
+                     ring_->capacity());
+      drops_logged_ = d;
+    }
+    return n;
+  }
+  bool Idle() const override { return ring_->Empty(); }
+
+  RemoteStats stats() const override {
+    RemoteStats s;
+    s.written = written_.load();
+    s.write_errors = write_errors_.load();
+    if (ring_ != nullptr) {
+      s.queue_drops = ring_->drops();
+      s.queue_slots = static_cast<std::uint32_t>(ring_->capacity());
+    }
+    dds_publication_matched_status_t st{};
+    if (dds_get_publication_matched_status(writer_, &st) == DDS_RETCODE_OK) s.matched = st.current_count;
+    return s;
+  }
+
+ private:
+  void Write(const void* value) {
     type_.ToWire(value, sample_.get(), scratch_);
     const dds_return_t rc = dds_write(writer_, sample_.get());
     if (rc < 0) {
@@ -52,21 +109,14 @@ class DdsWriter final : public RemoteWriter {
     }
   }
 
-  RemoteStats stats() const override {
-    RemoteStats s;
-    s.written = written_.load();
-    s.write_errors = write_errors_.load();
-    dds_publication_matched_status_t st{};
-    if (dds_get_publication_matched_status(writer_, &st) == DDS_RETCODE_OK) s.matched = st.current_count;
-    return s;
-  }
-
- private:
   dds_entity_t writer_;
   const WireType& type_;
   WireSample sample_;
   dds::WriteScratch scratch_;
   std::string topic_;
+  PublisherThread* publisher_;
+  std::unique_ptr<SampleRing> ring_;
+  std::uint64_t drops_logged_ = 0;  // the publisher thread's
   std::atomic<std::uint64_t> written_{0};
   std::atomic<std::uint64_t> write_errors_{0};
 };
@@ -74,11 +124,19 @@ class DdsWriter final : public RemoteWriter {
 class DdsReader final : public RemoteReader {
  public:
   DdsReader(dds_entity_t reader, const WireType& type, std::string topic, bool latest)
-      : reader_(reader), type_(type), topic_(std::move(topic)), latest_(latest), pending_(type.ops->create()) {}
+      : reader_(reader),
+        type_(type),
+        wire_(type),
+        topic_(std::move(topic)),
+        latest_(latest),
+        pending_(type.ops->create()) {}
   ~DdsReader() override {
     dds_delete(reader_);
+    dds_sample_free(wire_.get(), type_.descriptor, DDS_FREE_CONTENTS);
     type_.ops->destroy(pending_);
   }
+  DdsReader(const DdsReader&) = delete;
+  DdsReader& operator=(const DdsReader&) = delete;
 
   void SetClock(const TimeNs* now) override { now_ = now; }
 
@@ -114,11 +172,13 @@ class DdsReader final : public RemoteReader {
 
  private:
   /// Moves the next valid sample (the newest, for `latest`) into pending_; skips the
-  /// instance-state notifications DDS delivers when a writer goes away.
+  /// instance-state notifications DDS delivers when a writer goes away. Takes into wire_, not a
+  /// loan: Cyclone frees a loan's strings and sequences when it is returned, and so allocated
+  /// them afresh on every take; into our own struct it reuses them (no allocation once warm).
   bool Fetch() {
     PollLiveliness();
     while (!has_pending_ || latest_) {
-      void* buf[1] = {nullptr};
+      void* buf[1] = {wire_.get()};
       dds_sample_info_t si;
       const dds_return_t n = dds_take(reader_, buf, &si, 1, 1);
       if (n <= 0) break;
@@ -127,7 +187,6 @@ class DdsReader final : public RemoteReader {
         has_pending_ = true;
         arrival_ = now_ ? *now_ : 0;
       }
-      dds_return_loan(reader_, buf, n);
     }
     return has_pending_;
   }
@@ -147,6 +206,7 @@ class DdsReader final : public RemoteReader {
 
   dds_entity_t reader_;
   const WireType& type_;
+  WireSample wire_;  // zeroed; Cyclone grows its strings and sequences as samples need
   std::string topic_;
   const bool latest_;
   void* pending_;
@@ -199,7 +259,8 @@ class DdsModeBus final : public ModeBus {
 
 class DdsTransport final : public RemoteTransport {
  public:
-  DdsTransport(int domain_id, const std::string& partition) {
+  DdsTransport(int domain_id, const std::string& partition, Handoff handoff) {
+    if (handoff == Handoff::kThread) publisher_thread_ = std::make_unique<PublisherThread>("rsoi-dds-pub");
     participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id), nullptr, nullptr);
     if (participant_ < 0) {
       throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id) + ": " +
@@ -216,7 +277,10 @@ class DdsTransport final : public RemoteTransport {
                                "': " + Reason(rc));
     }
   }
-  ~DdsTransport() override { dds_delete(participant_); }
+  ~DdsTransport() override {
+    if (publisher_thread_) publisher_thread_->Stop();
+    dds_delete(participant_);
+  }
   DdsTransport(const DdsTransport&) = delete;
   DdsTransport& operator=(const DdsTransport&) = delete;
 
@@ -231,7 +295,7 @@ class DdsTransport final : public RemoteTransport {
     Apply(qos.writer, qos.history, q);
     const dds_entity_t w = dds_create_writer(publisher_, Topic(topic, type), q.q, nullptr);
     if (w < 0) throw std::runtime_error("cannot create a DDS writer on topic '" + topic + "': " + Reason(w));
-    return std::make_unique<DdsWriter>(w, type, topic);
+    return std::make_unique<DdsWriter>(w, type, topic, publisher_thread_.get());
   }
 
   std::unique_ptr<RemoteReader> CreateReader(const std::string& topic, const std::string& type_name, int type_version,
@@ -285,12 +349,13 @@ class DdsTransport final : public RemoteTransport {
   dds_entity_t subscriber_ = 0;
   std::mutex mutex_;
   std::map<std::string, dds_entity_t> topics_;
+  std::unique_ptr<PublisherThread> publisher_thread_;  // nullptr: Handoff::kInline
 };
 
 }  // namespace
 
-std::unique_ptr<RemoteTransport> CreateDdsTransport(int domain_id, const std::string& partition) {
-  return std::make_unique<DdsTransport>(domain_id, partition);
+std::unique_ptr<RemoteTransport> CreateDdsTransport(int domain_id, const std::string& partition, Handoff handoff) {
+  return std::make_unique<DdsTransport>(domain_id, partition, handoff);
 }
 
 }  // namespace rsoi::framework

@@ -10,9 +10,11 @@
 
 namespace rsoi::framework {
 
-/// One DDS participant on `domain_id`, publishing and subscribing in `partition`. Throws
-/// std::runtime_error with Cyclone's reason when the participant cannot be created (for example
-/// a CYCLONEDDS_URI naming an interface this host does not have).
-std::unique_ptr<RemoteTransport> CreateDdsTransport(int domain_id, const std::string& partition);
+/// One DDS participant on `domain_id`, publishing and subscribing in `partition`; `handoff`: how
+/// its writers reach Cyclone (a publisher thread, or within the tick). Throws std::runtime_error
+/// with Cyclone's reason when the participant cannot be created (for example a CYCLONEDDS_URI
+/// naming an interface this host does not have).
+std::unique_ptr<RemoteTransport> CreateDdsTransport(int domain_id, const std::string& partition,
+                                                    Handoff handoff = Handoff::kThread);
 
 }  // namespace rsoi::framework

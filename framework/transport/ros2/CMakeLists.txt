@@ -9,9 +9,10 @@ target_link_libraries(rsoi_transport_ros2 PUBLIC rsoi_manifest rsoi::sdk PRIVATE
                       spdlog::spdlog fmt::fmt rsoi_build_flags)
 
 if(RSOI_BUILD_TESTS)
-  add_executable(rsoi_ros2_transport_test test/ros2_transport_test.cpp)
+  add_executable(rsoi_ros2_transport_test test/ros2_transport_test.cpp ../test/malloc_probe.cpp)
   target_link_libraries(rsoi_ros2_transport_test PRIVATE rsoi_transport_ros2 CycloneDDS::ddsc rsoi_build_flags
                         GTest::gtest_main)
+  target_include_directories(rsoi_ros2_transport_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../test)
   gtest_discover_tests(rsoi_ros2_transport_test DISCOVERY_MODE PRE_TEST
                        PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/tests/support/cyclonedds_loopback.xml")
 endif()

@@ -56,7 +56,8 @@ struct ClockPublisher {
     if (writer <= 0) return;
     TimeNs seen = last.load(std::memory_order_relaxed);
     if (t <= seen || !last.compare_exchange_strong(seen, t)) return;
-    // Only under the sim clock, whose rate groups all step on one thread: buf has one user.
+    // Only under the sim clock, whose rate groups all step on one thread (or, with a publisher
+    // thread, on that thread): buf has one user.
     ros2::CdrWriter w(buf);
     w.Start();
     const ros2::RosTime rt = ros2::ToRosTime(t);
@@ -66,21 +67,72 @@ struct ClockPublisher {
   }
 };
 
-class Ros2Writer final : public RemoteWriter {
+/// A writer of one ROS 2 topic (a DDS writer per part). Handoff::kThread: Push copies the value
+/// into the ring and the transport's publisher thread encodes and writes it (Drain); kInline:
+/// Push encodes and writes.
+class Ros2Writer final : public RemoteWriter, public Drainable {
  public:
   struct Part {
     dds_entity_t writer;
     const ddsi_sertype* type;
     std::string topic;
   };
-  Ros2Writer(const ros2::Mapping& mapping, std::vector<Part> parts, const std::atomic<std::int64_t>& offset,
-             ClockPublisher* clock)
-      : mapping_(mapping), parts_(std::move(parts)), offset_(offset), clock_(clock) {}
+  Ros2Writer(const ros2::Mapping& mapping, const TypeOps& ops, std::vector<Part> parts,
+             const std::atomic<std::int64_t>& offset, ClockPublisher* clock, PublisherThread* publisher)
+      : mapping_(mapping), parts_(std::move(parts)), offset_(offset), clock_(clock), publisher_(publisher) {
+    if (publisher_ != nullptr) {
+      ring_ = std::make_unique<SampleRing>(ops, kHandoffSlots);
+      publisher_->Add(this);
+    }
+  }
   ~Ros2Writer() override {
+    if (publisher_ != nullptr) publisher_->Remove(this);  // writes what is still queued
     for (auto& p : parts_) dds_delete(p.writer);
   }
+  Ros2Writer(const Ros2Writer&) = delete;
+  Ros2Writer& operator=(const Ros2Writer&) = delete;
 
   void Push(const void* value, TimeNs t) override {
+    if (ring_ == nullptr) {
+      Write(value, t);
+    } else if (ring_->TryPush(value, t)) {
+      publisher_->Wake();
+    }
+  }
+
+  std::size_t Drain() override {
+    std::size_t n = 0;
+    TimeNs t = 0;
+    while (const void* v = ring_->Front(&t)) {
+      Write(v, t);
+      ring_->Release();
+      ++n;
+    }
+    if (const std::uint64_t d = ring_->drops(); d > drops_logged_) {
+      if (drops_logged_ == 0)
+        spdlog::warn("ROS 2 topic '{}': the hand-off queue ({} slots) was full; samples dropped", parts_[0].topic,
+                     ring_->capacity());
+      drops_logged_ = d;
+    }
+    return n;
+  }
+  bool Idle() const override { return ring_->Empty(); }
+
+  RemoteStats stats() const override {
+    RemoteStats s;
+    s.written = written_.load();
+    s.write_errors = write_errors_.load();
+    if (ring_ != nullptr) {
+      s.queue_drops = ring_->drops();
+      s.queue_slots = static_cast<std::uint32_t>(ring_->capacity());
+    }
+    dds_publication_matched_status_t st{};
+    if (dds_get_publication_matched_status(parts_[0].writer, &st) == DDS_RETCODE_OK) s.matched = st.current_count;
+    return s;
+  }
+
+ private:
+  void Write(const void* value, TimeNs t) {
     if (clock_ != nullptr) clock_->Advance(t);
     const std::int64_t offset = offset_.load(std::memory_order_relaxed);
     for (std::size_t i = 0; i < parts_.size(); ++i) {
@@ -97,21 +149,14 @@ class Ros2Writer final : public RemoteWriter {
     written_.fetch_add(1, std::memory_order_relaxed);
   }
 
-  RemoteStats stats() const override {
-    RemoteStats s;
-    s.written = written_.load();
-    s.write_errors = write_errors_.load();
-    dds_publication_matched_status_t st{};
-    if (dds_get_publication_matched_status(parts_[0].writer, &st) == DDS_RETCODE_OK) s.matched = st.current_count;
-    return s;
-  }
-
- private:
   const ros2::Mapping& mapping_;
   std::vector<Part> parts_;
   const std::atomic<std::int64_t>& offset_;
   ClockPublisher* clock_;
-  std::vector<std::uint8_t> buf_;
+  PublisherThread* publisher_;
+  std::unique_ptr<SampleRing> ring_;
+  std::uint64_t drops_logged_ = 0;  // the publisher thread's
+  std::vector<std::uint8_t> buf_;   // the writing thread's
   std::atomic<std::uint64_t> written_{0};
   std::atomic<std::uint64_t> write_errors_{0};
 };
@@ -217,7 +262,8 @@ class Ros2Reader final : public RemoteReader {
 
 class Ros2TransportImpl final : public Ros2Transport {
  public:
-  Ros2TransportImpl(int domain_id, bool publish_clock) {
+  Ros2TransportImpl(int domain_id, bool publish_clock, Handoff handoff) {
+    if (handoff == Handoff::kThread) publisher_thread_ = std::make_unique<PublisherThread>("rsoi-ros2-pub");
     participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id), nullptr, nullptr);
     if (participant_ < 0) {
       throw std::runtime_error("cannot create a DDS participant for ROS 2 on domain " + std::to_string(domain_id) +
@@ -237,7 +283,10 @@ class Ros2TransportImpl final : public Ros2Transport {
       clock_.type = Sertype(clock_.writer);
     }
   }
-  ~Ros2TransportImpl() override { dds_delete(participant_); }
+  ~Ros2TransportImpl() override {
+    if (publisher_thread_) publisher_thread_->Stop();
+    dds_delete(participant_);
+  }
   Ros2TransportImpl(const Ros2TransportImpl&) = delete;
   Ros2TransportImpl& operator=(const Ros2TransportImpl&) = delete;
 
@@ -251,6 +300,9 @@ class Ros2TransportImpl final : public Ros2Transport {
   std::unique_ptr<RemoteWriter> CreateWriter(const std::string& topic, const std::string& type_name, int type_version,
                                              const QosDecl& qos) override {
     const ros2::Mapping& m = MappingOf(topic, type_name, type_version);
+    const TypeOps* ops = msg::StandardTypeOps(type_name + "/" + std::to_string(type_version));
+    if (ops == nullptr)
+      throw std::runtime_error("ROS 2 topic '" + topic + "': " + type_name + " is not a standard type");
     Qos q;
     ApplyRos2(qos.writer, qos.history, q);
     std::vector<Ros2Writer::Part> parts;
@@ -260,7 +312,8 @@ class Ros2TransportImpl final : public Ros2Transport {
       if (w < 0) throw std::runtime_error("cannot create a DDS writer on ROS 2 topic '" + topic + "': " + Reason(w));
       parts.push_back({w, Sertype(w), topic + std::string(part.suffix)});
     }
-    return std::make_unique<Ros2Writer>(m, std::move(parts), offset_, clock_.writer > 0 ? &clock_ : nullptr);
+    return std::make_unique<Ros2Writer>(m, *ops, std::move(parts), offset_, clock_.writer > 0 ? &clock_ : nullptr,
+                                        publisher_thread_.get());
   }
 
   std::unique_ptr<RemoteReader> CreateReader(const std::string& topic, const std::string& type_name, int type_version,
@@ -318,6 +371,7 @@ class Ros2TransportImpl final : public Ros2Transport {
   std::mutex mutex_;
   std::map<std::string, dds_entity_t> topics_;
   std::map<dds_entity_t, const ddsi_sertype*> sertypes_;
+  std::unique_ptr<PublisherThread> publisher_thread_;  // nullptr: Handoff::kInline
 };
 
 }  // namespace
@@ -326,8 +380,8 @@ std::string Ros2DdsTopic(const std::string& ros_name) {
   return "rt" + (ros_name.empty() || ros_name[0] != '/' ? "/" + ros_name : ros_name);
 }
 
-std::unique_ptr<Ros2Transport> CreateRos2Transport(int domain_id, bool publish_clock) {
-  return std::make_unique<Ros2TransportImpl>(domain_id, publish_clock);
+std::unique_ptr<Ros2Transport> CreateRos2Transport(int domain_id, bool publish_clock, Handoff handoff) {
+  return std::make_unique<Ros2TransportImpl>(domain_id, publish_clock, handoff);
 }
 
 }  // namespace rsoi::framework

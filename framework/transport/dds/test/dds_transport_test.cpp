@@ -6,8 +6,10 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <thread>
 
+#include "malloc_probe.hpp"
 #include "samples.hpp"
 
 namespace rsoi::framework {
@@ -37,6 +39,14 @@ bool SendReceive(RemoteWriter& writer, RemoteReader& reader, const T& sent, T& g
   return Receive(reader, got);
 }
 
+/// Waits until the writer's publisher thread has written `n` samples (a hang guard, not a timing
+/// check): the tick only queues them.
+bool Written(const RemoteWriter& writer, std::uint64_t n) {
+  for (int i = 0; i < 500 && writer.stats().written < n; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  return writer.stats().written >= n;
+}
+
 QosDecl Reliable(std::size_t history = 1) {
   QosDecl q;
   q.history = history;
@@ -59,7 +69,10 @@ TYPED_TEST(DdsRoundTrip, ArrivesExact) {
   TypeParam got;
   ASSERT_TRUE(SendReceive(*w, *r, sent, got));
   EXPECT_TRUE(Same(got, sent));
+  EXPECT_TRUE(Written(*w, 1));
   EXPECT_EQ(w->stats().written, 1u);
+  EXPECT_EQ(w->stats().queue_drops, 0u);
+  EXPECT_EQ(w->stats().queue_slots, kHandoffSlots);
   EXPECT_EQ(r->stats().read, 1u);
 }
 
@@ -132,12 +145,69 @@ TEST(DdsTransport, LatestKeepsOnlyTheNewest) {
     v.header.seq = static_cast<std::uint64_t>(i);
     w->Push(&v, 0);
   }
-  // Local delivery is synchronous: all five are in the reader's cache, which keeps the newest.
+  // Local delivery is synchronous: once written, all five are in the reader's cache, which
+  // keeps the newest.
+  ASSERT_TRUE(Written(*w, 5));
   msg::Vector3 got;
   ASSERT_TRUE(Receive(*r, got));
   EXPECT_EQ(got.header.seq, 5u);
   rsoi::detail::SampleInfo info;
   EXPECT_FALSE(r->Pop(&got, &info));
+}
+
+// What the 1 kHz tick does at an RSOI DDS connection: Push copies into the hand-off ring (the
+// publisher thread converts and writes), Pop takes into a preallocated struct and converts it
+// into a preallocated value. Neither allocates once warm; Pop's frees (the sample Cyclone's
+// receive thread allocated, released inside dds_take) are counted and reported.
+TEST(DdsTransport, TheTickWritesWithoutTheHeapAndTakesWithoutAllocating) {
+  if (!testing::MallocProbe::Supported()) GTEST_SKIP() << "the sanitizer replaces malloc";
+  auto a = CreateDdsTransport(0, UniquePartition("alloc"));
+  auto b = CreateDdsTransport(0, UniquePartition("alloc"));
+  auto w = a->CreateWriter("alloc", "rsoi.msg.Wrench", 1, Reliable());
+  auto r = b->CreateReader("alloc", "rsoi.msg.Wrench", 1, Reliable());
+  TimeNs now = 0;
+  r->SetClock(&now);
+  for (int i = 0; i < 500 && (r->stats().matched == 0 || w->stats().matched == 0); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  msg::Wrench sent = Sample<msg::Wrench>();
+  sent.header.frame_id = "a frame id longer than the small-string buffer";
+  msg::Wrench got;
+  auto round = [&](std::uint64_t k, testing::HeapCalls* push, testing::HeapCalls* pop) {
+    sent.header.seq = k;
+    {
+      testing::MallocProbe probe;
+      w->Push(&sent, 0);
+      if (push) *push = probe.calls();
+    }
+    rsoi::detail::SampleInfo info;
+    for (int i = 0; i < 25'000; ++i) {
+      testing::MallocProbe probe;
+      const bool popped = r->Pop(&got, &info);
+      if (pop) {
+        pop->allocations += probe.calls().allocations;
+        pop->frees += probe.calls().frees;
+      }
+      if (popped && got.header.seq == k) return true;
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    return false;
+  };
+  for (std::uint64_t k = 1; k <= 2 * kHandoffSlots; ++k) ASSERT_TRUE(round(k, nullptr, nullptr));  // warm
+  testing::HeapCalls push_total;
+  testing::HeapCalls pop_total;
+  constexpr int kRounds = 100;
+  for (int k = 0; k < kRounds; ++k) {
+    testing::HeapCalls push;
+    ASSERT_TRUE(round(1000 + static_cast<std::uint64_t>(k), &push, &pop_total));
+    push_total.allocations += push.allocations;
+    push_total.frees += push.frees;
+  }
+  EXPECT_EQ(push_total.allocations, 0u);
+  EXPECT_EQ(push_total.frees, 0u);
+  EXPECT_EQ(pop_total.allocations, 0u);
+  RecordProperty("frees_per_take", std::to_string(static_cast<double>(pop_total.frees) / kRounds));
+  std::printf("DDS Pop: %.2f frees per sample taken (the serdata Cyclone's receive thread allocated)\n",
+              static_cast<double>(pop_total.frees) / kRounds);
 }
 
 TEST(DdsTransport, PartitionsAndDomainsIsolate) {

@@ -4,11 +4,13 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <thread>
 
 #include <dds/dds.h>
 #include <gtest/gtest.h>
 
+#include "malloc_probe.hpp"
 #include "rsoi/msg/all.hpp"
 #include "transport/ros2/raw_cdr.hpp"
 #include "transport/ros2/ros2_transport.hpp"
@@ -61,8 +63,66 @@ TEST(Ros2Transport, APoseArrivesAsWrittenWithItsRosTime) {
   EXPECT_EQ(got.header.frame_id, "PSM1_base");
   EXPECT_EQ(got.position, p.position);
   EXPECT_EQ(got.orientation.coeffs(), p.orientation.coeffs());
-  EXPECT_EQ(w->stats().written, 1u);
+  for (int i = 0; i < 500 && w->stats().written == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(w->stats().written, 1u) << "by the publisher thread";
+  EXPECT_EQ(w->stats().queue_drops, 0u);
   EXPECT_EQ(r->stats().read, 1u);
+}
+
+// What the 1 kHz tick does at a ROS 2 endpoint: Push copies into the hand-off ring (the publisher
+// thread encodes and writes), Pop takes Cyclone's serialized sample and decodes it into a
+// preallocated value. Neither allocates once warm; Pop frees the received sample (Cyclone's
+// receive thread allocated it), which the test counts and reports.
+TEST(Ros2Transport, TheTickPublishesWithoutTheHeapAndTakesWithoutAllocating) {
+  if (!testing::MallocProbe::Supported()) GTEST_SKIP() << "the sanitizer replaces malloc";
+  const int domain = Domain(4);
+  auto a = CreateRos2Transport(domain, false);
+  auto b = CreateRos2Transport(domain, false);
+  auto w = a->CreateWriter("/test/alloc", "rsoi.msg.Pose", 1, Default());
+  auto r = b->CreateReader("/test/alloc", "rsoi.msg.Pose", 1, Default());
+  TimeNs now = 0;
+  r->SetClock(&now);
+  WaitMatched(*w, *r);
+  msg::Pose p;
+  p.header.frame_id = "a frame id longer than the small-string buffer";
+  msg::Pose got;
+  auto round = [&](std::uint64_t k, testing::HeapCalls* push, testing::HeapCalls* pop) {
+    p.header.stamp_ns = static_cast<TimeNs>(k);
+    {
+      testing::MallocProbe probe;
+      w->Push(&p, 0);
+      if (push) *push = probe.calls();
+    }
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    rsoi::detail::SampleInfo info;
+    for (;;) {
+      testing::MallocProbe probe;
+      const bool popped = r->Pop(&got, &info);
+      if (pop) {
+        pop->allocations += probe.calls().allocations;
+        pop->frees += probe.calls().frees;
+      }
+      if (popped && got.header.stamp_ns == static_cast<TimeNs>(k)) return true;
+      if (std::chrono::steady_clock::now() > until) return false;
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+  };
+  for (std::uint64_t k = 1; k <= 2 * kHandoffSlots; ++k) ASSERT_TRUE(round(k, nullptr, nullptr));  // warm
+  testing::HeapCalls push_total;
+  testing::HeapCalls pop_total;
+  constexpr int kRounds = 100;
+  for (int k = 0; k < kRounds; ++k) {
+    testing::HeapCalls push;
+    ASSERT_TRUE(round(1000 + static_cast<std::uint64_t>(k), &push, &pop_total));
+    push_total.allocations += push.allocations;
+    push_total.frees += push.frees;
+  }
+  EXPECT_EQ(push_total.allocations, 0u);
+  EXPECT_EQ(push_total.frees, 0u);
+  EXPECT_EQ(pop_total.allocations, 0u);
+  RecordProperty("frees_per_take", std::to_string(static_cast<double>(pop_total.frees) / kRounds));
+  std::printf("ROS 2 Pop: %.2f frees per sample taken (the serdata Cyclone's receive thread allocated)\n",
+              static_cast<double>(pop_total.frees) / kRounds);
 }
 
 TEST(Ros2Transport, AStereoPairTravelsAsLeftAndRightImagesAndIsReassembled) {
