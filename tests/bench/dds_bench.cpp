@@ -1,8 +1,9 @@
 // DDS transport timing (Google Benchmark), run by hand or by dds_vs_ddsperf.sh, never by ctest:
-//   DdsWrenchRoundTrip      a Wrench to a pong process and back, through the RemoteWriter /
-//                           RemoteReader the ports use (p50/p99 counters in microseconds)
+//   DdsWrenchRoundTrip/H    a Wrench to a pong process and back, through the RemoteWriter /
+//                           RemoteReader the ports use (p50/p99 counters in microseconds); H:
+//                           inline (written by the caller) or thread (by the publisher thread)
 //   IntraWrenchRoundTrip    the same round trip through two intra-process channels
-//   Ros2PoseRoundTrip       a Pose over the ROS 2 endpoints (PoseStamped, CDR) to the simulated
+//   Ros2PoseRoundTrip/H     a Pose over the ROS 2 endpoints (PoseStamped, CDR) to the simulated
 //                           dVRK (tests/peers/crtk_psm_peer --echo, native Cyclone C) and back
 //   DdsCloudOneWay/N        a point cloud of N points (xyz, normals, rgb, row, col) to another
 //                           process: write -> taken and converted on the other side (steady clock,
@@ -43,10 +44,11 @@ QosDecl Reliable() { return QosDecl{}; }
 /// A child process running this binary in a peer role; killed on destruction.
 class Peer {
  public:
-  Peer(const char* role, const std::string& partition) {
+  Peer(const char* role, const std::string& partition, Handoff handoff = Handoff::kThread) {
     pid_ = fork();
     if (pid_ == 0) {
-      execl("/proc/self/exe", "rsoi_dds_bench", role, partition.c_str(), static_cast<char*>(nullptr));
+      execl("/proc/self/exe", "rsoi_dds_bench", role, partition.c_str(),
+            handoff == Handoff::kThread ? "thread" : "inline", static_cast<char*>(nullptr));
       _exit(127);
     }
   }
@@ -83,10 +85,10 @@ void Report(benchmark::State& state, const LatencyHistogram& h) {
   state.counters["max_us"] = static_cast<double>(h.max()) * 1e-3;
 }
 
-void DdsWrenchRoundTrip(benchmark::State& state) {
+void DdsWrenchRoundTrip(benchmark::State& state, Handoff handoff) {
   const std::string part = Partition();
-  Peer pong("--pong", part);
-  auto t = CreateDdsTransport(kDomain, part);
+  Peer pong("--pong", part, handoff);
+  auto t = CreateDdsTransport(kDomain, part, handoff);
   auto w = t->CreateWriter("bench/ping", "rsoi.msg.Wrench", 1, Reliable());
   auto r = t->CreateReader("bench/pong", "rsoi.msg.Wrench", 1, Reliable());
   TimeNs now = 0;
@@ -117,7 +119,16 @@ void DdsWrenchRoundTrip(benchmark::State& state) {
   }
   Report(state, h);
 }
-BENCHMARK(DdsWrenchRoundTrip)->UseManualTime()->Iterations(20000)->Unit(benchmark::kMicrosecond);
+// "inline": both ends write from the calling thread (the sim clock's way, and every write before
+// the publisher threads); "thread": through each side's publisher thread (the real clock's way).
+BENCHMARK_CAPTURE(DdsWrenchRoundTrip, inline, Handoff::kInline)
+    ->UseManualTime()
+    ->Iterations(20000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(DdsWrenchRoundTrip, thread, Handoff::kThread)
+    ->UseManualTime()
+    ->Iterations(20000)
+    ->Unit(benchmark::kMicrosecond);
 
 void IntraWrenchRoundTrip(benchmark::State& state) {
   IntraChannel there(TypeOpsOf<msg::Wrench>(), Policy::kLatest, 1, false);
@@ -168,10 +179,10 @@ class EchoPeer {
 // A Pose through the ROS 2 endpoints the ports use (CDR of the ROS 2 mapping on raw-CDR topics,
 // geometry_msgs/msg/PoseStamped) to a native Cyclone program and back: /PSM1/servo_cp out,
 // /PSM1/measured_cp in. The sample is recognised by its stamp (ROS 2 has no sequence number).
-void Ros2PoseRoundTrip(benchmark::State& state) {
+void Ros2PoseRoundTrip(benchmark::State& state, Handoff handoff) {
   const int domain = kDomain - 2;
   EchoPeer peer(domain);
-  auto t = CreateRos2Transport(domain, false);
+  auto t = CreateRos2Transport(domain, false, handoff);
   QosDecl qos = *Ros2QosProfile("default");
   auto w = t->CreateWriter("/PSM1/servo_cp", "rsoi.msg.Pose", 1, qos);
   auto r = t->CreateReader("/PSM1/measured_cp", "rsoi.msg.Pose", 1, qos);
@@ -203,7 +214,14 @@ void Ros2PoseRoundTrip(benchmark::State& state) {
   }
   Report(state, h);
 }
-BENCHMARK(Ros2PoseRoundTrip)->UseManualTime()->Iterations(20000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(Ros2PoseRoundTrip, inline, Handoff::kInline)
+    ->UseManualTime()
+    ->Iterations(20000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(Ros2PoseRoundTrip, thread, Handoff::kThread)
+    ->UseManualTime()
+    ->Iterations(20000)
+    ->Unit(benchmark::kMicrosecond);
 
 msg::PointCloud Cloud(std::size_t n) {
   auto d = std::make_shared<msg::PointCloudData>();
@@ -254,8 +272,8 @@ BENCHMARK(DdsCloudOneWay)->Arg(8000)->Arg(100000)->UseManualTime()->Iterations(2
 volatile sig_atomic_t g_stop = 0;
 extern "C" void OnTerm(int) { g_stop = 1; }
 
-int Pong(const std::string& part) {
-  auto t = CreateDdsTransport(kDomain, part);
+int Pong(const std::string& part, Handoff handoff) {
+  auto t = CreateDdsTransport(kDomain, part, handoff);
   auto r = t->CreateReader("bench/ping", "rsoi.msg.Wrench", 1, Reliable());
   auto w = t->CreateWriter("bench/pong", "rsoi.msg.Wrench", 1, Reliable());
   TimeNs now = 0;
@@ -289,9 +307,10 @@ int CloudEcho(const std::string& part) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 3 && (std::strcmp(argv[1], "--pong") == 0 || std::strcmp(argv[1], "--cloud-echo") == 0)) {
+  if (argc == 4 && (std::strcmp(argv[1], "--pong") == 0 || std::strcmp(argv[1], "--cloud-echo") == 0)) {
     signal(SIGTERM, OnTerm);
-    return std::strcmp(argv[1], "--pong") == 0 ? Pong(argv[2]) : CloudEcho(argv[2]);
+    const Handoff handoff = std::strcmp(argv[3], "thread") == 0 ? Handoff::kThread : Handoff::kInline;
+    return std::strcmp(argv[1], "--pong") == 0 ? Pong(argv[2], handoff) : CloudEcho(argv[2]);
   }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

@@ -36,17 +36,30 @@ last = lines[-1]  # a one-second window after warm-up
 p50 = float(re.search(r"50% ([0-9.]+)us", last).group(1))
 p99 = float(re.search(r"99% ([0-9.]+)us", last).group(1))
 ours = {b["name"]: b for b in json.load(open(sys.argv[2]))["benchmarks"]}
-dds = ours["DdsWrenchRoundTrip/iterations:20000/manual_time"]
+def get(name):
+    return ours.get(f"{name}/iterations:20000/manual_time")
 intra = ours["IntraWrenchRoundTrip/iterations:1000000"]
-print(f"payload {sys.argv[3]} bytes, round trip (us)       p50       p99")
-print(f"  ddsperf ping/pong (waitset)     {p50:9.2f} {p99:9.2f}")
-print(f"  rsoi DDS ports (Wrench)         {dds['p50_us']:9.2f} {dds['p99_us']:9.2f}")
-print(f"  rsoi intra-process channels     {intra['p50_us']:9.3f} {intra['p99_us']:9.3f}")
-print(f"  ratio rsoi DDS / ddsperf        {dds['p50_us'] / p50:9.2f} {dds['p99_us'] / p99:9.2f}   (target p50 <= 1.2)")
-ros = ours.get("Ros2PoseRoundTrip/iterations:20000/manual_time")
-if ros:
-    print(f"  rsoi ROS 2 endpoints (Pose) to the simulated dVRK and back {ros['p50_us']:9.2f} {ros['p99_us']:9.2f}")
-    print(f"  ratio ROS 2 / rsoi DDS          {ros['p50_us'] / dds['p50_us']:9.2f} {ros['p99_us'] / dds['p99_us']:9.2f}   (target p50 <= 1.2)")
+print(f"payload {sys.argv[3]} bytes, round trip (us)                      p50       p99")
+print(f"  ddsperf ping/pong (waitset)                    {p50:9.2f} {p99:9.2f}")
+print(f"  rsoi intra-process channels                    {intra['p50_us']:9.3f} {intra['p99_us']:9.3f}")
+# inline: written by the calling thread (sim clock); thread: through the publisher threads (real clock)
+for h in ("inline", "thread"):
+    dds = get(f"DdsWrenchRoundTrip/{h}")
+    ros = get(f"Ros2PoseRoundTrip/{h}")
+    if not dds:
+        continue
+    print(f"  [{h}] rsoi DDS ports (Wrench)                {dds['p50_us']:9.2f} {dds['p99_us']:9.2f}")
+    print(f"  [{h}] ratio rsoi DDS / ddsperf               {dds['p50_us'] / p50:9.2f} {dds['p99_us'] / p99:9.2f}   (target p50 <= 1.2)")
+    if ros:
+        print(f"  [{h}] rsoi ROS 2 (Pose) to the simulated dVRK {ros['p50_us']:9.2f} {ros['p99_us']:9.2f}")
+        print(f"  [{h}] ratio ROS 2 / rsoi DDS                 {ros['p50_us'] / dds['p50_us']:9.2f} {ros['p99_us'] / dds['p99_us']:9.2f}   (target p50 <= 1.2)")
+        print(f"  [{h}] ratio ROS 2 / ddsperf                  {ros['p50_us'] / p50:9.2f} {ros['p99_us'] / p99:9.2f}")
+th, il = get("DdsWrenchRoundTrip/thread"), get("DdsWrenchRoundTrip/inline")
+if th and il:
+    print(f"  publisher thread / inline, DDS                 {th['p50_us'] / il['p50_us']:9.2f} {th['p99_us'] / il['p99_us']:9.2f}")
+th, il = get("Ros2PoseRoundTrip/thread"), get("Ros2PoseRoundTrip/inline")
+if th and il:
+    print(f"  publisher thread / inline, ROS 2               {th['p50_us'] / il['p50_us']:9.2f} {th['p99_us'] / il['p99_us']:9.2f}")
 for n in (8000, 100000):
     b = ours.get(f"DdsCloudOneWay/{n}/iterations:200/manual_time")
     if b:
