@@ -3,77 +3,19 @@
 // test has its own DDS domain (loopback-pinned Cyclone, CYCLONEDDS_URI), so parallel ctest runs
 // never meet. The checks read the peer's log, rsoi's summary.json and `rsoi topic` output; the
 // sleeps only order events, and every window is many periods long.
-#include <unistd.h>
-
 #include <chrono>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <thread>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "child_process.hpp"
+#include "peer_test_support.hpp"
 
 namespace {
 
-namespace fs = std::filesystem;
-using nlohmann::json;
+using namespace rsoi::testing::ros2_peer;  // NOLINT
 using rsoi::testing::ChildProcess;
-
-const std::string kDir = "tests/integration/ros2/";
-
-fs::path Temp(const std::string& name) {
-  const fs::path p = fs::path(::testing::TempDir()) / ("rsoi_ros2_" + std::to_string(getpid()) + "_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-
-/// A domain per test and process, so that concurrent runs of the suite do not meet either.
-int Domain(int test) { return 100 + (test * 7 + static_cast<int>(getpid())) % 120; }
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::vector<std::string> Peer(int domain, std::vector<std::string> extra = {}) {
-  std::vector<std::string> a = {CRTK_PEER, "--domain", std::to_string(domain), "--period-ms", "1"};
-  a.insert(a.end(), extra.begin(), extra.end());
-  return a;
-}
-
-std::vector<std::string> Rsoi(std::vector<std::string> args) {
-  args.insert(args.begin(), RSOI_BINARY);
-  return args;
-}
-
-json Summary(const fs::path& out) {
-  std::ifstream in(out / "summary.json");
-  return json::parse(in);
-}
-
-const json& Endpoint(const json& summary, const std::string& port) {
-  for (const auto& e : summary.at("ros2").at("endpoints")) {
-    if (e.at("port") == port) return e;
-  }
-  static const json none;
-  ADD_FAILURE() << "no ROS 2 endpoint " << port << " in the summary";
-  return none;
-}
-
-/// Waits (up to 10 s) until the log holds `text`.
-bool WaitFor(const fs::path& log, const std::string& text) {
-  for (int i = 0; i < 200; ++i) {
-    if (Slurp(log).find(text) != std::string::npos) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  return false;
-}
 
 TEST(Ros2Endpoints, DriveTheSimulatedDvrkThroughItsLifecycleAndTeleoperateIt) {
   const fs::path out = Temp("lifecycle");
