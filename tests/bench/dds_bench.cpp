@@ -63,11 +63,15 @@ class Peer {
   pid_t pid_;
 };
 
+/// Polls the reader, yielding the core between polls: a poll loop that never yields starves the
+/// transport's own publisher thread on a busy machine (a tick sleeps between periods; this loop
+/// stands in for many ticks), and the inline variant yields alike.
 template <class T>
 bool Spin(RemoteReader& r, T& value, std::int64_t give_up_ns) {
   rsoi::detail::SampleInfo info;
   while (!r.Pop(&value, &info)) {
     if (SteadyNs() > give_up_ns) return false;
+    std::this_thread::yield();
   }
   return true;
 }
@@ -281,7 +285,11 @@ int Pong(const std::string& part, Handoff handoff) {
   msg::Wrench v;
   rsoi::detail::SampleInfo info;
   while (!g_stop) {
-    if (r->Pop(&v, &info)) w->Push(&v, 0);
+    if (r->Pop(&v, &info)) {
+      w->Push(&v, 0);
+    } else {
+      std::this_thread::yield();
+    }
   }
   return 0;
 }

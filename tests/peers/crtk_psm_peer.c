@@ -18,9 +18,10 @@
  * Usage: crtk_psm_peer [--arm PSM1] [--domain N] [--period-ms 10] [--lag-s 0.005]
  *                      [--initial X Y Z] [--duration S] [--echo | --echo-wait]
  * --echo: publish each servo_cp back on measured_cp at once (no lag, no period), polling without
- * pause: the round-trip benchmark's mirror, as its own pong spins; --echo-wait: the same, blocking
- * on a waitset between samples. SIGINT / SIGTERM end it cleanly. */
+ * pause but yielding the core between polls: the round-trip benchmark's mirror, as its own pong
+ * spins; --echo-wait: the same, blocking on a waitset between samples. SIGINT / SIGTERM end it cleanly. */
 #include <math.h>
+#include <sched.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -221,8 +222,12 @@ int main(int argc, char** argv) {
       dds_return_loan(r_servo, servo_buf, 1);
     }
     if (echo) {
-      if (echo_wait) dds_waitset_wait(waitset, NULL, 0, DDS_MSECS(100));
-      continue; /* else spin, as the benchmark's own pong does */
+      if (echo_wait) {
+        dds_waitset_wait(waitset, NULL, 0, DDS_MSECS(100));
+      } else {
+        sched_yield(); /* spin, yielding the core between polls, as the benchmark's own pong does */
+      }
+      continue;
     }
     const double t = now_s();
     if (t < next) {
