@@ -16,7 +16,26 @@
 #include <dds/ddsi/ddsi_serdata.h>
 #include <dds/ddsi/ddsi_sertype.h>
 
+#if defined(__SANITIZE_THREAD__)
+extern "C" void __tsan_acquire(void* addr);  // NOLINT(bugprone-reserved-identifier): TSan's API
+extern "C" void __tsan_release(void* addr);  // NOLINT(bugprone-reserved-identifier)
+#endif
+
 namespace rsoi::framework::ros2dds {
+
+/// For the thread sanitizer: a serdata made on one thread (a publisher thread) and taken on
+/// another (a tick) passes through Cyclone's locks and atomics, which Debian's uninstrumented
+/// libddsc hides from it. HandOver before dds_writecdr and TakeOver after dds_takecdr say so.
+inline void HandOver([[maybe_unused]] const ddsi_serdata* d) {
+#if defined(__SANITIZE_THREAD__)
+  __tsan_release(const_cast<ddsi_serdata*>(d));
+#endif
+}
+inline void TakeOver([[maybe_unused]] const ddsi_serdata* d) {
+#if defined(__SANITIZE_THREAD__)
+  __tsan_acquire(const_cast<ddsi_serdata*>(d));
+#endif
+}
 
 /// One serialized sample: the 4-byte encapsulation header, then the CDR body, in a buffer
 /// zero-padded to a multiple of 4 (the protocol may read up to there).

@@ -63,7 +63,9 @@ struct ClockPublisher {
     const ros2::RosTime rt = ros2::ToRosTime(t);
     w.Put<std::int32_t>(rt.sec);
     w.Put<std::uint32_t>(rt.nanosec);
-    if (dds_writecdr(writer, ros2dds::MakeSerdata(type, buf.data(), buf.size())) >= 0) published.fetch_add(1);
+    ros2dds::RawSerdata* sd = ros2dds::MakeSerdata(type, buf.data(), buf.size());
+    ros2dds::HandOver(sd);
+    if (dds_writecdr(writer, sd) >= 0) published.fetch_add(1);
   }
 };
 
@@ -138,8 +140,9 @@ class Ros2Writer final : public RemoteWriter, public Drainable {
     for (std::size_t i = 0; i < parts_.size(); ++i) {
       ros2::CdrWriter w(buf_);
       mapping_.encode(value, i, offset, w);
-      const dds_return_t rc =
-          dds_writecdr(parts_[i].writer, ros2dds::MakeSerdata(parts_[i].type, buf_.data(), buf_.size()));
+      ros2dds::RawSerdata* sd = ros2dds::MakeSerdata(parts_[i].type, buf_.data(), buf_.size());
+      ros2dds::HandOver(sd);
+      const dds_return_t rc = dds_writecdr(parts_[i].writer, sd);
       if (rc < 0) {
         if (write_errors_.fetch_add(1) == 0)
           spdlog::warn("ROS 2 topic '{}': write failed: {}", parts_[i].topic, Reason(rc));
@@ -214,6 +217,7 @@ class Ros2Reader final : public RemoteReader {
         dds_sample_info_t si;
         const dds_return_t n = dds_takecdr(readers_[i], &sd, 1, &si, DDS_ANY_STATE);
         if (n <= 0) break;
+        ros2dds::TakeOver(sd);
         if (si.valid_data) {
           const auto bytes = Bytes(sd);
           try {
