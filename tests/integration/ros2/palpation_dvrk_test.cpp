@@ -78,7 +78,7 @@ void PrintRun(const char* what, const json& s) {
   }
 }
 
-TEST(PalpationDvrk, TheShortenedDemoFindsTheLumpThroughTheSimulatedDvrkAndEnablesThenDisablesIt) {
+TEST(Ros2PalpationDvrk, TheShortenedDemoFindsTheLumpThroughTheSimulatedDvrkAndEnablesThenDisablesIt) {
   const fs::path out = Temp("palpation");
   const int domain = Domain(11);
   ChildProcess peer(Peer(domain), out / "peer.log");
@@ -127,7 +127,7 @@ TEST(PalpationDvrk, TheShortenedDemoFindsTheLumpThroughTheSimulatedDvrkAndEnable
   EXPECT_LE(m.at("centroid_error_m").get<double>(), 0.005);
 }
 
-TEST(PalpationDvrk, KillingTheArmMidRunMakesTheControllerHoldWithinItsInputsDeadline) {
+TEST(Ros2PalpationDvrk, KillingTheArmMidRunMakesTheControllerHoldWithinItsInputsDeadline) {
   const fs::path out = Temp("palpation_kill");
   const int domain = Domain(12);
   auto peer = std::make_unique<ChildProcess>(Peer(domain), out / "peer.log");
