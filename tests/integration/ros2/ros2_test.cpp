@@ -77,7 +77,9 @@ TEST(Ros2Endpoints, KillingTheArmMakesTheControllerHold) {
   EXPECT_GE(controller_stale, 1);
   const std::string log = Slurp(out / "rsoi.log");
   EXPECT_NE(log.find("[controller] position inputs stale or absent"), std::string::npos) << log;
-  EXPECT_NE(log.find("[slave] the arm's measured_cp went stale 1 time(s)"), std::string::npos) << log;
+  // Once at the kill; on a loaded machine also when the arm's samples were late by more than
+  // max_age before it, so the count is not fixed.
+  EXPECT_NE(log.find("[slave] the arm's measured_cp went stale "), std::string::npos) << log;
 }
 
 TEST(Ros2Endpoints, TopicListEchoAndHzShowThePeersTopicsWithRosNamesAndTypes) {
