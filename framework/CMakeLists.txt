@@ -51,7 +51,7 @@ configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/serve/web_assets.hpp.tmp
                ${CMAKE_CURRENT_BINARY_DIR}/generated/serve/web_assets.hpp COPYONLY)
 
 add_library(rsoi_exec STATIC exec/instance.cpp exec/local_instances.cpp exec/wiring.cpp exec/executor.cpp exec/modes.cpp
-            exec/recording.cpp exec/run_report.cpp exec/deployment.cpp exec/progress.cpp
+            exec/recording.cpp exec/run_report.cpp exec/deployment.cpp exec/progress.cpp exec/peer_barrier.cpp
             # The live view (`rsoi run --serve`): HTTP + WebSocket (Boost.Beast) on a thread of its own.
             serve/live_view.cpp serve/sessions.cpp serve/jpeg.cpp)
 target_link_libraries(rsoi_exec PUBLIC rsoi_transport_intra rsoi_transport_dds rsoi_transport_ros2 rsoi_manifest rsoi_record Boost::headers spdlog::spdlog fmt::fmt

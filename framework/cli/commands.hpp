@@ -27,6 +27,7 @@ struct RunArgs {
   std::optional<std::string> process;
   std::optional<int> domain_id;
   std::optional<std::string> partition;
+  double wait_peers_s = 60.0;
   std::optional<std::string> record;  ///< --record FILE.mcap
   std::optional<std::string> record_compression;
   std::optional<std::uint64_t> record_chunk_kib;

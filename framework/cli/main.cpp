@@ -42,6 +42,11 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--domain-id", run.domain_id, "DDS domain (overrides the manifest's domain_id)")
       ->check(CLI::Range(0, 232));
   run_cmd->add_option("--partition", run.partition, "DDS partition (overrides the manifest's partition)");
+  run_cmd
+      ->add_option("--wait-peers", run.wait_peers_s,
+                   "A split deployment: seconds to wait, configured and active, for the other processes before "
+                   "the clock starts (default 60; 0: start at once)")
+      ->check(CLI::NonNegativeNumber);
   run_cmd->add_option(
       "--record", run.record,
       "Record every connection's stream to this MCAP file (ROS 2 types; Foxglove and ros2 bag open it)");

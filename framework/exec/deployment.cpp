@@ -104,6 +104,9 @@ std::unique_ptr<Deployment> Deployment::Create(ValidatedDeployment validated, Ru
   if (d->wiring_->transport() && m.modes.present && !process.empty() && m.Processes().size() > 1)
     bus = d->wiring_->transport()->CreateModeBus();
   d->modes_->Attach(std::move(bus), d->executor_->Order(), self);
+  // Made before the instances configure, so that discovery of its topic overlaps their set-up.
+  if (d->wiring_->transport() && !process.empty() && m.Processes().size() > 1)
+    d->peers_ = std::make_unique<PeerBarrier>(*d->wiring_->transport(), m.Processes(), process);
   for (const auto& inst : d->local_.list()) {
     inst->set_fault_handler([self](Instance& failed) {
       if (failed.critical())
@@ -241,6 +244,10 @@ ExitCode Deployment::Run() {
     Shutdown(0);
     outcome_.exit_code = ExitCode::kSetup;
   } else {
+    if (peers_) {
+      (void)peers_->Wait(
+          options_.wait_peers_s, [this] { return stop_.Stopping(); }, [this] { return wiring_->RemoteEndsMatched(); });
+    }
     loop_start_wall_ns_ = WallNs();
     const Manifest& m = v_.manifest;
     // ROS time of the real clock: the epoch at the run's start.
@@ -318,6 +325,7 @@ nlohmann::json Deployment::Summary() const {
   }
   j["rate_groups"] = executor_->Summary(m.clock);
   if (!options_.process.empty()) j["process"] = options_.process;
+  if (peers_) j["peers"] = peers_->Summary();
   if (wiring_->transport()) j["dds"] = {{"domain_id", wiring_->domain_id()}, {"partition", wiring_->partition()}};
   j["instances"] = InstancesSummary(v_, local_);
   j["connections"] = wiring_->ConnectionsSummary();

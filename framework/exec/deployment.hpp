@@ -24,6 +24,7 @@
 #include "exec/instance.hpp"
 #include "exec/local_instances.hpp"
 #include "exec/modes.hpp"
+#include "exec/peer_barrier.hpp"
 #include "exec/recording.hpp"
 #include "exec/run_options.hpp"
 #include "exec/run_report.hpp"
@@ -93,8 +94,9 @@ class Deployment final : public rsoi::detail::RuntimeServices {
   std::unique_ptr<Wiring> wiring_;
   Recording recording_;
   std::unique_ptr<Executor> executor_;
-  std::atomic<TimeNs> live_now_{0};  ///< the runtime's time, for the live view
-  std::unique_ptr<LiveView> live_;   ///< stopped before the components go, destroyed after them
+  std::unique_ptr<PeerBarrier> peers_;  ///< a split deployment's start (nullptr: one process)
+  std::atomic<TimeNs> live_now_{0};     ///< the runtime's time, for the live view
+  std::unique_ptr<LiveView> live_;      ///< stopped before the components go, destroyed after them
   StopSignal stop_;
   std::atomic<int> stop_signal_number_{0};
   RunOutcome outcome_;

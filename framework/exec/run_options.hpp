@@ -37,6 +37,9 @@ struct RunOptions {
   std::string process;
   std::optional<int> domain_id;          ///< overrides the manifest's domain_id
   std::optional<std::string> partition;  ///< overrides the manifest's partition
+  /// A split deployment: seconds to wait, once configured and active, for the other processes to
+  /// be too before the clock starts (`rsoi run --wait-peers`; 0: start at once).
+  double wait_peers_s = 60.0;
   /// Record every output port that feeds a connection to this MCAP file (`rsoi run --record`).
   std::optional<RecordOptions> record;
   /// Serve the live view (`rsoi run --serve`).

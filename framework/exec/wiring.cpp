@@ -283,4 +283,14 @@ nlohmann::json Wiring::Ros2Summary() const {
   return list;
 }
 
+bool Wiring::RemoteEndsMatched() const {
+  for (const auto& w : remote_writers_) {
+    if (w->stats().matched == 0) return false;
+  }
+  for (const auto& r : remote_readers_) {
+    if (r->stats().matched == 0) return false;
+  }
+  return true;
+}
+
 }  // namespace rsoi::framework

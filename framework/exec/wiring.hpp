@@ -52,6 +52,9 @@ class Wiring {
 
   /// The RSOI DDS transport (nullptr: this process needs none).
   RemoteTransport* transport() const { return transport_.get(); }
+  /// True when every remote end of this process (DDS connections) has matched a peer: a sample
+  /// written from now on reaches the other side.
+  bool RemoteEndsMatched() const;
   int domain_id() const { return domain_id_; }
   const std::string& partition() const { return partition_; }
   /// The ROS 2 transport (nullptr: no ROS 2 endpoint here) and its domain.

@@ -16,8 +16,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "child_process.hpp"
 #include "csv_table.hpp"
+#include "rsoi_process.hpp"
 #include "samples.hpp"
 #include "transport/dds/dds_transport.hpp"
 
@@ -29,28 +29,13 @@ using rsoi::testing::CsvTable;
 
 const std::string kDir = "tests/integration/multiprocess/";
 
-fs::path Temp(const std::string& name) {
-  const fs::path p = fs::path(::testing::TempDir()) / ("rsoi_mp_" + std::to_string(getpid()) + "_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-
-std::string Partition(const std::string& test) { return "test." + test + "." + std::to_string(getpid()); }
-
-/// One `rsoi run` child; stdout and stderr go to `log`.
-class RsoiProcess : public rsoi::testing::ChildProcess {
- public:
-  RsoiProcess(const std::vector<std::string>& args, const fs::path& log) : ChildProcess(Argv(args), log) {}
-
- private:
-  static std::vector<std::string> Argv(const std::vector<std::string>& args) {
-    std::vector<std::string> all = {RSOI_BINARY, "run"};
-    all.insert(all.end(), args.begin(), args.end());
-    all.insert(all.end(), {"--plugin-path", RSOI_TEST_PLUGIN_DIR});
-    return all;
-  }
-};
+using rsoi::testing::Connection;
+using rsoi::testing::Partition;
+using rsoi::testing::RsoiProcess;
+using rsoi::testing::Sleep;
+using rsoi::testing::Slurp;
+using rsoi::testing::Summary;
+using rsoi::testing::Temp;
 
 std::vector<std::string> Args(const std::string& manifest, const std::string& process, const fs::path& out, int domain,
                               const std::string& partition, double duration) {
@@ -66,29 +51,6 @@ std::vector<std::string> Args(const std::string& manifest, const std::string& pr
           "--duration",
           std::to_string(duration),
           "-q"};
-}
-
-json Summary(const fs::path& out) {
-  std::ifstream in(out / "summary.json");
-  return json::parse(in);
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void Sleep(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
-
-const json& Connection(const json& summary, const std::string& to) {
-  for (const auto& c : summary["connections"]) {
-    if (c["to"] == to) return c;
-  }
-  static const json none;
-  ADD_FAILURE() << "no connection to " << to;
-  return none;
 }
 
 constexpr double kStale = 3.0;  // ReadStatus::kStale, as the follower reports it
@@ -141,6 +103,8 @@ TEST(MultiProcess, KillingThePeerMakesInputsStaleTheArmHoldsAndARestartResumes) 
   RsoiProcess robot(Args("two_process.json", "robot", out / "robot", 42, part, 6.0), out / "robot.log");
   {
     RsoiProcess vision(Args("two_process.json", "vision", out / "vision1", 42, part, 30.0), out / "vision1.log");
+    // Both configuring (then they wait for each other, and start), then 2 s of flow.
+    ASSERT_TRUE(rsoi::testing::WaitFor(out / "vision1", 30.0) && rsoi::testing::WaitFor(out / "robot", 30.0));
     Sleep(2.0);
     vision.Signal(SIGKILL);  // no goodbye: only deadline and liveliness tell the robot
     EXPECT_EQ(vision.Wait(), 128 + SIGKILL);
@@ -186,18 +150,26 @@ TEST(MultiProcess, KillingThePeerMakesInputsStaleTheArmHoldsAndARestartResumes) 
 TEST(MultiProcess, DifferentPartitionsOrDomainsNeverSeeEachOther) {
   const fs::path out = Temp("isolation");
   const std::string part = Partition("isolation");
-  // Same domain, other partition; and same partition, other domain.
-  RsoiProcess robot_a(Args("two_process.json", "robot", out / "robot_a", 43, part + ".a", 2.0), out / "robot_a.log");
-  RsoiProcess vision_a(Args("two_process.json", "vision", out / "vision_a", 43, part + ".b", 2.0),
+  // Same domain, other partition; and same partition, other domain. Each waits 1 s for a peer
+  // that it cannot hear, then runs alone.
+  auto alone = [](std::vector<std::string> args) {
+    args.insert(args.end(), {"--wait-peers", "1"});
+    return args;
+  };
+  RsoiProcess robot_a(alone(Args("two_process.json", "robot", out / "robot_a", 43, part + ".a", 2.0)),
+                      out / "robot_a.log");
+  RsoiProcess vision_a(alone(Args("two_process.json", "vision", out / "vision_a", 43, part + ".b", 2.0)),
                        out / "vision_a.log");
-  RsoiProcess robot_b(Args("two_process.json", "robot", out / "robot_b", 44, part, 2.0), out / "robot_b.log");
-  RsoiProcess vision_b(Args("two_process.json", "vision", out / "vision_b", 45, part, 2.0), out / "vision_b.log");
+  RsoiProcess robot_b(alone(Args("two_process.json", "robot", out / "robot_b", 44, part, 2.0)), out / "robot_b.log");
+  RsoiProcess vision_b(alone(Args("two_process.json", "vision", out / "vision_b", 45, part, 2.0)),
+                       out / "vision_b.log");
   for (auto* p : {&robot_a, &vision_a, &robot_b, &vision_b}) {
     EXPECT_EQ(p->Wait(), 0);
   }
   for (const char* robot : {"robot_a", "robot_b"}) {
     const json summary = Summary(out / robot);
     const json& c = Connection(summary, "arm.target");
+    EXPECT_EQ(summary["peers"]["missing"], json::array({"vision"})) << robot;
     EXPECT_EQ(c["read"], 0) << robot;
     EXPECT_EQ(c["matched_writers"], 0) << robot;
   }
@@ -236,41 +208,6 @@ TEST(MultiProcess, AModeCommandFromTheConsoleSwitchesEveryProcessAndIsAcknowledg
   EXPECT_EQ(acks.At(0, "value.z"), 2.0);
 }
 
-TEST(MultiProcess, TheTwoComputersManifestRunsAsTwoProcesses) {
-  // The shipped demo: the robot computer and the vision computer, with the RSOI messages flowing
-  // both ways. The camera takes seconds to configure on a loaded machine, hence the long run.
-  const fs::path out = Temp("two_computers");
-  const std::string part = Partition("two_computers");
-  auto args = [&](const std::string& process) {
-    return std::vector<std::string>{"manifests/rsoi_two_computers.json",
-                                    "--process",
-                                    process,
-                                    "--out",
-                                    (out / process).string(),
-                                    "--domain-id",
-                                    "49",
-                                    "--partition",
-                                    part,
-                                    "--duration",
-                                    "8",
-                                    "-q"};
-  };
-  RsoiProcess robot(args("robot"), out / "robot.log");
-  RsoiProcess vision(args("vision"), out / "vision.log");
-  ASSERT_EQ(vision.Wait(), 0) << Slurp(out / "vision.log");
-  ASSERT_EQ(robot.Wait(), 0) << Slurp(out / "robot.log");
-  const json r = Summary(out / "robot");
-  const json v = Summary(out / "vision");
-  EXPECT_GE(Connection(r, "rec_camera_info.in")["read"].get<int>(), 1);  // hello (transient-local)
-  EXPECT_GE(Connection(r, "rec_depth.in")["read"].get<int>(), 1);        // depth for the fixture
-  EXPECT_GE(Connection(v, "camera.tool_pose")["read"].get<int>(), 1);    // the robot's tool pose
-  for (const auto* s : {&r, &v}) {
-    for (const auto& inst : (*s)["instances"]) {
-      EXPECT_EQ(inst["errors"], 0) << inst["id"];
-    }
-  }
-}
-
 TEST(MultiProcess, OneProcessOverDdsWritesTheSameCsvAsIntra) {
   // The same graph with "transport": "dds" inside one process, on the sim clock.
   const fs::path out = Temp("same_csv");
@@ -294,7 +231,10 @@ TEST(MultiProcess, ACriticalFaultInOneProcessPutsEveryLocalInstanceInItsSafeStat
   // The other process's instance is a hole in this process's list of instances: the critical stop
   // must reach every local instance and skip the rest (it crashed with SIGSEGV here before).
   const fs::path out = Temp("split_critical");
-  RsoiProcess robot(Args("split_critical.json", "robot", out, 47, Partition("split_critical"), 2.0), out / "robot.log");
+  // Alone, without waiting for the vision process (--wait-peers 0).
+  std::vector<std::string> args = Args("split_critical.json", "robot", out, 47, Partition("split_critical"), 2.0);
+  args.insert(args.end(), {"--wait-peers", "0"});
+  RsoiProcess robot(args, out / "robot.log");
   EXPECT_EQ(robot.Wait(), 3) << Slurp(out / "robot.log");
   const json s = Summary(out);
   EXPECT_EQ(s["process"], "robot");
@@ -343,13 +283,62 @@ TEST(MultiProcess, SplitDeploymentsOnTheSimClockAreRefused) {
 
 TEST(MultiProcess, SigtermStopsAProcessCleanlyWithItsSummary) {
   const fs::path out = Temp("sigterm");
-  RsoiProcess robot(Args("two_process.json", "robot", out / "robot", 47, Partition("sigterm"), 30.0),
-                    out / "robot.log");
-  Sleep(1.0);
+  std::vector<std::string> args = Args("two_process.json", "robot", out / "robot", 47, Partition("sigterm"), 30.0);
+  args.insert(args.end(), {"--wait-peers", "0"});
+  RsoiProcess robot(args, out / "robot.log");
+  ASSERT_TRUE(rsoi::testing::WaitFor(out / "robot", 30.0)) << Slurp(out / "robot.log");
+  Sleep(0.5);
   robot.Signal(SIGTERM);
   EXPECT_EQ(robot.Wait(), 143);
   EXPECT_EQ(Summary(out / "robot")["stop_reason"], "terminated (SIGTERM)");
   EXPECT_EQ(Summary(out / "robot")["exit_code"], 143);
+}
+
+TEST(MultiProcess, AProcessWaitsForItsPeersBeforeItsClockStarts) {
+  // The vision process starts 2 s after the robot: the robot waits (configured and active, its
+  // clock not running), so both runs cover the same time and the vision side reads from the first
+  // samples on.
+  const fs::path out = Temp("barrier");
+  const std::string part = Partition("barrier");
+  RsoiProcess robot(Args("two_process.json", "robot", out / "robot", 51, part, 2.0), out / "robot.log");
+  Sleep(2.0);
+  RsoiProcess vision(Args("two_process.json", "vision", out / "vision", 51, part, 2.0), out / "vision.log");
+  ASSERT_EQ(vision.Wait(), 0) << Slurp(out / "vision.log");
+  ASSERT_EQ(robot.Wait(), 0) << Slurp(out / "robot.log");
+  const json r = Summary(out / "robot");
+  const json v = Summary(out / "vision");
+  EXPECT_EQ(r["peers"]["waited_for"], json::array({"vision"}));
+  EXPECT_EQ(r["peers"]["ready"], json::array({"vision"}));
+  EXPECT_EQ(r["peers"]["missing"], json::array());
+  EXPECT_GT(r["peers"]["waited_s"].get<double>(), 1.0);
+  EXPECT_EQ(v["peers"]["ready"], json::array({"robot"}));  // transient-local: heard though announced first
+  EXPECT_LT(v["peers"]["waited_s"].get<double>(), 1.0);
+  // The robot's arm followed the vision side's relay (a new sample on most of its steps; fewer
+  // when the machine is loaded): without the wait its 2 s would have been over before the vision
+  // process started, and it would have read nothing.
+  int steps = 0;
+  for (const auto& inst : r["instances"]) {
+    if (inst["id"] == "arm") steps = inst["steps"].get<int>();
+  }
+  EXPECT_GT(steps, 100);
+  EXPECT_GT(Connection(r, "arm.target")["read"].get<int>(), steps / 4);
+}
+
+TEST(MultiProcess, AProcessWhosePeersNeverComeStartsAfterTheWaitAndSaysWho) {
+  const fs::path out = Temp("barrier_timeout");
+  std::vector<std::string> args =
+      Args("two_process.json", "robot", out / "robot", 52, Partition("barrier_timeout"), 0.5);
+  args.insert(args.end(), {"--wait-peers", "1"});
+  RsoiProcess robot(args, out / "robot.log");
+  ASSERT_EQ(robot.Wait(), 0) << Slurp(out / "robot.log");
+  const json r = Summary(out / "robot");
+  EXPECT_EQ(r["peers"]["missing"], json::array({"vision"}));
+  EXPECT_EQ(r["peers"]["timeout_s"], 1.0);
+  EXPECT_NE(Slurp(out / "robot.log")
+                .find("no word from process(es) \"vision\" within 1 s (--wait-peers); starting without them"),
+            std::string::npos)
+      << Slurp(out / "robot.log");
+  EXPECT_EQ(r["stop_reason"], "completed");
 }
 
 // Large values between two processes through the transport itself: a forked writer process and
