@@ -12,6 +12,7 @@ rsoi_packages=(
   liblz4-dev libzstd-dev zlib1g-dev
   graphviz clang-format clang-tidy
   libopenigtlink-dev openigtlink-examples
+  iproute2 iptables libnetfilter-queue-dev
   chromium
 )
 
