@@ -25,11 +25,16 @@ add_library(rsoi_dds_wire OBJECT)
 target_link_libraries(rsoi_dds_wire PRIVATE rsoi_dds_idl CycloneDDS::ddsc)
 set_target_properties(rsoi_dds_wire PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# The participant properties of DDS Security, shared with the ROS 2 endpoints' participant.
+add_library(rsoi_dds_security STATIC security.cpp)
+target_include_directories(rsoi_dds_security PUBLIC ${PROJECT_SOURCE_DIR}/framework)
+target_link_libraries(rsoi_dds_security PRIVATE CycloneDDS::ddsc rsoi_build_flags)
+
 add_library(rsoi_transport_dds STATIC wire_types.cpp dds_transport.cpp $<TARGET_OBJECTS:rsoi_dds_wire>)
 target_include_directories(rsoi_transport_dds PUBLIC ${PROJECT_SOURCE_DIR}/framework
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 add_dependencies(rsoi_transport_dds rsoi_dds_idl_generate)
-target_link_libraries(rsoi_transport_dds PUBLIC rsoi_manifest rsoi::sdk CycloneDDS::ddsc
+target_link_libraries(rsoi_transport_dds PUBLIC rsoi_manifest rsoi::sdk CycloneDDS::ddsc rsoi_dds_security
                       PRIVATE spdlog::spdlog fmt::fmt rsoi_build_flags)
 
 if(RSOI_BUILD_TESTS)

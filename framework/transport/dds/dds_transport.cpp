@@ -14,6 +14,7 @@
 #include <spdlog/spdlog.h>
 
 #include "transport/dds/dds_qos.hpp"
+#include "transport/dds/security.hpp"
 #include "transport/dds/wire_types.hpp"
 
 namespace rsoi::framework {
@@ -259,12 +260,12 @@ class DdsModeBus final : public ModeBus {
 
 class DdsTransport final : public RemoteTransport {
  public:
-  DdsTransport(int domain_id, const std::string& partition, Handoff handoff) {
+  DdsTransport(int domain_id, const std::string& partition, Handoff handoff, const ParticipantSecurity* security) {
     if (handoff == Handoff::kThread) publisher_thread_ = std::make_unique<PublisherThread>("rsoi-dds-pub");
-    participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id), nullptr, nullptr);
+    participant_ = dds::CreateParticipant(domain_id, security);
     if (participant_ < 0) {
       throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id) + ": " +
-                               Reason(participant_) + " (check CYCLONEDDS_URI)");
+                               Reason(participant_) + dds::ParticipantHint(security));
     }
     Qos qos;
     dds_qset_partition1(qos.q, partition.c_str());
@@ -354,8 +355,9 @@ class DdsTransport final : public RemoteTransport {
 
 }  // namespace
 
-std::unique_ptr<RemoteTransport> CreateDdsTransport(int domain_id, const std::string& partition, Handoff handoff) {
-  return std::make_unique<DdsTransport>(domain_id, partition, handoff);
+std::unique_ptr<RemoteTransport> CreateDdsTransport(int domain_id, const std::string& partition, Handoff handoff,
+                                                    const ParticipantSecurity* security) {
+  return std::make_unique<DdsTransport>(domain_id, partition, handoff, security);
 }
 
 }  // namespace rsoi::framework

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "transport/dds/security.hpp"
 #include "transport/transport.hpp"
 
 namespace rsoi::framework {
@@ -13,8 +14,10 @@ namespace rsoi::framework {
 /// One DDS participant on `domain_id`, publishing and subscribing in `partition`; `handoff`: how
 /// its writers reach Cyclone (a publisher thread, or within the tick). Throws std::runtime_error
 /// with Cyclone's reason when the participant cannot be created (for example a CYCLONEDDS_URI
-/// naming an interface this host does not have).
+/// naming an interface this host does not have). `security`: a secured participant (DDS Security
+/// with this identity and these permissions; security.hpp), else a plain one.
 std::unique_ptr<RemoteTransport> CreateDdsTransport(int domain_id, const std::string& partition,
-                                                    Handoff handoff = Handoff::kThread);
+                                                    Handoff handoff = Handoff::kThread,
+                                                    const ParticipantSecurity* security = nullptr);
 
 }  // namespace rsoi::framework

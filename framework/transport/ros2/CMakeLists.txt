@@ -5,7 +5,7 @@ find_package(CycloneDDS REQUIRED)
 
 add_library(rsoi_transport_ros2 STATIC raw_cdr.cpp ros2_transport.cpp topic_tools.cpp)
 target_include_directories(rsoi_transport_ros2 PUBLIC ${PROJECT_SOURCE_DIR}/framework)
-target_link_libraries(rsoi_transport_ros2 PUBLIC rsoi_manifest rsoi::sdk PRIVATE rsoi::ros2 CycloneDDS::ddsc
+target_link_libraries(rsoi_transport_ros2 PUBLIC rsoi_manifest rsoi::sdk rsoi_dds_security PRIVATE rsoi::ros2 CycloneDDS::ddsc
                       spdlog::spdlog fmt::fmt rsoi_build_flags)
 
 if(RSOI_BUILD_TESTS)

@@ -15,6 +15,7 @@
 #include "rsoi/ros2/mapping.hpp"
 #include "rsoi/type.hpp"
 #include "transport/dds/dds_qos.hpp"
+#include "transport/dds/security.hpp"
 #include "transport/ros2/raw_cdr.hpp"
 
 namespace rsoi::framework {
@@ -266,12 +267,12 @@ class Ros2Reader final : public RemoteReader {
 
 class Ros2TransportImpl final : public Ros2Transport {
  public:
-  Ros2TransportImpl(int domain_id, bool publish_clock, Handoff handoff) {
+  Ros2TransportImpl(int domain_id, bool publish_clock, Handoff handoff, const ParticipantSecurity* security) {
     if (handoff == Handoff::kThread) publisher_thread_ = std::make_unique<PublisherThread>("rsoi-ros2-pub");
-    participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id), nullptr, nullptr);
+    participant_ = dds::CreateParticipant(domain_id, security);
     if (participant_ < 0) {
       throw std::runtime_error("cannot create a DDS participant for ROS 2 on domain " + std::to_string(domain_id) +
-                               ": " + Reason(participant_) + " (check CYCLONEDDS_URI)");
+                               ": " + Reason(participant_) + dds::ParticipantHint(security));
     }
     // ROS 2 uses the default partition: publisher and subscriber with no QoS.
     publisher_ = dds_create_publisher(participant_, nullptr, nullptr);
@@ -384,8 +385,9 @@ std::string Ros2DdsTopic(const std::string& ros_name) {
   return "rt" + (ros_name.empty() || ros_name[0] != '/' ? "/" + ros_name : ros_name);
 }
 
-std::unique_ptr<Ros2Transport> CreateRos2Transport(int domain_id, bool publish_clock, Handoff handoff) {
-  return std::make_unique<Ros2TransportImpl>(domain_id, publish_clock, handoff);
+std::unique_ptr<Ros2Transport> CreateRos2Transport(int domain_id, bool publish_clock, Handoff handoff,
+                                                   const ParticipantSecurity* security) {
+  return std::make_unique<Ros2TransportImpl>(domain_id, publish_clock, handoff, security);
 }
 
 }  // namespace rsoi::framework

@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "transport/dds/security.hpp"
 #include "transport/transport.hpp"
 
 namespace rsoi::framework {
@@ -27,9 +28,11 @@ class Ros2Transport : public RemoteTransport {
 /// One participant on `domain_id` (ROS_DOMAIN_ID's meaning). `publish_clock`: publish
 /// rosgraph_msgs/msg/Clock on /clock as the written samples' times advance (sim clock).
 /// `handoff`: how its writers reach Cyclone (a publisher thread, or within the tick). Throws
-/// std::runtime_error with Cyclone's reason when the participant cannot be created.
+/// std::runtime_error with Cyclone's reason when the participant cannot be created. `security`: a
+/// secured participant (DDS Security; framework/transport/dds/security.hpp), else a plain one.
 std::unique_ptr<Ros2Transport> CreateRos2Transport(int domain_id, bool publish_clock,
-                                                   Handoff handoff = Handoff::kThread);
+                                                   Handoff handoff = Handoff::kThread,
+                                                   const ParticipantSecurity* security = nullptr);
 
 /// The DDS topic of a ROS 2 topic name: "/PSM1/measured_cp" -> "rt/PSM1/measured_cp".
 std::string Ros2DdsTopic(const std::string& ros_name);
