@@ -50,15 +50,21 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/serve/web_assets.hpp.tmp "${web
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/serve/web_assets.hpp.tmp
                ${CMAKE_CURRENT_BINARY_DIR}/generated/serve/web_assets.hpp COPYONLY)
 
+# DDS Security: certificates and signed documents (OpenSSL's libcrypto), the files of a
+# deployment (`rsoi security`), their checks before a secured run.
+find_package(OpenSSL REQUIRED)
+add_library(rsoi_security STATIC security/pki.cpp security/security.cpp)
+target_link_libraries(rsoi_security PUBLIC rsoi_manifest PRIVATE OpenSSL::Crypto rsoi_build_flags)
+
 add_library(rsoi_exec STATIC exec/instance.cpp exec/local_instances.cpp exec/wiring.cpp exec/executor.cpp exec/modes.cpp
             exec/recording.cpp exec/run_report.cpp exec/deployment.cpp exec/progress.cpp
             # The live view (`rsoi run --serve`): HTTP + WebSocket (Boost.Beast) on a thread of its own.
             serve/live_view.cpp serve/sessions.cpp serve/jpeg.cpp)
-target_link_libraries(rsoi_exec PUBLIC rsoi_transport_intra rsoi_transport_dds rsoi_transport_ros2 rsoi_manifest rsoi_record Boost::headers spdlog::spdlog fmt::fmt
+target_link_libraries(rsoi_exec PUBLIC rsoi_security rsoi_transport_intra rsoi_transport_dds rsoi_transport_ros2 rsoi_manifest rsoi_record Boost::headers spdlog::spdlog fmt::fmt
                       Threads::Threads PRIVATE opencv_core opencv_imgproc opencv_imgcodecs rsoi_build_flags)
 target_compile_definitions(rsoi_exec PRIVATE RSOI_VERSION="${PROJECT_VERSION}")
 
-add_library(rsoi_cli STATIC cli/commands.cpp cli/topic_commands.cpp)
+add_library(rsoi_cli STATIC cli/commands.cpp cli/topic_commands.cpp cli/security_commands.cpp)
 target_link_libraries(rsoi_cli PUBLIC rsoi_exec rsoi_conformance PRIVATE rsoi_build_flags)
 
 add_executable(rsoi cli/main.cpp)

@@ -9,7 +9,7 @@ rsoi_packages=(
   cyclonedds-dev cyclonedds-tools
   libopencv-dev opencv-doc libpcl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  liblz4-dev libzstd-dev zlib1g-dev
+  liblz4-dev libzstd-dev zlib1g-dev libssl-dev
   graphviz clang-format clang-tidy
   libopenigtlink-dev openigtlink-examples
   chromium

@@ -167,6 +167,7 @@ int Run(const RunArgs& args, const CommonOptions& common, std::ostream& out, std
     ro.process = args.process.value_or("");
     ro.domain_id = args.domain_id;
     ro.partition = args.partition;
+    ro.security_dir = args.security;
     if (args.record || args.record_compression || args.record_chunk_kib || args.record_critical) {
       RecordOptions rec;  // on top of the manifest's record section, if any
       rec.path = args.record.value_or("");

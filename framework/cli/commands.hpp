@@ -27,7 +27,8 @@ struct RunArgs {
   std::optional<std::string> process;
   std::optional<int> domain_id;
   std::optional<std::string> partition;
-  std::optional<std::string> record;  ///< --record FILE.mcap
+  std::optional<std::string> security;  ///< --security DIR (rsoi security init's files)
+  std::optional<std::string> record;    ///< --record FILE.mcap
   std::optional<std::string> record_compression;
   std::optional<std::uint64_t> record_chunk_kib;
   bool record_critical = false;
@@ -72,6 +73,20 @@ struct TopicArgs {
 int TopicList(const TopicArgs& a, std::ostream& out, std::ostream& err);
 int TopicEcho(const TopicArgs& a, std::ostream& out, std::ostream& err);
 int TopicHz(const TopicArgs& a, std::ostream& out, std::ostream& err);
+/// `rsoi security init | issue | sign` (security_commands.cpp): the DDS Security files of a
+/// deployment (framework/security/security.hpp).
+struct SecurityArgs {
+  std::string manifest;
+  std::string out;               ///< the security directory
+  std::string process;           ///< issue: the process
+  std::optional<int> domain_id;  ///< else the manifest's
+  std::optional<std::string> partition;
+  int days = 3650;  ///< identity certificates' validity
+  int backdate_days = 0;
+};
+int SecurityInit(const SecurityArgs& a, const CommonOptions& common, std::ostream& out, std::ostream& err);
+int SecurityIssue(const SecurityArgs& a, const CommonOptions& common, std::ostream& out, std::ostream& err);
+int SecuritySign(const std::string& dir, std::ostream& out, std::ostream& err);
 int Inspect(const std::string& plugin, bool load, const CommonOptions& common, std::ostream& out, std::ostream& err);
 int Conformance(const std::vector<std::string>& plugins, int steps, const CommonOptions& common, std::ostream& out,
                 std::ostream& err);

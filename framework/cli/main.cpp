@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--domain-id", run.domain_id, "DDS domain (overrides the manifest's domain_id)")
       ->check(CLI::Range(0, 232));
   run_cmd->add_option("--partition", run.partition, "DDS partition (overrides the manifest's partition)");
+  run_cmd->add_option("--security", run.security,
+                      "Secure the DDS participants (DDS Security) with the files `rsoi security init` wrote here");
   run_cmd->add_option(
       "--record", run.record,
       "Record every connection's stream to this MCAP file (ROS 2 types; Foxglove and ros2 bag open it)");
@@ -145,6 +147,34 @@ int main(int argc, char** argv) {
   graph_cmd->add_option("--svg", svg, "Write SVG to this file with Graphviz instead of printing DOT");
   add_common(graph_cmd);
 
+  SecurityArgs sec;
+  std::string sign_dir;
+  auto* sec_cmd =
+      app.add_subcommand("security", "DDS Security: a CA, identities and signed permissions for a manifest");
+  sec_cmd->require_subcommand(1);
+  auto sec_common = [&](CLI::App* c) {
+    c->add_option("manifest", sec.manifest, "Deployment manifest")->required();
+    c->add_option("--out", sec.out, "The security directory")->required();
+    c->add_option("--domain-id", sec.domain_id, "DDS domain granted (default: the manifest's domain_id)")
+        ->check(CLI::Range(0, 232));
+    c->add_option("--partition", sec.partition, "DDS partition granted (default: the manifest's partition)");
+    c->add_option("--days", sec.days, "Validity of the identity certificates in days (default 3650)")
+        ->check(CLI::PositiveNumber);
+    c->add_option("--backdate", sec.backdate_days, "Start their validity this many days ago (default 0)")
+        ->check(CLI::NonNegativeNumber);
+    add_common(c);
+  };
+  auto* sec_init_cmd = sec_cmd->add_subcommand(
+      "init", "A CA, a certificate and key per process, the signed governance and per-process permissions");
+  sec_common(sec_init_cmd);
+  auto* sec_issue_cmd = sec_cmd->add_subcommand(
+      "issue", "A new certificate, key and signed permissions for one process (the CA in --out)");
+  sec_common(sec_issue_cmd);
+  sec_issue_cmd->add_option("--process", sec.process, "The process")->required();
+  auto* sec_sign_cmd =
+      sec_cmd->add_subcommand("sign", "Re-sign governance.xml and PROCESS/permissions.xml after editing them");
+  sec_sign_cmd->add_option("dir", sign_dir, "The security directory")->required()->check(CLI::ExistingDirectory);
+
   std::vector<std::string> conformance_targets;
   int conformance_steps = 200;
   auto* conf_cmd = app.add_subcommand("conformance", "Run the plugin conformance suite on plugins");
@@ -186,6 +216,9 @@ int main(int argc, char** argv) {
   if (*plugins_cmd) return Plugins(common, std::cout, std::cerr);
   if (*inspect_cmd) return Inspect(plugin, !no_load, common, std::cout, std::cerr);
   if (*conf_cmd) return Conformance(conformance_targets, conformance_steps, common, std::cout, std::cerr);
+  if (*sec_init_cmd) return SecurityInit(sec, common, std::cout, std::cerr);
+  if (*sec_issue_cmd) return SecurityIssue(sec, common, std::cout, std::cerr);
+  if (*sec_sign_cmd) return SecuritySign(sign_dir, std::cout, std::cerr);
   if (*graph_cmd) return Graph(graph_manifest, svg, common, std::cout, std::cerr);
   if (*bag_info_cmd) return BagInfo(bag_file, common, std::cout, std::cerr);
   if (*bag_echo_cmd) return BagEcho(echo_file, echo_topic, echo_limit, std::cout, std::cerr);

@@ -13,6 +13,7 @@
 #include "exec/progress.hpp"
 #include "exec/wall_clock.hpp"
 #include "graph/graph.hpp"
+#include "security/security.hpp"
 
 namespace rsoi::framework {
 
@@ -93,8 +94,12 @@ std::unique_ptr<Deployment> Deployment::Create(ValidatedDeployment validated, Ru
   const std::string& process = d->options_.process;
   d->local_ = LocalInstances::Load(d->v_, process);
   d->modes_ = std::make_unique<ModeCoordinator>(d->v_, d->local_, process);
-  d->wiring_ = std::make_unique<Wiring>(d->v_, d->local_, d->modes_->ports(), process,
-                                        NetworkOptions{d->options_.domain_id, d->options_.partition});
+  NetworkOptions network{d->options_.domain_id, d->options_.partition, std::nullopt};
+  const bool dds = !m.ros2.empty() || std::any_of(m.connections.begin(), m.connections.end(),
+                                                  [](const auto& c) { return c.transport == Transport::kDds; });
+  if ((m.security.present || d->options_.security_dir) && dds)
+    network.security = security::Resolve(m, process, d->options_.security_dir.value_or(""));
+  d->wiring_ = std::make_unique<Wiring>(d->v_, d->local_, d->modes_->ports(), process, network);
   Deployment* self = d.get();
   d->recording_ = StartRecording(d->v_, d->local_, d->options_, d->output_dir_, [self](const std::string& what) {
     self->CriticalStop("the recording " + self->recording_.path + " failed: " + what);
@@ -318,7 +323,10 @@ nlohmann::json Deployment::Summary() const {
   }
   j["rate_groups"] = executor_->Summary(m.clock);
   if (!options_.process.empty()) j["process"] = options_.process;
-  if (wiring_->transport()) j["dds"] = {{"domain_id", wiring_->domain_id()}, {"partition", wiring_->partition()}};
+  if (wiring_->transport()) {
+    j["dds"] = {{"domain_id", wiring_->domain_id()}, {"partition", wiring_->partition()}};
+    if (!wiring_->identity().empty()) j["dds"]["security"] = {{"identity", wiring_->identity()}};
+  }
   j["instances"] = InstancesSummary(v_, local_);
   j["connections"] = wiring_->ConnectionsSummary();
   if (Ros2Transport* ros2 = wiring_->ros2()) {

@@ -37,6 +37,10 @@ struct RunOptions {
   std::string process;
   std::optional<int> domain_id;          ///< overrides the manifest's domain_id
   std::optional<std::string> partition;  ///< overrides the manifest's partition
+  /// `--security DIR`: secure the DDS participants with the files of `rsoi security init` in DIR
+  /// (the manifest's `security` paths relative to it). Unset: secured only when the manifest has a
+  /// `security` section.
+  std::optional<std::string> security_dir;
   /// Record every output port that feeds a connection to this MCAP file (`rsoi run --record`).
   std::optional<RecordOptions> record;
   /// Serve the live view (`rsoi run --serve`).

@@ -81,9 +81,11 @@ void Wiring::WireConnections(Component& runtime, const std::string& process, con
   const Manifest& m = v_.manifest;
   domain_id_ = network.domain_id.value_or(m.domain_id);
   partition_ = network.partition.value_or(m.partition);
+  if (network.security) identity_ = network.security->certificate;
   if (NeedsTransport(v_, process)) {
     try {
-      transport_ = CreateDdsTransport(domain_id_, partition_, HandoffFor(m.clock));
+      transport_ = CreateDdsTransport(domain_id_, partition_, HandoffFor(m.clock),
+                                      network.security ? &*network.security : nullptr);
     } catch (const std::exception& e) {
       throw SetupError(Error(m.file, "", e.what()));
     }
@@ -172,7 +174,8 @@ void Wiring::WireRos2(const NetworkOptions& network) {
   if (!any) return;
   const int domain = ros2_domain_ = Ros2Domain(m, network);
   try {
-    ros2_ = CreateRos2Transport(domain, m.clock == ClockKind::kSim, HandoffFor(m.clock));
+    ros2_ = CreateRos2Transport(domain, m.clock == ClockKind::kSim, HandoffFor(m.clock),
+                                network.security ? &*network.security : nullptr);
   } catch (const std::exception& e) {
     throw SetupError(Error(m.file, "/ros2", e.what()));
   }

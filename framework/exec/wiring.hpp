@@ -22,8 +22,9 @@ namespace rsoi::framework {
 
 /// Which network a process's remote ends use: the manifest's, or the command line's overrides.
 struct NetworkOptions {
-  std::optional<int> domain_id;          ///< overrides the manifest's domain_id
-  std::optional<std::string> partition;  ///< overrides the manifest's partition
+  std::optional<int> domain_id;                 ///< overrides the manifest's domain_id
+  std::optional<std::string> partition;         ///< overrides the manifest's partition
+  std::optional<ParticipantSecurity> security;  ///< set: the participants are secured (DDS Security)
 };
 
 /// Wires the connections of a validated manifest for one process:
@@ -54,6 +55,8 @@ class Wiring {
   RemoteTransport* transport() const { return transport_.get(); }
   int domain_id() const { return domain_id_; }
   const std::string& partition() const { return partition_; }
+  /// The identity certificate of the secured participants ("" : not secured).
+  const std::string& identity() const { return identity_; }
   /// The ROS 2 transport (nullptr: no ROS 2 endpoint here) and its domain.
   Ros2Transport* ros2() const { return ros2_.get(); }
   int ros2_domain() const { return ros2_domain_; }
@@ -72,6 +75,7 @@ class Wiring {
   const LocalInstances& local_;
   int domain_id_ = 0;
   std::string partition_;
+  std::string identity_;
   std::unique_ptr<RemoteTransport> transport_;  // before every remote end, destroyed after them
   std::vector<std::unique_ptr<RemoteWriter>> remote_writers_;
   std::map<std::string, RemoteWriter*> writer_by_port_topic_;  // "inst.port@topic"

@@ -165,6 +165,17 @@ Manifest ReadModel(const json& doc, const fs::path& path, const std::string& fil
     m.record.queue_depth = j.value("queue_depth", std::size_t{0});
     m.record.critical = j.value("critical", false);
   }
+  if (doc.contains("security")) {
+    const auto& j = doc.at("security");
+    m.security.present = true;
+    m.security.identity_ca = j.value("identity_ca", "");
+    m.security.permissions_ca = j.value("permissions_ca", "");
+    m.security.governance = j.value("governance", "");
+    const json processes = j.value("processes", json::object());
+    for (const auto& [name, p] : processes.items()) {
+      m.security.processes[name] = {p.value("certificate", ""), p.value("private_key", ""), p.value("permissions", "")};
+    }
+  }
   const auto ros2 = doc.value("ros2", json::array());
   for (std::size_t i = 0; i < ros2.size(); ++i) {
     const auto& j = ros2[i];

@@ -106,6 +106,21 @@ struct RecordDecl {
   bool critical = false;
 };
 
+/// `security`: DDS Security files, as written (resolved by framework/security against --security
+/// DIR or the data search path; "" : the default of `rsoi security init`'s layout).
+struct SecurityProcessDecl {
+  std::string certificate;
+  std::string private_key;
+  std::string permissions;
+};
+struct SecurityDecl {
+  bool present = false;
+  std::string identity_ca;
+  std::string permissions_ca;
+  std::string governance;
+  std::map<std::string, SecurityProcessDecl> processes;
+};
+
 /// One entry of `ros2`: a port on a ROS 2 topic that has no RSOI peer. The direction is the
 /// port's: an output is published, an input subscribed.
 struct Ros2EndpointDecl {
@@ -142,6 +157,7 @@ struct Manifest {
   std::string output_dir;  ///< "" when unset
   RecordDecl record;
   std::vector<Ros2EndpointDecl> ros2;
+  SecurityDecl security;
 
   const InstanceDecl* FindInstance(std::string_view id) const;
   std::vector<std::string> InstanceIds() const;

@@ -424,6 +424,19 @@ struct Checker {
     }
   }
 
+  /// security.processes: each a process of the manifest ("default" for instances without one).
+  void Security() {
+    std::vector<std::string> processes = m.Processes();
+    if (processes.empty() ||
+        std::any_of(m.instances.begin(), m.instances.end(), [](const InstanceDecl& i) { return i.process.empty(); }))
+      processes.push_back("default");
+    for (const auto& [name, files] : m.security.processes) {
+      if (std::find(processes.begin(), processes.end(), name) != processes.end()) continue;
+      Fail("/security/processes/" + name,
+           "unknown process " + Quote(name) + DidYouMean(name, processes) + "; processes: " + QuotedList(processes));
+    }
+  }
+
   void Clock() {
     if (m.clock == ClockKind::kSim && !m.duration_s && !options.duration_s) {
       Fail("",
@@ -446,6 +459,7 @@ std::optional<ValidatedDeployment> CheckSemantics(Manifest manifest, PluginRegis
   check.Triggered(triggers);
   std::string mode = check.Modes();
   check.Record();
+  check.Security();
   check.Clock();
   if (out.size() != before) return std::nullopt;
 
