@@ -10,6 +10,7 @@ gtest_discover_tests(rsoi_cli_test DISCOVERY_MODE PRE_TEST WORKING_DIRECTORY ${P
 add_subdirectory(teleoperation)
 add_subdirectory(teleoperation_model_based)  # Controllers I and II beside position_position (Ch. 3)
 add_subdirectory(multiprocess)
+add_subdirectory(security)  # DDS Security: rsoi security init, secured runs, refused participants
 
 # Palpation trials and the offline tissue-model validation (rsoi-tissue-validate).
 add_subdirectory(palpation_trials)
