@@ -1,7 +1,10 @@
 // DDS transport timing (Google Benchmark), run by hand or by dds_vs_ddsperf.sh, never by ctest:
 //   DdsWrenchRoundTrip/H    a Wrench to a pong process and back, through the RemoteWriter /
 //                           RemoteReader the ports use (p50/p99 counters in microseconds); H:
-//                           inline (written by the caller) or thread (by the publisher thread)
+//                           inline (written by the caller) or thread (by the publisher thread);
+//                           secured: thread, both participants with DDS Security (the identities
+//                           ping and pong of $RSOI_BENCH_SECURITY, which dds_vs_ddsperf.sh makes
+//                           with `rsoi security init tests/bench/dds_bench_secure.json`)
 //   IntraWrenchRoundTrip    the same round trip through two intra-process channels
 //   Ros2PoseRoundTrip/H     a Pose over the ROS 2 endpoints (PoseStamped, CDR) to the simulated
 //                           dVRK (tests/peers/crtk_psm_peer --echo, native Cyclone C) and back
@@ -15,7 +18,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -39,16 +44,31 @@ std::int64_t SteadyNs() {
 
 std::string Partition() { return "bench." + std::to_string(getpid()); }
 
+/// The identity `process` of the security directory in $RSOI_BENCH_SECURITY (its permissions
+/// grant partition "bench.secured"), or nothing when unset.
+std::optional<ParticipantSecurity> BenchSecurity(const std::string& process) {
+  const char* dir = std::getenv("RSOI_BENCH_SECURITY");
+  if (dir == nullptr || *dir == '\0') return std::nullopt;
+  const std::string d = dir;
+  return ParticipantSecurity{d + "/identity_ca.cert.pem",    d + "/" + process + "/cert.pem",
+                             d + "/" + process + "/key.pem", d + "/permissions_ca.cert.pem",
+                             d + "/governance.p7s",          d + "/" + process + "/permissions.p7s"};
+}
+constexpr const char* kSecuredPartition = "bench.secured";
+
 QosDecl Reliable() { return QosDecl{}; }
 
 /// A child process running this binary in a peer role; killed on destruction.
 class Peer {
  public:
-  Peer(const char* role, const std::string& partition, Handoff handoff = Handoff::kThread) {
+  Peer(const char* role, const std::string& partition, Handoff handoff = Handoff::kThread, bool secured = false) {
     pid_ = fork();
     if (pid_ == 0) {
       execl("/proc/self/exe", "rsoi_dds_bench", role, partition.c_str(),
-            handoff == Handoff::kThread ? "thread" : "inline", static_cast<char*>(nullptr));
+            secured                       ? "secured"
+            : handoff == Handoff::kThread ? "thread"
+                                          : "inline",
+            static_cast<char*>(nullptr));
       _exit(127);
     }
   }
@@ -89,10 +109,16 @@ void Report(benchmark::State& state, const LatencyHistogram& h) {
   state.counters["max_us"] = static_cast<double>(h.max()) * 1e-3;
 }
 
-void DdsWrenchRoundTrip(benchmark::State& state, Handoff handoff) {
-  const std::string part = Partition();
-  Peer pong("--pong", part, handoff);
-  auto t = CreateDdsTransport(kDomain, part, handoff);
+void DdsWrenchRoundTrip(benchmark::State& state, Handoff handoff, bool secured) {
+  const std::optional<ParticipantSecurity> security = secured ? BenchSecurity("ping") : std::nullopt;
+  if (secured && !security) {
+    state.SkipWithError(
+        "set RSOI_BENCH_SECURITY to a directory of `rsoi security init tests/bench/dds_bench_secure.json`");
+    return;
+  }
+  const std::string part = secured ? kSecuredPartition : Partition();
+  Peer pong("--pong", part, handoff, secured);
+  auto t = CreateDdsTransport(kDomain, part, handoff, security ? &*security : nullptr);
   auto w = t->CreateWriter("bench/ping", "rsoi.msg.Wrench", 1, Reliable());
   auto r = t->CreateReader("bench/pong", "rsoi.msg.Wrench", 1, Reliable());
   TimeNs now = 0;
@@ -125,11 +151,17 @@ void DdsWrenchRoundTrip(benchmark::State& state, Handoff handoff) {
 }
 // "inline": both ends write from the calling thread (the sim clock's way, and every write before
 // the publisher threads); "thread": through each side's publisher thread (the real clock's way).
-BENCHMARK_CAPTURE(DdsWrenchRoundTrip, inline, Handoff::kInline)
+BENCHMARK_CAPTURE(DdsWrenchRoundTrip, inline, Handoff::kInline, false)
     ->UseManualTime()
     ->Iterations(20000)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(DdsWrenchRoundTrip, thread, Handoff::kThread)
+BENCHMARK_CAPTURE(DdsWrenchRoundTrip, thread, Handoff::kThread, false)
+    ->UseManualTime()
+    ->Iterations(20000)
+    ->Unit(benchmark::kMicrosecond);
+// "secured": as "thread", both participants authenticated and every sample encrypted (AES-GCM,
+// the governance of `rsoi security init`); against "thread" it is the cost of DDS Security.
+BENCHMARK_CAPTURE(DdsWrenchRoundTrip, secured, Handoff::kThread, true)
     ->UseManualTime()
     ->Iterations(20000)
     ->Unit(benchmark::kMicrosecond);
@@ -276,8 +308,9 @@ BENCHMARK(DdsCloudOneWay)->Arg(8000)->Arg(100000)->UseManualTime()->Iterations(2
 volatile sig_atomic_t g_stop = 0;
 extern "C" void OnTerm(int) { g_stop = 1; }
 
-int Pong(const std::string& part, Handoff handoff) {
-  auto t = CreateDdsTransport(kDomain, part, handoff);
+int Pong(const std::string& part, Handoff handoff, bool secured) {
+  const std::optional<ParticipantSecurity> security = secured ? BenchSecurity("pong") : std::nullopt;
+  auto t = CreateDdsTransport(kDomain, part, handoff, security ? &*security : nullptr);
   auto r = t->CreateReader("bench/ping", "rsoi.msg.Wrench", 1, Reliable());
   auto w = t->CreateWriter("bench/pong", "rsoi.msg.Wrench", 1, Reliable());
   TimeNs now = 0;
@@ -317,8 +350,9 @@ int CloudEcho(const std::string& part) {
 int main(int argc, char** argv) {
   if (argc == 4 && (std::strcmp(argv[1], "--pong") == 0 || std::strcmp(argv[1], "--cloud-echo") == 0)) {
     signal(SIGTERM, OnTerm);
-    const Handoff handoff = std::strcmp(argv[3], "thread") == 0 ? Handoff::kThread : Handoff::kInline;
-    return std::strcmp(argv[1], "--pong") == 0 ? Pong(argv[2], handoff) : CloudEcho(argv[2]);
+    const bool secured = std::strcmp(argv[3], "secured") == 0;
+    const Handoff handoff = secured || std::strcmp(argv[3], "thread") == 0 ? Handoff::kThread : Handoff::kInline;
+    return std::strcmp(argv[1], "--pong") == 0 ? Pong(argv[2], handoff, secured) : CloudEcho(argv[2]);
   }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

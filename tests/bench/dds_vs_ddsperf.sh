@@ -25,6 +25,14 @@ ddsperf -D 10 -i $domain ping size $size waitset >"$tmp/ping.txt" 2>&1 || true
 kill $pong 2>/dev/null || true
 wait $pong 2>/dev/null || true
 
+# The secured round trip: a CA, the identities ping and pong and their permissions, made for the
+# bench's two topics by rsoi itself (skipped without the rsoi binary and test plugins).
+if [ -x "$build/bin/rsoi" ] && [ -d "$build/test_plugins" ]; then
+  "$build/bin/rsoi" security init "$here/dds_bench_secure.json" --out "$tmp/security" \
+    --plugin-path "$build/test_plugins" >/dev/null
+  export RSOI_BENCH_SECURITY="$tmp/security"
+fi
+
 "$bench" --benchmark_format=json --benchmark_out="$tmp/ours.json" --benchmark_out_format=json >/dev/null
 
 python3 - "$tmp/ping.txt" "$tmp/ours.json" $size <<'PY'
@@ -54,6 +62,10 @@ for h in ("inline", "thread"):
         print(f"  [{h}] rsoi ROS 2 (Pose) to the simulated dVRK {ros['p50_us']:9.2f} {ros['p99_us']:9.2f}")
         print(f"  [{h}] ratio ROS 2 / rsoi DDS                 {ros['p50_us'] / dds['p50_us']:9.2f} {ros['p99_us'] / dds['p99_us']:9.2f}   (target p50 <= 1.2)")
         print(f"  [{h}] ratio ROS 2 / ddsperf                  {ros['p50_us'] / p50:9.2f} {ros['p99_us'] / p99:9.2f}")
+th, sec = get("DdsWrenchRoundTrip/thread"), get("DdsWrenchRoundTrip/secured")
+if th and sec and "p50_us" in sec:
+    print(f"  [secured] rsoi DDS ports, DDS Security        {sec['p50_us']:9.2f} {sec['p99_us']:9.2f}")
+    print(f"  security overhead, secured / thread          {sec['p50_us'] / th['p50_us']:9.2f} {sec['p99_us'] / th['p99_us']:9.2f}")
 th, il = get("DdsWrenchRoundTrip/thread"), get("DdsWrenchRoundTrip/inline")
 if th and il:
     print(f"  publisher thread / inline, DDS                 {th['p50_us'] / il['p50_us']:9.2f} {th['p99_us'] / il['p99_us']:9.2f}")
