@@ -81,7 +81,10 @@ void Wiring::WireConnections(Component& runtime, const std::string& process, con
   const Manifest& m = v_.manifest;
   domain_id_ = network.domain_id.value_or(m.domain_id);
   partition_ = network.partition.value_or(m.partition);
-  if (network.security) identity_ = network.security->certificate;
+  if (network.security) {
+    identity_ = network.security->certificate;
+    permissions_ = network.security->permissions;
+  }
   if (NeedsTransport(v_, process)) {
     try {
       transport_ = CreateDdsTransport(domain_id_, partition_, HandoffFor(m.clock),
@@ -161,7 +164,15 @@ void Wiring::WireRemote(const ConnectionDecl& c, bool from_local, bool to_local)
       PortAccess::BindReader(*in, reader, MaxAge(c.max_age_s, c.qos_spec));
     }
   } catch (const std::runtime_error& e) {
-    throw SetupError(Error(m.file, c.Pointer() + "/topic", e.what()));
+    std::string why = e.what();
+    // DDS Security refuses an endpoint its permissions do not grant: say which grant is missing.
+    if (!permissions_.empty() && why.find("Not Allowed By Security") != std::string::npos) {
+      why += "; " + permissions_ + " grants no " +
+             (from_local && !remote_writer_of_[c.index] ? "publication" : "subscription") + " of " + Quote(c.topic) +
+             " in partition " + Quote(partition_) + " on domain " + std::to_string(domain_id_) +
+             " (rsoi security init --domain-id/--partition writes permissions for the ones this run uses)";
+    }
+    throw SetupError(Error(m.file, c.Pointer() + "/topic", why));
   }
 }
 

@@ -76,6 +76,7 @@ class Wiring {
   int domain_id_ = 0;
   std::string partition_;
   std::string identity_;
+  std::string permissions_;
   std::unique_ptr<RemoteTransport> transport_;  // before every remote end, destroyed after them
   std::vector<std::unique_ptr<RemoteWriter>> remote_writers_;
   std::map<std::string, RemoteWriter*> writer_by_port_topic_;  // "inst.port@topic"

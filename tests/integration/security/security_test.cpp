@@ -256,6 +256,20 @@ TEST(Security, ExpiredForeignAndMissingFilesAreRefusedByRsoiNamingTheFile) {
     return Slurp(log);
   };
 
+  // A run in a partition the permissions do not grant: Cyclone refuses the endpoint, rsoi says why.
+  {
+    const fs::path plog = dir / "partition.log";
+    EXPECT_EQ(RunToEnd(RunArgs("robot", dir / "partition", 75, "wrong.partition", 1.0, sec), plog), 1);
+    const std::string text = Slurp(plog);
+    EXPECT_NE(text.find(kManifest + ": /connections/0/topic: cannot create a DDS "), std::string::npos) << text;
+    EXPECT_NE(text.find("Not Allowed By Security; " + (sec / "robot/permissions.p7s").string() +
+                        " grants no subscription of \"rsoi/robot/servo_cp\" in partition \"wrong.partition\" on "
+                        "domain 75 (rsoi security init --domain-id/--partition writes permissions for the ones this "
+                        "run uses)\n"),
+              std::string::npos)
+        << text;
+  }
+
   // An identity whose validity ended yesterday (valid from 10 days ago for 9).
   ASSERT_EQ(RunToEnd({"security", "issue", kManifest, "--out", sec.string(), "--process", "robot", "--domain-id", "75",
                       "--partition", part, "--backdate", "10", "--days", "9"},
