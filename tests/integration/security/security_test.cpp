@@ -119,6 +119,12 @@ TEST(Security, InitWritesTheCaIdentitiesAndPermissionsDerivedFromTheManifest) {
   EXPECT_EQ(subscribe.find("measured_cp"), std::string::npos) << robot;
   EXPECT_NE(publish.find("<partition>p.init</partition>"), std::string::npos);
   EXPECT_NE(publish.find("<topic>rsoi/runtime/mode_request</topic>"), std::string::npos);
+  // Its ROS 2 publication: rt/..., in the default partition (a block without partitions).
+  const std::size_t ros2 = robot.find("<topic>rt/robot/arm_status</topic>");
+  ASSERT_NE(ros2, std::string::npos) << robot;
+  EXPECT_EQ(robot.rfind("<publish>", ros2), robot.rfind("<publish>"));
+  EXPECT_EQ(robot.find("<partitions>", ros2), std::string::npos) << robot;
+  EXPECT_EQ(Slurp(dir / "sec/vision/permissions.xml").find("rt/"), std::string::npos);
   const std::string monitor = Slurp(dir / "sec/monitor/permissions.xml");
   EXPECT_EQ(monitor.find("servo_cp"), std::string::npos) << monitor;
 
@@ -160,6 +166,10 @@ TEST(Security, TheSplitRunsSecuredAcrossTwoProcesses) {
   const json v = Summary(dir / "vision");
   EXPECT_EQ(r["dds"]["security"]["identity"], fs::absolute(dir / "sec/robot/cert.pem").lexically_normal().string());
   EXPECT_EQ(v["dds"]["security"]["identity"], fs::absolute(dir / "sec/vision/cert.pem").lexically_normal().string());
+  // The mode bus and the ROS 2 participant were made secured too (their topics granted).
+  EXPECT_EQ(r["mode"], "follow");
+  EXPECT_GT(r["ros2"]["endpoints"][0]["written"].get<int>(), 100);
+  EXPECT_EQ(r["ros2"]["endpoints"][0]["write_errors"], 0);
   // Commands reach the robot, its positions reach the vision side (after the handshake).
   EXPECT_GT(Connection(r, "arm.target")["read"].get<int>(), 100);
   EXPECT_GT(Connection(v, "position_log.in")["read"].get<int>(), 100);
