@@ -98,7 +98,9 @@ std::unique_ptr<Deployment> Deployment::Create(ValidatedDeployment validated, Ru
   const bool dds = !m.ros2.empty() || std::any_of(m.connections.begin(), m.connections.end(),
                                                   [](const auto& c) { return c.transport == Transport::kDds; });
   if ((m.security.present || d->options_.security_dir) && dds)
-    network.security = security::Resolve(m, process, d->options_.security_dir.value_or(""));
+    network.security =
+        security::Resolve(m, process, d->options_.security_dir.value_or(""), network.domain_id.value_or(m.domain_id),
+                          network.partition.value_or(m.partition));
   d->wiring_ = std::make_unique<Wiring>(d->v_, d->local_, d->modes_->ports(), process, network);
   Deployment* self = d.get();
   d->recording_ = StartRecording(d->v_, d->local_, d->options_, d->output_dir_, [self](const std::string& what) {

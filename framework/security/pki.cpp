@@ -224,7 +224,7 @@ void CheckKey(const fs::path& cert, const fs::path& key) {
   }
 }
 
-void CheckSigned(const fs::path& ca, const fs::path& signed_file) {
+std::string CheckSigned(const fs::path& ca, const fs::path& signed_file) {
   CheckDates(ca, "permissions CA");
   Cert ca_c = LoadCert(ca, "permissions CA");
   Bio in = OpenRead(signed_file, "signed document");
@@ -234,12 +234,15 @@ void CheckSigned(const fs::path& ca, const fs::path& signed_file) {
   if (!p7) throw PkiError("signed document " + signed_file.string() + ": not an S/MIME signed document" + SslReason());
   Store store(X509_STORE_new());
   X509_STORE_add_cert(store.get(), ca_c.get());
-  Bio sink(BIO_new(BIO_s_null()));
-  if (PKCS7_verify(p7.get(), nullptr, store.get(), content, sink.get(), PKCS7_TEXT) != 1) {
+  Bio text(BIO_new(BIO_s_mem()));
+  if (PKCS7_verify(p7.get(), nullptr, store.get(), content, text.get(), PKCS7_TEXT) != 1) {
     const std::string why = SslReason();
     throw PkiError("signed document " + signed_file.string() + " is not signed by the permissions CA " + ca.string() +
                    " (edited after signing, or signed by another CA; re-sign with `rsoi security sign`)" + why);
   }
+  char* data = nullptr;
+  const long n = BIO_get_mem_data(text.get(), &data);
+  return std::string(data, static_cast<std::size_t>(n));
 }
 
 }  // namespace rsoi::framework::security

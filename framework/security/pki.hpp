@@ -54,7 +54,7 @@ void CheckDates(const std::filesystem::path& cert, const std::string& what);
 void CheckIssued(const std::filesystem::path& ca, const std::filesystem::path& cert);
 /// Throws unless `key` is the private key of `cert`.
 void CheckKey(const std::filesystem::path& cert, const std::filesystem::path& key);
-/// Throws unless `signed_file` is an S/MIME document signed by `ca`.
-void CheckSigned(const std::filesystem::path& ca, const std::filesystem::path& signed_file);
+/// Throws unless `signed_file` is an S/MIME document signed by `ca`; returns the signed text.
+std::string CheckSigned(const std::filesystem::path& ca, const std::filesystem::path& signed_file);
 
 }  // namespace rsoi::framework::security

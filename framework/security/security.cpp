@@ -3,7 +3,10 @@
 // secured run.
 #include "security/security.hpp"
 
+#include <fnmatch.h>
+
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <ostream>
 #include <set>
@@ -90,6 +93,48 @@ void IssueOne(const ValidatedDeployment& v, const std::string& identity, const I
   const fs::path dir = o.out / identity;
   IssueCertificate(o.out / kIdentityCa, o.out / kCaKey, identity, o.validity, dir / "cert.pem", dir / "key.pem");
   WritePermissions(v, identity, o, log);
+}
+
+/// The texts of every <tag>...</tag> in `xml` (the documents are simple; no XML parser needed for
+/// a plausibility check, Cyclone parses them properly afterwards).
+std::vector<std::string> Elements(const std::string& xml, const std::string& tag) {
+  std::vector<std::string> out;
+  const std::string open = "<" + tag + ">";
+  const std::string close = "</" + tag + ">";
+  for (std::size_t at = xml.find(open); at != std::string::npos; at = xml.find(open, at + 1)) {
+    const std::size_t begin = at + open.size();
+    const std::size_t end = xml.find(close, begin);
+    if (end == std::string::npos) break;
+    std::string v = xml.substr(begin, end - begin);
+    v.erase(0, v.find_first_not_of(" \t\r\n"));
+    v.erase(v.find_last_not_of(" \t\r\n") + 1);
+    out.push_back(v);
+  }
+  return out;
+}
+
+/// Whether a document's <domains> name `domain` (an <id>, or an <id_range> of <min> and <max>).
+bool GrantsDomain(const std::string& xml, int domain) {
+  const std::string d = std::to_string(domain);
+  for (const auto& id : Elements(xml, "id")) {
+    if (id == d) return true;
+  }
+  for (const auto& range : Elements(xml, "id_range")) {
+    const auto lo = Elements(range, "min");
+    const auto hi = Elements(range, "max");
+    const long min = lo.empty() ? 0 : std::atol(lo.front().c_str());
+    const long max = hi.empty() ? 232 : std::atol(hi.front().c_str());
+    if (domain >= min && domain <= max) return true;
+  }
+  return false;
+}
+
+/// Whether a permissions document names `partition` (a <partition> pattern matching it).
+bool GrantsPartition(const std::string& xml, const std::string& partition) {
+  for (const auto& p : Elements(xml, "partition")) {
+    if (fnmatch(p.c_str(), partition.c_str(), 0) == 0) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -246,7 +291,8 @@ void Sign(const fs::path& dir, std::ostream& log) {
   }
 }
 
-ParticipantSecurity Resolve(const Manifest& m, const std::string& process, const std::string& dir) {
+ParticipantSecurity Resolve(const Manifest& m, const std::string& process, const std::string& dir, int domain_id,
+                            const std::string& partition) {
   const std::string id = IdentityName(process);
   const SecurityDecl& s = m.security;
   const auto it = s.processes.find(id);
@@ -312,8 +358,26 @@ ParticipantSecurity Resolve(const Manifest& m, const std::string& process, const
   };
   check(&out.certificate, [&] { CheckIssued(out.identity_ca, out.certificate); });
   check(&out.private_key, [&] { CheckKey(out.certificate, out.private_key); });
-  check(&out.governance, [&] { CheckSigned(out.permissions_ca, out.governance); });
-  check(&out.permissions, [&] { CheckSigned(out.permissions_ca, out.permissions); });
+  const std::string hint =
+      " (the run's: --domain-id/--partition, else the manifest's; `rsoi security init` with "
+      "--domain-id/--partition writes documents for them)";
+  check(&out.governance, [&] {
+    const std::string text = CheckSigned(out.permissions_ca, out.governance);
+    if (!GrantsDomain(text, domain_id))
+      throw PkiError("the signed governance " + out.governance + " has no rule for domain " +
+                     std::to_string(domain_id) + hint);
+  });
+  check(&out.permissions, [&] {
+    const std::string text = CheckSigned(out.permissions_ca, out.permissions);
+    if (!GrantsDomain(text, domain_id))
+      throw PkiError("the signed permissions " + out.permissions + " grant nothing on domain " +
+                     std::to_string(domain_id) + hint);
+    // (A document without partitions grants the default partition only: Cyclone refuses RSOI's
+    // endpoints then, and the wiring says which.)
+    if (!Elements(text, "partition").empty() && !GrantsPartition(text, partition))
+      throw PkiError("the signed permissions " + out.permissions + " grant nothing in partition " + Quote(partition) +
+                     hint);
+  });
   return out;
 }
 

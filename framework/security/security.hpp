@@ -63,9 +63,11 @@ void Sign(const std::filesystem::path& dir, std::ostream& log);
 
 /// The files of `process` (relative paths against `dir`, else the data search path), checked
 /// as Cyclone would check them — files present, certificates current and issued by the CA, key
-/// matching, documents signed by the permissions CA — so a bad file is named here with what is
+/// matching, documents signed by the permissions CA, the run's `domain_id` in the governance and
+/// the permissions, its `partition` in the permissions — so a bad file is named here with what is
 /// wrong, not as a DDS return code. Throws SetupError with the manifest's file and the pointer of
 /// the field (or of /security when it is the default).
-ParticipantSecurity Resolve(const Manifest& m, const std::string& process, const std::string& dir);
+ParticipantSecurity Resolve(const Manifest& m, const std::string& process, const std::string& dir, int domain_id,
+                            const std::string& partition);
 
 }  // namespace rsoi::framework::security

@@ -266,18 +266,45 @@ TEST(Security, ExpiredForeignAndMissingFilesAreRefusedByRsoiNamingTheFile) {
     return Slurp(log);
   };
 
-  // A run in a partition the permissions do not grant: Cyclone refuses the endpoint, rsoi says why.
+  // A run on a domain or in a partition the documents do not grant.
+  std::string log;
   {
+    const fs::path dlog = dir / "domain.log";
+    EXPECT_EQ(RunToEnd(RunArgs("robot", dir / "domain", 76, part, 1.0, sec), dlog), 1);
+    log = Slurp(dlog);
+    EXPECT_NE(log.find(kManifest + ": the signed governance " + (sec / "governance.p7s").string() +
+                       " has no rule for domain 76 (the run's: --domain-id/--partition, else the manifest's; `rsoi "
+                       "security init` with --domain-id/--partition writes documents for them)\n"),
+              std::string::npos)
+        << log;
     const fs::path plog = dir / "partition.log";
     EXPECT_EQ(RunToEnd(RunArgs("robot", dir / "partition", 75, "wrong.partition", 1.0, sec), plog), 1);
-    const std::string text = Slurp(plog);
-    EXPECT_NE(text.find(kManifest + ": /connections/0/topic: cannot create a DDS "), std::string::npos) << text;
-    EXPECT_NE(text.find("Not Allowed By Security; " + (sec / "robot/permissions.p7s").string() +
-                        " grants no subscription of \"rsoi/robot/servo_cp\" in partition \"wrong.partition\" on "
-                        "domain 75 (rsoi security init --domain-id/--partition writes permissions for the ones this "
-                        "run uses)\n"),
+    log = Slurp(plog);
+    EXPECT_NE(log.find(kManifest + ": the signed permissions " + (sec / "robot/permissions.p7s").string() +
+                       " grant nothing in partition \"wrong.partition\" (the run's"),
               std::string::npos)
-        << text;
+        << log;
+  }
+
+  // Permissions edited (and re-signed) to drop the robot's servo_cp: Cyclone refuses the reader,
+  // rsoi says which grant is missing.
+  {
+    std::string xml = Slurp(sec / "robot/permissions.xml");
+    const std::string topic = "<topic>rsoi/robot/servo_cp</topic>";
+    ASSERT_NE(xml.find(topic), std::string::npos);
+    xml.erase(xml.find(topic), topic.size());
+    std::ofstream(sec / "robot/permissions.xml") << xml;
+    ASSERT_EQ(RunToEnd({"security", "sign", sec.string()}, dir / "sign.log"), 0) << Slurp(dir / "sign.log");
+    const fs::path elog = dir / "edited_permissions.log";
+    EXPECT_EQ(RunToEnd(RunArgs("robot", dir / "edited_permissions", 75, part, 1.0, sec), elog), 1);
+    log = Slurp(elog);
+    EXPECT_NE(log.find(kManifest + ": /connections/0/topic: cannot create "), std::string::npos) << log;
+    EXPECT_NE(log.find("Not Allowed By Security; " + (sec / "robot/permissions.p7s").string() +
+                       " grants no subscription of \"rsoi/robot/servo_cp\" in partition \"" + part +
+                       "\" on domain 75 (rsoi security init --domain-id/--partition writes permissions for the ones "
+                       "this run uses)\n"),
+              std::string::npos)
+        << log;
   }
 
   // An identity whose validity ended yesterday (valid from 10 days ago for 9).
@@ -286,7 +313,7 @@ TEST(Security, ExpiredForeignAndMissingFilesAreRefusedByRsoiNamingTheFile) {
                      dir / "issue.log"),
             0)
       << Slurp(dir / "issue.log");
-  std::string log = refused("expired");
+  log = refused("expired");
   EXPECT_NE(log.find(kManifest + ": identity certificate " + robot_cert + " expired on "), std::string::npos) << log;
 
   // An identity of another deployment's CA.
