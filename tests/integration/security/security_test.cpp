@@ -175,6 +175,21 @@ TEST(Security, TheSplitRunsSecuredAcrossTwoProcesses) {
   EXPECT_GT(Connection(v, "position_log.in")["read"].get<int>(), 100);
 }
 
+TEST(Security, ASecuritySectionSecuresTheRunWithoutTheFlagFindingFilesBesideTheManifest) {
+  const fs::path dir = Temp("section");
+  const std::string part = Partition("section");
+  Init(dir / "sec", 77, part, dir / "init.log");
+  json m = json::parse(std::ifstream(kManifest));
+  m["security"] = json::object();  // every file at its default, beside the manifest
+  const fs::path manifest = dir / "sec" / "deployment.json";
+  std::ofstream(manifest) << m.dump(2);
+  std::vector<std::string> args = RunArgs("robot", dir / "robot", 77, part, 1.0, "");
+  args[1] = manifest.string();
+  ASSERT_EQ(RunToEnd(args, dir / "robot.log"), 0) << Slurp(dir / "robot.log");
+  EXPECT_EQ(Summary(dir / "robot")["dds"]["security"]["identity"],
+            fs::absolute(dir / "sec/robot/cert.pem").lexically_normal().string());
+}
+
 /// A plain (unauthenticated) participant beside a robot run on `domain`: what it read of the
 /// robot's position, and what the robot read of its commands.
 struct Intrusion {
