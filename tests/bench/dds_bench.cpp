@@ -8,6 +8,7 @@
 //   IntraWrenchRoundTrip    the same round trip through two intra-process channels
 //   Ros2PoseRoundTrip/H     a Pose over the ROS 2 endpoints (PoseStamped, CDR) to the simulated
 //                           dVRK (tests/peers/crtk_psm_peer --echo, native Cyclone C) and back
+//   DdsCloudOneWaySecured/N the same between secured participants
 //   DdsCloudOneWay/N        a point cloud of N points (xyz, normals, rgb, row, col) to another
 //                           process: write -> taken and converted on the other side (steady clock,
 //                           shared by processes on one host)
@@ -305,6 +306,48 @@ void DdsCloudOneWay(benchmark::State& state) {
 }
 BENCHMARK(DdsCloudOneWay)->Arg(8000)->Arg(100000)->UseManualTime()->Iterations(200)->Unit(benchmark::kMicrosecond);
 
+// The same one way with both participants secured (every fragment of the cloud encrypted).
+void DdsCloudOneWaySecured(benchmark::State& state) {
+  const std::optional<ParticipantSecurity> security = BenchSecurity("ping");
+  if (!security) {
+    state.SkipWithError("set RSOI_BENCH_SECURITY (dds_vs_ddsperf.sh grants the cloud topics)");
+    return;
+  }
+  Peer echo("--cloud-echo", kSecuredPartition, Handoff::kThread, true);
+  auto t = CreateDdsTransport(kDomain, kSecuredPartition, Handoff::kThread, &*security);
+  auto w = t->CreateWriter("bench/cloud", "rsoi.msg.PointCloud", 1, Reliable());
+  auto r = t->CreateReader("bench/cloud_latency", "rsoi.msg.Vector3", 1, Reliable());
+  TimeNs now = 0;
+  r->SetClock(&now);
+  WaitMatched(*r, *w);
+  msg::PointCloud cloud = Cloud(static_cast<std::size_t>(state.range(0)));
+  msg::Vector3 latency;
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  LatencyHistogram h;
+  std::uint64_t seq = 0;
+  for (auto _ : state) {
+    cloud.header.seq = ++seq;
+    cloud.header.stamp_ns = SteadyNs();
+    w->Push(&cloud, 0);
+    do {
+      if (!Spin(*r, latency, SteadyNs() + 2'000'000'000)) {
+        state.SkipWithError("no answer within 2 s");
+        return;
+      }
+    } while (latency.header.seq != seq);
+    const auto one_way = static_cast<std::int64_t>(latency.value.x());
+    h.Record(one_way);
+    state.SetIterationTime(static_cast<double>(one_way) * 1e-9);
+  }
+  Report(state, h);
+}
+BENCHMARK(DdsCloudOneWaySecured)
+    ->Arg(8000)
+    ->Arg(100000)
+    ->UseManualTime()
+    ->Iterations(200)
+    ->Unit(benchmark::kMicrosecond);
+
 volatile sig_atomic_t g_stop = 0;
 extern "C" void OnTerm(int) { g_stop = 1; }
 
@@ -327,8 +370,9 @@ int Pong(const std::string& part, Handoff handoff, bool secured) {
   return 0;
 }
 
-int CloudEcho(const std::string& part) {
-  auto t = CreateDdsTransport(kDomain, part);
+int CloudEcho(const std::string& part, bool secured) {
+  const std::optional<ParticipantSecurity> security = secured ? BenchSecurity("pong") : std::nullopt;
+  auto t = CreateDdsTransport(kDomain, part, Handoff::kThread, security ? &*security : nullptr);
   auto r = t->CreateReader("bench/cloud", "rsoi.msg.PointCloud", 1, Reliable());
   auto w = t->CreateWriter("bench/cloud_latency", "rsoi.msg.Vector3", 1, Reliable());
   TimeNs now = 0;
@@ -352,7 +396,7 @@ int main(int argc, char** argv) {
     signal(SIGTERM, OnTerm);
     const bool secured = std::strcmp(argv[3], "secured") == 0;
     const Handoff handoff = secured || std::strcmp(argv[3], "thread") == 0 ? Handoff::kThread : Handoff::kInline;
-    return std::strcmp(argv[1], "--pong") == 0 ? Pong(argv[2], handoff, secured) : CloudEcho(argv[2]);
+    return std::strcmp(argv[1], "--pong") == 0 ? Pong(argv[2], handoff, secured) : CloudEcho(argv[2], secured);
   }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

@@ -30,6 +30,14 @@ wait $pong 2>/dev/null || true
 if [ -x "$build/bin/rsoi" ] && [ -d "$build/test_plugins" ]; then
   "$build/bin/rsoi" security init "$here/dds_bench_secure.json" --out "$tmp/security" \
     --plugin-path "$build/test_plugins" >/dev/null
+  # The cloud bench's two topics are no manifest connection: grant them by editing the
+  # permissions and re-signing them, as a deployment would after a hand edit.
+  # bench/cloud goes the way of bench/ping (ping -> pong), bench/cloud_latency that of bench/pong.
+  for p in ping pong; do
+    sed -i -e 's|<topic>bench/ping</topic>|&<topic>bench/cloud</topic>|' \
+      -e 's|<topic>bench/pong</topic>|&<topic>bench/cloud_latency</topic>|' "$tmp/security/$p/permissions.xml"
+  done
+  "$build/bin/rsoi" security sign "$tmp/security" >/dev/null
   export RSOI_BENCH_SECURITY="$tmp/security"
 fi
 
@@ -76,4 +84,8 @@ for n in (8000, 100000):
     b = ours.get(f"DdsCloudOneWay/{n}/iterations:200/manual_time")
     if b:
         print(f"  point cloud {n:>6} points, one way  p50 {b['p50_us']:9.1f}  p99 {b['p99_us']:9.1f}")
+    s = ours.get(f"DdsCloudOneWaySecured/{n}/iterations:200/manual_time")
+    if b and s and "p50_us" in s:
+        print(f"  [secured]   {n:>6} points, one way  p50 {s['p50_us']:9.1f}  p99 {s['p99_us']:9.1f}"
+              f"   secured / plain {s['p50_us'] / b['p50_us']:.2f} {s['p99_us'] / b['p99_us']:.2f}")
 PY
