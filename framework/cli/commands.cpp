@@ -168,6 +168,7 @@ int Run(const RunArgs& args, const CommonOptions& common, std::ostream& out, std
     ro.domain_id = args.domain_id;
     ro.partition = args.partition;
     ro.wait_peers_s = args.wait_peers_s;
+    ro.security_dir = args.security;
     if (args.record || args.record_compression || args.record_chunk_kib || args.record_critical) {
       RecordOptions rec;  // on top of the manifest's record section, if any
       rec.path = args.record.value_or("");

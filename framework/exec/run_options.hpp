@@ -40,6 +40,10 @@ struct RunOptions {
   /// A split deployment: seconds to wait, once configured and active, for the other processes to
   /// be too before the clock starts (`rsoi run --wait-peers`; 0: start at once).
   double wait_peers_s = 60.0;
+  /// `--security DIR`: secure the DDS participants with the files of `rsoi security init` in DIR
+  /// (the manifest's `security` paths relative to it). Unset: secured only when the manifest has a
+  /// `security` section.
+  std::optional<std::string> security_dir;
   /// Record every output port that feeds a connection to this MCAP file (`rsoi run --record`).
   std::optional<RecordOptions> record;
   /// Serve the live view (`rsoi run --serve`).

@@ -1,10 +1,14 @@
 // DDS transport timing (Google Benchmark), run by hand or by dds_vs_ddsperf.sh, never by ctest:
 //   DdsWrenchRoundTrip/H    a Wrench to a pong process and back, through the RemoteWriter /
 //                           RemoteReader the ports use (p50/p99 counters in microseconds); H:
-//                           inline (written by the caller) or thread (by the publisher thread)
+//                           inline (written by the caller) or thread (by the publisher thread);
+//                           secured: thread, both participants with DDS Security (the identities
+//                           ping and pong of $RSOI_BENCH_SECURITY, which dds_vs_ddsperf.sh makes
+//                           with `rsoi security init tests/bench/dds_bench_secure.json`)
 //   IntraWrenchRoundTrip    the same round trip through two intra-process channels
 //   Ros2PoseRoundTrip/H     a Pose over the ROS 2 endpoints (PoseStamped, CDR) to the simulated
 //                           dVRK (tests/peers/crtk_psm_peer --echo, native Cyclone C) and back
+//   DdsCloudOneWaySecured/N the same between secured participants
 //   DdsCloudOneWay/N        a point cloud of N points (xyz, normals, rgb, row, col) to another
 //                           process: write -> taken and converted on the other side (steady clock,
 //                           shared by processes on one host)
@@ -15,7 +19,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -39,16 +45,31 @@ std::int64_t SteadyNs() {
 
 std::string Partition() { return "bench." + std::to_string(getpid()); }
 
+/// The identity `process` of the security directory in $RSOI_BENCH_SECURITY (its permissions
+/// grant partition "bench.secured"), or nothing when unset.
+std::optional<ParticipantSecurity> BenchSecurity(const std::string& process) {
+  const char* dir = std::getenv("RSOI_BENCH_SECURITY");
+  if (dir == nullptr || *dir == '\0') return std::nullopt;
+  const std::string d = dir;
+  return ParticipantSecurity{d + "/identity_ca.cert.pem",    d + "/" + process + "/cert.pem",
+                             d + "/" + process + "/key.pem", d + "/permissions_ca.cert.pem",
+                             d + "/governance.p7s",          d + "/" + process + "/permissions.p7s"};
+}
+constexpr const char* kSecuredPartition = "bench.secured";
+
 QosDecl Reliable() { return QosDecl{}; }
 
 /// A child process running this binary in a peer role; killed on destruction.
 class Peer {
  public:
-  Peer(const char* role, const std::string& partition, Handoff handoff = Handoff::kThread) {
+  Peer(const char* role, const std::string& partition, Handoff handoff = Handoff::kThread, bool secured = false) {
     pid_ = fork();
     if (pid_ == 0) {
       execl("/proc/self/exe", "rsoi_dds_bench", role, partition.c_str(),
-            handoff == Handoff::kThread ? "thread" : "inline", static_cast<char*>(nullptr));
+            secured                       ? "secured"
+            : handoff == Handoff::kThread ? "thread"
+                                          : "inline",
+            static_cast<char*>(nullptr));
       _exit(127);
     }
   }
@@ -89,10 +110,16 @@ void Report(benchmark::State& state, const LatencyHistogram& h) {
   state.counters["max_us"] = static_cast<double>(h.max()) * 1e-3;
 }
 
-void DdsWrenchRoundTrip(benchmark::State& state, Handoff handoff) {
-  const std::string part = Partition();
-  Peer pong("--pong", part, handoff);
-  auto t = CreateDdsTransport(kDomain, part, handoff);
+void DdsWrenchRoundTrip(benchmark::State& state, Handoff handoff, bool secured) {
+  const std::optional<ParticipantSecurity> security = secured ? BenchSecurity("ping") : std::nullopt;
+  if (secured && !security) {
+    state.SkipWithError(
+        "set RSOI_BENCH_SECURITY to a directory of `rsoi security init tests/bench/dds_bench_secure.json`");
+    return;
+  }
+  const std::string part = secured ? kSecuredPartition : Partition();
+  Peer pong("--pong", part, handoff, secured);
+  auto t = CreateDdsTransport(kDomain, part, handoff, security ? &*security : nullptr);
   auto w = t->CreateWriter("bench/ping", "rsoi.msg.Wrench", 1, Reliable());
   auto r = t->CreateReader("bench/pong", "rsoi.msg.Wrench", 1, Reliable());
   TimeNs now = 0;
@@ -125,11 +152,17 @@ void DdsWrenchRoundTrip(benchmark::State& state, Handoff handoff) {
 }
 // "inline": both ends write from the calling thread (the sim clock's way, and every write before
 // the publisher threads); "thread": through each side's publisher thread (the real clock's way).
-BENCHMARK_CAPTURE(DdsWrenchRoundTrip, inline, Handoff::kInline)
+BENCHMARK_CAPTURE(DdsWrenchRoundTrip, inline, Handoff::kInline, false)
     ->UseManualTime()
     ->Iterations(20000)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(DdsWrenchRoundTrip, thread, Handoff::kThread)
+BENCHMARK_CAPTURE(DdsWrenchRoundTrip, thread, Handoff::kThread, false)
+    ->UseManualTime()
+    ->Iterations(20000)
+    ->Unit(benchmark::kMicrosecond);
+// "secured": as "thread", both participants authenticated and every sample encrypted (AES-GCM,
+// the governance of `rsoi security init`); against "thread" it is the cost of DDS Security.
+BENCHMARK_CAPTURE(DdsWrenchRoundTrip, secured, Handoff::kThread, true)
     ->UseManualTime()
     ->Iterations(20000)
     ->Unit(benchmark::kMicrosecond);
@@ -273,11 +306,54 @@ void DdsCloudOneWay(benchmark::State& state) {
 }
 BENCHMARK(DdsCloudOneWay)->Arg(8000)->Arg(100000)->UseManualTime()->Iterations(200)->Unit(benchmark::kMicrosecond);
 
+// The same one way with both participants secured (every fragment of the cloud encrypted).
+void DdsCloudOneWaySecured(benchmark::State& state) {
+  const std::optional<ParticipantSecurity> security = BenchSecurity("ping");
+  if (!security) {
+    state.SkipWithError("set RSOI_BENCH_SECURITY (dds_vs_ddsperf.sh grants the cloud topics)");
+    return;
+  }
+  Peer echo("--cloud-echo", kSecuredPartition, Handoff::kThread, true);
+  auto t = CreateDdsTransport(kDomain, kSecuredPartition, Handoff::kThread, &*security);
+  auto w = t->CreateWriter("bench/cloud", "rsoi.msg.PointCloud", 1, Reliable());
+  auto r = t->CreateReader("bench/cloud_latency", "rsoi.msg.Vector3", 1, Reliable());
+  TimeNs now = 0;
+  r->SetClock(&now);
+  WaitMatched(*r, *w);
+  msg::PointCloud cloud = Cloud(static_cast<std::size_t>(state.range(0)));
+  msg::Vector3 latency;
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  LatencyHistogram h;
+  std::uint64_t seq = 0;
+  for (auto _ : state) {
+    cloud.header.seq = ++seq;
+    cloud.header.stamp_ns = SteadyNs();
+    w->Push(&cloud, 0);
+    do {
+      if (!Spin(*r, latency, SteadyNs() + 2'000'000'000)) {
+        state.SkipWithError("no answer within 2 s");
+        return;
+      }
+    } while (latency.header.seq != seq);
+    const auto one_way = static_cast<std::int64_t>(latency.value.x());
+    h.Record(one_way);
+    state.SetIterationTime(static_cast<double>(one_way) * 1e-9);
+  }
+  Report(state, h);
+}
+BENCHMARK(DdsCloudOneWaySecured)
+    ->Arg(8000)
+    ->Arg(100000)
+    ->UseManualTime()
+    ->Iterations(200)
+    ->Unit(benchmark::kMicrosecond);
+
 volatile sig_atomic_t g_stop = 0;
 extern "C" void OnTerm(int) { g_stop = 1; }
 
-int Pong(const std::string& part, Handoff handoff) {
-  auto t = CreateDdsTransport(kDomain, part, handoff);
+int Pong(const std::string& part, Handoff handoff, bool secured) {
+  const std::optional<ParticipantSecurity> security = secured ? BenchSecurity("pong") : std::nullopt;
+  auto t = CreateDdsTransport(kDomain, part, handoff, security ? &*security : nullptr);
   auto r = t->CreateReader("bench/ping", "rsoi.msg.Wrench", 1, Reliable());
   auto w = t->CreateWriter("bench/pong", "rsoi.msg.Wrench", 1, Reliable());
   TimeNs now = 0;
@@ -294,8 +370,9 @@ int Pong(const std::string& part, Handoff handoff) {
   return 0;
 }
 
-int CloudEcho(const std::string& part) {
-  auto t = CreateDdsTransport(kDomain, part);
+int CloudEcho(const std::string& part, bool secured) {
+  const std::optional<ParticipantSecurity> security = secured ? BenchSecurity("pong") : std::nullopt;
+  auto t = CreateDdsTransport(kDomain, part, Handoff::kThread, security ? &*security : nullptr);
   auto r = t->CreateReader("bench/cloud", "rsoi.msg.PointCloud", 1, Reliable());
   auto w = t->CreateWriter("bench/cloud_latency", "rsoi.msg.Vector3", 1, Reliable());
   TimeNs now = 0;
@@ -317,8 +394,9 @@ int CloudEcho(const std::string& part) {
 int main(int argc, char** argv) {
   if (argc == 4 && (std::strcmp(argv[1], "--pong") == 0 || std::strcmp(argv[1], "--cloud-echo") == 0)) {
     signal(SIGTERM, OnTerm);
-    const Handoff handoff = std::strcmp(argv[3], "thread") == 0 ? Handoff::kThread : Handoff::kInline;
-    return std::strcmp(argv[1], "--pong") == 0 ? Pong(argv[2], handoff) : CloudEcho(argv[2]);
+    const bool secured = std::strcmp(argv[3], "secured") == 0;
+    const Handoff handoff = secured || std::strcmp(argv[3], "thread") == 0 ? Handoff::kThread : Handoff::kInline;
+    return std::strcmp(argv[1], "--pong") == 0 ? Pong(argv[2], handoff, secured) : CloudEcho(argv[2], secured);
   }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
