@@ -28,7 +28,6 @@ struct RunArgs {
   std::optional<int> domain_id;
   std::optional<std::string> partition;
   double wait_peers_s = 60.0;
-  std::optional<std::string> record;  ///< --record FILE.mcap
   std::optional<std::string> security;  ///< --security DIR (rsoi security init's files)
   std::optional<std::string> record;    ///< --record FILE.mcap
   std::optional<std::string> record_compression;

@@ -35,6 +35,8 @@ enum class Handoff {
 
 /// Slots per writer: 64 ticks of a 1 kHz group before a starved publisher thread drops.
 inline constexpr std::size_t kHandoffSlots = 64;
+/// At most, for a writer of a deep queue connection (its depth, when more than kHandoffSlots).
+inline constexpr std::size_t kMaxHandoffSlots = 1024;
 
 /// A bounded SPSC ring of `capacity` values of one type, created up front.
 class SampleRing {

@@ -3,6 +3,7 @@
 // and one reader per input. Writes go through a publisher thread (handoff.hpp) unless inline.
 #include "transport/dds/dds_transport.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -46,10 +47,11 @@ class WireSample {
 /// thread converts and writes (Drain); kInline: Push converts and writes.
 class DdsWriter final : public RemoteWriter, public Drainable {
  public:
-  DdsWriter(dds_entity_t writer, const WireType& type, std::string topic, PublisherThread* publisher)
+  DdsWriter(dds_entity_t writer, const WireType& type, std::string topic, PublisherThread* publisher,
+            std::size_t slots)
       : writer_(writer), type_(type), sample_(type), topic_(std::move(topic)), publisher_(publisher) {
     if (publisher_ != nullptr) {
-      ring_ = std::make_unique<SampleRing>(*type_.ops, kHandoffSlots);
+      ring_ = std::make_unique<SampleRing>(*type_.ops, slots);
       publisher_->Add(this);
     }
   }
@@ -296,7 +298,10 @@ class DdsTransport final : public RemoteTransport {
     Apply(qos.writer, qos.history, q);
     const dds_entity_t w = dds_create_writer(publisher_, Topic(topic, type), q.q, nullptr);
     if (w < 0) throw std::runtime_error("cannot create a DDS writer on topic '" + topic + "': " + Reason(w));
-    return std::make_unique<DdsWriter>(w, type, topic, publisher_thread_.get());
+    // A queue connection's writer rides out a starved publisher thread as long as its queue would
+    // (its depth, 64 .. 1024 slots): on a loaded machine 64 ticks at 1 kHz were not enough.
+    const std::size_t slots = std::clamp<std::size_t>(qos.history, kHandoffSlots, kMaxHandoffSlots);
+    return std::make_unique<DdsWriter>(w, type, topic, publisher_thread_.get(), slots);
   }
 
   std::unique_ptr<RemoteReader> CreateReader(const std::string& topic, const std::string& type_name, int type_version,

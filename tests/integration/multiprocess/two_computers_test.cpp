@@ -281,6 +281,37 @@ TEST(TwoHosts, TheSystemWorksAcrossTwoHostsOverALinkWithDelayAndLoss) {
   EXPECT_GT(Connection(Summary(out / "vision"), "registration.tool_pose")["read"].get<int>(), 1000);
 }
 
+TEST(TwoHosts, TheSystemRunsSecuredAcrossTwoHosts) {
+  // DDS Security: a CA, an identity per process and the signed governance and permissions of this
+  // manifest (`rsoi security init`), each process authenticated, its topics encrypted.
+  const fs::path out = Temp("two_hosts_secured");
+  TwoHosts hosts(out);
+  if (!hosts.unusable().empty()) GTEST_SKIP() << hosts.unusable();
+  const fs::path manifest = WithEstimateLog(out);
+  const std::string part = Partition("two_hosts_secured");
+  {
+    rsoi::testing::ChildProcess init({RSOI_BINARY, "security", "init", manifest.string(), "--out",
+                                      (out / "sec").string(), "--domain-id", "56", "--partition", part},
+                                     out / "init.log");
+    ASSERT_EQ(init.Wait(), 0) << Slurp(out / "init.log");
+  }
+  auto args = [&](const std::string& process) {
+    std::vector<std::string> a = Args(manifest, process, out, 56, part);
+    a.insert(a.end(), {"--security", (out / "sec").string()});
+    return a;
+  };
+  RsoiProcess robot(args("robot"), out / "robot.log", hosts.On(0));
+  RsoiProcess vision(args("vision"), out / "vision.log", hosts.On(1));
+  ASSERT_EQ(vision.Wait(), 0) << Slurp(out / "vision.log");
+  ASSERT_EQ(robot.Wait(), 0) << Slurp(out / "robot.log");
+  ExpectTheSystemWorked(out);
+  for (const char* p : {"robot", "vision"}) {
+    EXPECT_EQ(Summary(out / p)["dds"]["security"]["identity"],
+              fs::absolute(out / "sec" / p / "cert.pem").lexically_normal().string())
+        << p << " ran with its own identity";
+  }
+}
+
 TEST(TwoHosts, ALinkCutForTwoSecondsMakesTheArmHoldAndTheFlowResumesWithoutARestart) {
   // two_process.json: the robot's arm follows a target the vision process writes at 1 kHz.
   const fs::path out = Temp("two_hosts_cut");

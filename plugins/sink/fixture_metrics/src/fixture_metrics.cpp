@@ -88,7 +88,9 @@ class FixtureMetrics final : public rsoi::Component {
 
   rsoi::CallbackReturn OnActivate() override {
     samples_.clear();
-    samples_.reserve(1 << 16);
+    samples_.reserve(1 << 14);
+    keep_period_ = 0.01;
+    next_keep_ = 0.0;
     footprint_ = Footprint();
     region_points_ = 0;
     surface_msg_.reset();
@@ -119,8 +121,20 @@ class FixtureMetrics final : public rsoi::Component {
       tissue_pen_ = std::max(tissue_pen_, surface_z - x.z());
       if (below_wall > 0.0) ++ticks_beyond_;
     }
-    samples_.push_back({rsoi::ToSeconds(Now()), x, f_ok ? force_.value().force : Eigen::Vector3d::Zero(),
-                        ff_ok ? fixture_force_.value().force : Eigen::Vector3d::Zero(), inside});
+    // The plot's samples: one per keep_period_ (10 ms, the plot's resolution), at most kMaxSamples
+    // (then every other one goes and the period doubles), so an hour-long run holds a bounded
+    // trajectory (every tick of one held 350 MB).
+    const double t = rsoi::ToSeconds(Now());
+    if (t + 1e-9 >= next_keep_) {
+      next_keep_ = t + keep_period_;
+      samples_.push_back({t, x, f_ok ? force_.value().force : Eigen::Vector3d::Zero(),
+                          ff_ok ? fixture_force_.value().force : Eigen::Vector3d::Zero(), inside});
+      if (samples_.size() >= kMaxSamples) {
+        for (std::size_t i = 0; 2 * i < samples_.size(); ++i) samples_[i] = samples_[2 * i];
+        samples_.resize((samples_.size() + 1) / 2);
+        keep_period_ *= 2.0;
+      }
+    }
     return rsoi::StepResult::kOk;
   }
 
@@ -166,7 +180,7 @@ class FixtureMetrics final : public rsoi::Component {
 
  private:
   // Side view (robot x-z) at the trajectory's median y: true surface, wall over the region, the
-  // tip every 10 ms (blue), measured force (red) and fixture force (green) arrows.
+  // tip every 10 ms (every kept sample; blue), measured force (red) and fixture force (green) arrows.
   void Plot(const nlohmann::json& m) const {
     if (samples_.empty()) return;
     std::vector<double> ys;
@@ -200,8 +214,7 @@ class FixtureMetrics final : public rsoi::Component {
       prev = p;
     }
     double next_arrow = 0.0;
-    for (std::size_t i = 0; i < samples_.size(); i += 10) {
-      const auto& s = samples_[i];
+    for (const auto& s : samples_) {
       cv::circle(img, px(s.tool.x(), s.tool.z()), 2, s.inside ? cv::Scalar(200, 0, 0) : cv::Scalar(220, 160, 120), -1);
       if (s.t + 1e-9 >= next_arrow) {
         next_arrow = s.t + arrow_period_;
@@ -241,7 +254,10 @@ class FixtureMetrics final : public rsoi::Component {
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   double offset_ = 0.01, cell_ = 0.002, arrow_period_ = 0.1, arrow_scale_ = 0.01;
   std::string metrics_file_, plot_file_, label_;
+  static constexpr std::size_t kMaxSamples = 1 << 15;  // 5.5 min at 100 Hz; 3 MB
   std::vector<Sample> samples_;
+  double keep_period_ = 0.01;
+  double next_keep_ = 0.0;
   Footprint footprint_;
   std::size_t region_points_ = 0;
   std::shared_ptr<const rsoi::msg::PointCloudData> surface_msg_;
