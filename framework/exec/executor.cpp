@@ -42,17 +42,37 @@ std::size_t Executor::GroupFor(double rate_hz) {
   return groups_.size() - 1;
 }
 
-std::size_t Executor::GroupOf(std::size_t i) {
+std::size_t Executor::ArrivalGroupFor(RemoteReader* reader) {
+  for (std::size_t g = 0; g < groups_.size(); ++g) {
+    if (groups_[g].arrival == reader) return g;
+  }
+  RateGroup g;
+  g.arrival = reader;
+  groups_.push_back(std::move(g));
+  return groups_.size() - 1;
+}
+
+std::size_t Executor::GroupOf(std::size_t i, const Wiring& wiring) {
   const Manifest& m = v_.manifest;
   std::size_t current = i;
   for (std::size_t hops = 0; hops <= m.instances.size(); ++hops) {
     const TriggerSpec& t = v_.trigger_of[current];
     if (t.kind == TriggerSpec::Kind::kPeriodic) return GroupFor(t.rate_hz);
     const InstanceDecl* writer = nullptr;
+    RemoteReader* remote = nullptr;
     for (const auto& c : m.connections) {
-      if (c.to.instance == m.instances[current].id && c.to.port == t.port) writer = m.FindInstance(c.from.instance);
+      if (c.to.instance == m.instances[current].id && c.to.port == t.port) {
+        writer = m.FindInstance(c.from.instance);
+        remote = wiring.remote_reader(c.index);
+      }
     }
-    if (writer == nullptr || !local_.IsLocal(writer->index)) break;
+    for (const auto& e : m.ros2) {
+      if (e.port.instance == m.instances[current].id && e.port.port == t.port && wiring.ros2_reader(e.index))
+        remote = wiring.ros2_reader(e.index);
+    }
+    const bool elsewhere = writer == nullptr || !local_.IsLocal(writer->index);
+    if (remote != nullptr && elsewhere && m.clock == ClockKind::kReal) return ArrivalGroupFor(remote);
+    if (elsewhere) break;
     current = writer->index;
   }
   return groups_.empty() ? GroupFor(1000.0) : 0;
@@ -72,8 +92,10 @@ Executor::Executor(const ValidatedDeployment& v, const LocalInstances& local, co
   std::sort(rates.begin(), rates.end(), std::greater<>());
   rates.erase(std::unique(rates.begin(), rates.end()), rates.end());
   for (double r : rates) (void)GroupFor(r);
+  // The first group leads (mode changes, progress): a periodic one, 1 kHz when nothing else is.
+  if (groups_.empty() && m.clock == ClockKind::kReal && local_.size() > 0) (void)GroupFor(1000.0);
   std::vector<std::size_t> group_of(n, 0);  // per manifest instance (local ones only)
-  for (const auto& inst : local_.list()) group_of[inst->index()] = GroupOf(inst->index());
+  for (const auto& inst : local_.list()) group_of[inst->index()] = GroupOf(inst->index(), wiring);
 
   std::vector<GraphEdge> edges;
   for (const auto& c : m.connections) {
@@ -193,6 +215,7 @@ TimeNs Executor::RunReal(TimeNs end_ns, const StopSignal& stop, const Hooks& hoo
 void Executor::RunGroupReal(std::size_t gi, std::int64_t t0, TimeNs end_ns, const StopSignal& stop,
                             const Hooks& hooks) {
   RateGroup& g = groups_[gi];
+  if (g.arrival != nullptr) return RunArrivalGroup(g, t0, end_ns, stop);
   const bool leader = gi == 0;
   sched_param param{};
   param.sched_priority = 80;
@@ -228,6 +251,27 @@ void Executor::RunGroupReal(std::size_t gi, std::int64_t t0, TimeNs end_ns, cons
   }
 }
 
+void Executor::RunArrivalGroup(RateGroup& g, std::int64_t t0, TimeNs end_ns, const StopSignal& stop) {
+  // How long a wait lasts at most, so a stop is seen without a sample arriving.
+  constexpr TimeNs kStopCheckNs = 50'000'000;
+  while (!stop.Stopping()) {
+    TimeNs now = WallNs() - t0;
+    if (end_ns > 0 && now >= end_ns) break;
+    const TimeNs wait = end_ns > 0 ? std::min(kStopCheckNs, end_ns - now) : kStopCheckNs;
+    if (!g.arrival->WaitUnread(wait)) continue;
+    now = WallNs() - t0;
+    const std::uint64_t read_before = g.arrival->stats().read;
+    {
+      std::shared_lock<std::shared_mutex> lock(tick_mutex_);
+      RunTick(g, now);
+    }
+    // A tick that took nothing (the instance inactive, or not reading its trigger) would spin on
+    // the waiting sample: wait a fastest-group period instead, as a polled instance would.
+    if (g.arrival->HasUnread() && g.arrival->stats().read == read_before)
+      std::this_thread::sleep_for(std::chrono::nanoseconds(groups_[0].period_ns));
+  }
+}
+
 nlohmann::json Executor::Summary(ClockKind clock) const {
   nlohmann::json groups = nlohmann::json::array();
   for (const auto& g : groups_) {
@@ -235,7 +279,11 @@ nlohmann::json Executor::Summary(ClockKind clock) const {
     for (const auto& member : g.members) members.push_back(member.instance->id());
     nlohmann::json gj = {
         {"rate_hz", g.rate_hz}, {"ticks", g.ticks}, {"deadline_misses", g.deadline_misses}, {"members", members}};
-    if (clock == ClockKind::kReal) gj["wake_latency_ns"] = LatencySummary(g.wake_latency_ns);
+    if (g.arrival != nullptr) {
+      gj["trigger"] = "arrival";
+    } else if (clock == ClockKind::kReal) {
+      gj["wake_latency_ns"] = LatencySummary(g.wake_latency_ns);
+    }
     groups.push_back(gj);
   }
   return groups;

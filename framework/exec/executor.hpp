@@ -36,6 +36,12 @@ struct StopSignal {
 /// - real clock: one thread per group sleeping to absolute deadlines (SCHED_FIFO 80 when
 ///   permitted, memory locked), so a slow group never delays a fast one; a tick that ends after
 ///   the next release is a deadline miss and releases already passed are skipped, not bursted.
+///   An on_input instance whose trigger comes from another process (a dds or ROS 2 input), and
+///   the on_input instances it drives, form an arrival group instead: its thread blocks in the
+///   reader (RemoteReader::WaitUnread) and ticks as soon as a sample arrives, once per sample
+///   while samples wait, so a queue connection is consumed at the writer's rate whatever the
+///   rates of this process. (Under the sim clock such instances stay in the fastest group,
+///   polled on its ticks, so a run stays a pure function of its inputs.)
 class Executor {
  public:
   struct Member {
@@ -47,7 +53,8 @@ class Executor {
     }
   };
   struct RateGroup {
-    double rate_hz = 0;
+    double rate_hz = 0;               ///< 0: an arrival group
+    RemoteReader* arrival = nullptr;  ///< an arrival group's reader (real clock)
     TimeNs period_ns = 0;
     std::int64_t tick = 0;               ///< index of the next tick
     TimeNs release = 0;                  ///< its release time
@@ -90,13 +97,15 @@ class Executor {
 
  private:
   std::size_t GroupFor(double rate_hz);
-  std::size_t GroupOf(std::size_t manifest_index);
+  std::size_t ArrivalGroupFor(RemoteReader* reader);
+  std::size_t GroupOf(std::size_t manifest_index, const Wiring& wiring);
   void RunTick(RateGroup& g, TimeNs now);
   void CountMisses(RateGroup& g, TimeNs done);
   TimeNs RunSim(TimeNs end_ns, const StopSignal& stop, const Hooks& hooks);
   TimeNs RunReal(TimeNs end_ns, const StopSignal& stop, const Hooks& hooks);
   void RunGroupReal(std::size_t group, std::int64_t t0_wall_ns, TimeNs end_ns, const StopSignal& stop,
                     const Hooks& hooks);
+  void RunArrivalGroup(RateGroup& g, std::int64_t t0_wall_ns, TimeNs end_ns, const StopSignal& stop);
 
   const ValidatedDeployment& v_;
   const LocalInstances& local_;

@@ -225,9 +225,10 @@ nlohmann::json Wiring::ConnectionsSummary() const {
                            {"samples", w.written},
                            {"read", r.read},
                            {"drops", w.write_errors + w.queue_drops},
-                           {"overwritten", 0},
+                           {"overwritten", r.lost},
                            {"stale_events", r.stale_events}};
       if (r_end) {
+        cj["lost"] = r.lost;
         cj["deadline_missed"] = r.deadline_missed;
         cj["peers_lost"] = r.peers_lost;
         cj["matched_writers"] = r.matched;

@@ -26,7 +26,11 @@ struct RemoteStats {
   std::uint64_t deadline_missed = 0;  ///< reader: requested-deadline-missed events
   std::uint64_t peers_lost = 0;       ///< reader: times the last live writer went away
   std::uint64_t stale_events = 0;     ///< reader: times the input went stale
-  std::uint32_t matched = 0;          ///< current number of matched peers
+  /// reader: samples its writers wrote that it never delivered — gaps in a writer's sequence
+  /// numbers (overwritten in the reader's keep-last history before they were taken, or lost on
+  /// a best-effort link) plus, on a latest connection, samples replaced by a newer one
+  std::uint64_t lost = 0;
+  std::uint32_t matched = 0;  ///< current number of matched peers
 };
 
 /// The writing end of a connection whose reader is in another process (or on another host).
@@ -45,6 +49,9 @@ class RemoteReader : public rsoi::detail::ChannelReader {
   virtual void SetClock(const TimeNs* now) = 0;
   /// True when a Pop would return a sample (for on_input triggers).
   virtual bool HasUnread() = 0;
+  /// Blocks until a Pop would return a sample or `timeout_ns` has passed; true when one is there.
+  /// The executor's arrival groups (real clock) wait here instead of polling HasUnread.
+  virtual bool WaitUnread(TimeNs timeout_ns) = 0;
   virtual RemoteStats stats() const = 0;
 };
 

@@ -41,4 +41,42 @@ inline void Apply(const QosEnd& e, std::size_t history, Qos& qos) {
   if (e.liveliness_lease_s > 0) dds_qset_liveliness(qos.q, DDS_LIVELINESS_AUTOMATIC, Duration(e.liveliness_lease_s));
 }
 
+/// A waitset on read conditions (any sample state) of one or more readers, made on first use:
+/// what a reader whose instance wakes on arrival blocks in (Cyclone's receive thread signals it).
+class ArrivalWait {
+ public:
+  ArrivalWait() = default;
+  ArrivalWait(const ArrivalWait&) = delete;
+  ArrivalWait& operator=(const ArrivalWait&) = delete;
+  ~ArrivalWait() { Reset(); }
+
+  /// Blocks until one of `readers` holds a sample or `timeout_ns` passes; false on a timeout (or
+  /// when the waitset cannot be made, after sleeping the timeout: the caller then polls).
+  bool Wait(const dds_entity_t* readers, std::size_t n, std::int64_t timeout_ns) {
+    if (waitset_ == 0) {
+      waitset_ = dds_create_waitset(dds_get_participant(readers[0]));
+      for (std::size_t i = 0; i < n && waitset_ > 0; ++i) {
+        const dds_entity_t rc = dds_create_readcondition(readers[i], DDS_ANY_STATE);
+        if (rc < 0 || dds_waitset_attach(waitset_, rc, 0) < 0) {
+          Reset();
+          waitset_ = -1;
+        }
+      }
+    }
+    if (waitset_ < 0) {
+      dds_sleepfor(timeout_ns);
+      return false;
+    }
+    return dds_waitset_wait(waitset_, nullptr, 0, timeout_ns) > 0;
+  }
+  /// Deletes the waitset (before its readers are deleted).
+  void Reset() {
+    if (waitset_ > 0) dds_delete(waitset_);
+    waitset_ = 0;
+  }
+
+ private:
+  dds_entity_t waitset_ = 0;  // 0: not made yet; < 0: could not be made
+};
+
 }  // namespace rsoi::framework::dds

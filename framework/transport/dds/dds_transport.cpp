@@ -9,6 +9,8 @@
 #include <map>
 #include <mutex>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include <dds/dds.h>
 #include <spdlog/spdlog.h>
@@ -23,6 +25,7 @@ namespace {
 using dds::WireType;
 
 using dds::Apply;
+using dds::ArrivalWait;
 using dds::Qos;
 using dds::Reason;
 
@@ -101,6 +104,7 @@ class DdsWriter final : public RemoteWriter, public Drainable {
  private:
   void Write(const void* value) {
     type_.ToWire(value, sample_.get(), scratch_);
+    type_.SetWriterSeq(sample_.get(), ++writer_seq_);
     const dds_return_t rc = dds_write(writer_, sample_.get());
     if (rc < 0) {
       if (write_errors_.fetch_add(1) == 0) spdlog::warn("dds topic '{}': write failed: {}", topic_, Reason(rc));
@@ -117,6 +121,7 @@ class DdsWriter final : public RemoteWriter, public Drainable {
   PublisherThread* publisher_;
   std::unique_ptr<SampleRing> ring_;
   std::uint64_t drops_logged_ = 0;  // the publisher thread's
+  std::uint64_t writer_seq_ = 0;    // the writing thread's: the last sample number written
   std::atomic<std::uint64_t> written_{0};
   std::atomic<std::uint64_t> write_errors_{0};
 };
@@ -131,6 +136,7 @@ class DdsReader final : public RemoteReader {
         latest_(latest),
         pending_(type.ops->create()) {}
   ~DdsReader() override {
+    arrival_wait_.Reset();
     dds_delete(reader_);
     dds_sample_free(wire_.get(), type_.descriptor, DDS_FREE_CONTENTS);
     type_.ops->destroy(pending_);
@@ -141,6 +147,12 @@ class DdsReader final : public RemoteReader {
   void SetClock(const TimeNs* now) override { now_ = now; }
 
   bool HasUnread() override { return Fetch(); }
+
+  bool WaitUnread(TimeNs timeout_ns) override {
+    if (Fetch()) return true;
+    (void)arrival_wait_.Wait(&reader_, 1, timeout_ns);
+    return Fetch();
+  }
 
   bool Pop(void* dst, rsoi::detail::SampleInfo* info) override {
     if (!Fetch()) return false;
@@ -160,6 +172,7 @@ class DdsReader final : public RemoteReader {
     s.read = read_.load();
     s.stale_events = stale_events_.load();
     s.peers_lost = peers_lost_.load();
+    s.lost = lost_.load();
     dds_requested_deadline_missed_status_t dl{};
     if (dds_get_requested_deadline_missed_status(reader_, &dl) == DDS_RETCODE_OK) {
       deadline_missed_ += dl.total_count_change;
@@ -183,12 +196,27 @@ class DdsReader final : public RemoteReader {
       const dds_return_t n = dds_take(reader_, buf, &si, 1, 1);
       if (n <= 0) break;
       if (si.valid_data) {
+        CountGap(si.publication_handle, type_.WriterSeq(buf[0]));
+        if (has_pending_) lost_.fetch_add(1, std::memory_order_relaxed);  // latest: replaced unread
         type_.FromWire(buf[0], pending_);
         has_pending_ = true;
         arrival_ = now_ ? *now_ : 0;
       }
     }
     return has_pending_;
+  }
+
+  /// Counts the samples a writer numbered between its last one taken here and this one. A
+  /// writer's first sample sets the start (a late joiner has not lost what came before it).
+  void CountGap(dds_instance_handle_t writer, std::uint64_t seq) {
+    if (seq == 0) return;  // a writer without sample numbers
+    for (auto& [handle, last] : last_seq_) {
+      if (handle != writer) continue;
+      if (seq > last + 1) lost_.fetch_add(seq - last - 1, std::memory_order_relaxed);
+      last = std::max(last, seq);
+      return;
+    }
+    last_seq_.emplace_back(writer, seq);
   }
 
   void PollLiveliness() {
@@ -219,6 +247,9 @@ class DdsReader final : public RemoteReader {
   std::atomic<std::uint64_t> read_{0};
   std::atomic<std::uint64_t> stale_events_{0};
   std::atomic<std::uint64_t> peers_lost_{0};
+  std::atomic<std::uint64_t> lost_{0};
+  std::vector<std::pair<dds_instance_handle_t, std::uint64_t>> last_seq_;  // per writer: last number taken
+  ArrivalWait arrival_wait_;
   mutable std::uint64_t deadline_missed_ = 0;
 };
 

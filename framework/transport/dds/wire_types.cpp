@@ -74,6 +74,10 @@ WireLayout ValueLayout(const Desc& d, const std::string& path) {
       std::size_t offset = 0;
       std::size_t align = 1;
       MembersLayout(d, offset, align, path);
+      if (d.is_header) {  // the wire's writer_seq, after the SDK's fields
+        offset = AlignUp(offset, alignof(std::uint64_t)) + sizeof(std::uint64_t);
+        align = std::max(align, alignof(std::uint64_t));
+      }
       return {AlignUp(offset, align), align};
     }
     default:
@@ -295,6 +299,18 @@ WireType Make(std::string_view idl_name, const dds_topic_descriptor_t& descripto
   std::size_t offset = 0;
   CompileMembers(*ops->description, sample, sample, offset, t.steps);
   ops->destroy(sample);
+  // The top-level header's writer_seq: its last 8 bytes (the members up to it laid out as above).
+  std::size_t at = 0;
+  const Desc& d = *ops->description;
+  for (std::size_t i = 0; i < d.field_count && !SplicedPayload(*d.fields[i].type); ++i) {
+    const WireLayout fl = ValueLayout(*d.fields[i].type, d.fields[i].name);
+    at = AlignUp(at, fl.align);
+    if (d.fields[i].type->kind == ValueKind::kStruct && d.fields[i].type->is_header) {
+      t.writer_seq_at = at + fl.size - sizeof(std::uint64_t);
+      break;
+    }
+    at += fl.size;
+  }
   return t;
 }
 
@@ -309,6 +325,16 @@ void WireType::ToWire(const void* sdk, void* wire, WriteScratch& scratch) const 
 
 void WireType::FromWire(const void* wire, void* sdk) const {
   Read(steps, static_cast<char*>(sdk), static_cast<const std::byte*>(wire));
+}
+
+void WireType::SetWriterSeq(void* wire, std::uint64_t seq) const {
+  if (writer_seq_at != kNoWriterSeq) std::memcpy(static_cast<std::byte*>(wire) + writer_seq_at, &seq, sizeof seq);
+}
+
+std::uint64_t WireType::WriterSeq(const void* wire) const {
+  std::uint64_t seq = 0;
+  if (writer_seq_at != kNoWriterSeq) std::memcpy(&seq, static_cast<const std::byte*>(wire) + writer_seq_at, sizeof seq);
+  return seq;
 }
 
 const std::vector<WireType>& WireTypes() {

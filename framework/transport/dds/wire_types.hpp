@@ -10,8 +10,9 @@
 /// quaternions x y z w, std::array) as T name[N], a std::vector of scalars or of fixed arrays of
 /// scalars as one flat sequence<T>, std::vector<std::string> as sequence<string>, a described
 /// struct as the nested IDL struct, and a shared payload as its contents in place (a payload
-/// struct's members spliced into the message). WireTypes() checks each type's computed layout
-/// against idlc's (size and alignment) and refuses to start on a mismatch.
+/// struct's members spliced into the message). Every Header on the wire ends in one member the
+/// SDK's Header has not: `writer_seq`, the writing DDS writer's sample number. WireTypes() checks each type's computed
+/// layout against idlc's (size and alignment) and refuses to start on a mismatch.
 
 #include <cstddef>
 #include <cstdint>
@@ -50,12 +51,19 @@ struct WireType {
   const dds_topic_descriptor_t* descriptor = nullptr;
   const TypeOps* ops = nullptr;  ///< the SDK's TypeOps of the type (with its description)
   std::vector<WireStep> steps;   ///< the conversion, compiled from the field list
+  /// Byte offset in the wire struct of the message's own header's writer_seq (a uint64), or
+  /// kNoWriterSeq when the message has no top-level header.
+  std::size_t writer_seq_at = kNoWriterSeq;
+  static constexpr std::size_t kNoWriterSeq = static_cast<std::size_t>(-1);
 
   /// Fills a generated struct from an SDK value. The struct borrows the value's buffers and
   /// strings: it is valid while the value is, and must never be freed with dds_sample_free.
   void ToWire(const void* sdk, void* wire, WriteScratch& scratch) const;
   /// Copies a received struct into an SDK value (shared payloads are fresh afterwards).
   void FromWire(const void* wire, void* sdk) const;
+  /// Sets / reads the writer's sample number (no-ops / 0 without a top-level header).
+  void SetWriterSeq(void* wire, std::uint64_t seq) const;
+  std::uint64_t WriterSeq(const void* wire) const;
 };
 
 /// The wire type of a message type, or nullptr when it has none.

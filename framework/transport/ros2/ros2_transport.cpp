@@ -176,12 +176,19 @@ class Ros2Reader final : public RemoteReader {
         pending_(ops.create()),
         seen_(readers_.size(), false) {}
   ~Ros2Reader() override {
+    arrival_wait_.Reset();
     for (dds_entity_t r : readers_) dds_delete(r);
     ops_.destroy(pending_);
   }
 
   void SetClock(const TimeNs* now) override { now_ = now; }
   bool HasUnread() override { return Fetch(); }
+
+  bool WaitUnread(TimeNs timeout_ns) override {
+    if (Fetch()) return true;
+    (void)arrival_wait_.Wait(readers_.data(), readers_.size(), timeout_ns);
+    return Fetch();
+  }
 
   bool Pop(void* dst, rsoi::detail::SampleInfo* info) override {
     if (!Fetch()) return false;
@@ -262,6 +269,7 @@ class Ros2Reader final : public RemoteReader {
   std::atomic<std::uint64_t> read_{0};
   std::atomic<std::uint64_t> stale_events_{0};
   std::atomic<std::uint64_t> decode_errors_{0};
+  dds::ArrivalWait arrival_wait_;
 };
 
 class Ros2TransportImpl final : public Ros2Transport {

@@ -135,6 +135,45 @@ TEST(MultiProcess, TypedDataCrossIntactAndBothSidesSummarise) {
   EXPECT_GT(moved, 100u);
 }
 
+// The consumer's process ticks at 30 Hz only; polled from that tick, a 1 kHz queue of depth 16
+// overflowed and lost about 97 % of the samples. It wakes on each arrival instead and takes every
+// sample: the recorded values are the counter's, without a gap, and the reader counts none lost.
+TEST(MultiProcess, AnOnInputInstanceWakesOnArrivalAndConsumesEverySampleOfA1kHzQueue) {
+  const fs::path out = Temp("arrival");
+  const std::string part = Partition("arrival");
+  RsoiProcess vision(Args("arrival.json", "vision", out / "vision", 46, part, 4.0), out / "vision.log");
+  Sleep(0.5);  // the consumer's reader is up (and usually matched) before the counter starts
+  RsoiProcess robot(Args("arrival.json", "robot", out / "robot", 46, part, 2.0), out / "robot.log");
+  ASSERT_EQ(robot.Wait(), 0) << Slurp(out / "robot.log");
+  ASSERT_EQ(vision.Wait(), 0) << Slurp(out / "vision.log");
+
+  const json r = Summary(out / "robot");
+  const json v = Summary(out / "vision");
+  const json& wc = Connection(r, "consumer.in");
+  const json& rc = Connection(v, "consumer.in");
+  EXPECT_GT(wc["samples"].get<int>(), 1000);
+  EXPECT_EQ(rc["lost"], 0);
+  EXPECT_EQ(rc["overwritten"], 0);
+  bool arrival_group = false;
+  for (const auto& g : v["rate_groups"]) {
+    if (g.value("trigger", "") == "arrival") {
+      arrival_group = true;
+      EXPECT_EQ(g["members"], json::array({"consumer", "log"}));
+    }
+  }
+  EXPECT_TRUE(arrival_group) << v["rate_groups"].dump();
+
+  // Every counter value from the first one that arrived to the last one written, once, in order.
+  const CsvTable got(out / "vision" / "consumed.csv");
+  ASSERT_GT(got.rows(), 1000u);
+  const double first = got.At(0, "value.x");
+  for (std::size_t i = 0; i < got.rows(); ++i) {
+    ASSERT_EQ(got.At(i, "value.x"), first + static_cast<double>(i)) << "row " << i;
+  }
+  EXPECT_EQ(got.At(got.rows() - 1, "value.x"), wc["samples"].get<double>());
+  EXPECT_EQ(rc["read"].get<std::size_t>(), got.rows());
+}
+
 TEST(MultiProcess, KillingThePeerMakesInputsStaleTheArmHoldsAndARestartResumes) {
   const fs::path out = Temp("kill");
   const std::string part = Partition("kill");

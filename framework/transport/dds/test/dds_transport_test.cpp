@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <thread>
+#include <vector>
 
 #include "malloc_probe.hpp"
 #include "samples.hpp"
@@ -153,6 +154,54 @@ TEST(DdsTransport, LatestKeepsOnlyTheNewest) {
   EXPECT_EQ(got.header.seq, 5u);
   rsoi::detail::SampleInfo info;
   EXPECT_FALSE(r->Pop(&got, &info));
+}
+
+// A reader that falls behind a queue connection loses what its keep-last history overwrote, and
+// counts it from the gaps in the writer's sample numbers: every written sample is either read or
+// counted lost. (Inline writes to a reader in the same process are delivered within the write.)
+TEST(DdsTransport, OverwrittenSamplesAreCountedLost) {
+  auto transport = CreateDdsTransport(0, UniquePartition("lost"), Handoff::kInline);
+  auto w = transport->CreateWriter("q", "rsoi.msg.Vector3", 1, Reliable(4));
+  auto r = transport->CreateReader("q", "rsoi.msg.Vector3", 1, Reliable(4));
+  TimeNs now = 0;
+  r->SetClock(&now);
+  msg::Vector3 v;
+  msg::Vector3 got;
+  v.header.seq = 1;
+  ASSERT_TRUE(SendReceive(*w, *r, v, got));  // the writer's first sample: where counting starts
+  for (std::uint64_t i = 2; i <= 101; ++i) {
+    v.header.seq = i;
+    w->Push(&v, 0);
+  }
+  rsoi::detail::SampleInfo info;
+  std::vector<std::uint64_t> seqs;
+  while (r->Pop(&got, &info)) seqs.push_back(got.header.seq);
+  EXPECT_EQ(seqs, (std::vector<std::uint64_t>{98, 99, 100, 101}));
+  EXPECT_EQ(r->stats().read, 5u);
+  EXPECT_EQ(r->stats().lost, 96u);
+  EXPECT_EQ(w->stats().written, 101u);
+}
+
+// WaitUnread blocks until a sample is there (what an arrival group waits in) and gives up at its
+// timeout when none comes.
+TEST(DdsTransport, WaitUnreadWakesOnArrival) {
+  auto transport = CreateDdsTransport(0, UniquePartition("wait"));
+  auto w = transport->CreateWriter("a", "rsoi.msg.Vector3", 1, Reliable(16));
+  auto r = transport->CreateReader("a", "rsoi.msg.Vector3", 1, Reliable(16));
+  TimeNs now = 0;
+  r->SetClock(&now);
+  for (int i = 0; i < 500 && r->stats().matched == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_FALSE(r->WaitUnread(1'000'000));
+  msg::Vector3 v;
+  v.header.seq = 7;
+  std::thread writer([&] { w->Push(&v, 0); });
+  EXPECT_TRUE(r->WaitUnread(5'000'000'000));  // a hang guard: the push arrives within it
+  writer.join();
+  msg::Vector3 got;
+  rsoi::detail::SampleInfo info;
+  ASSERT_TRUE(r->Pop(&got, &info));
+  EXPECT_EQ(got.header.seq, 7u);
+  EXPECT_EQ(r->stats().lost, 0u);
 }
 
 // What the 1 kHz tick does at an RSOI DDS connection: Push copies into the hand-off ring (the
