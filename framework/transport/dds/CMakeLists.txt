@@ -18,6 +18,11 @@ foreach(idl ${rsoi_dds_idl})
 endforeach()
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/wire_includes.inc CONTENT "${rsoi_wire_includes}")
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/wire_list.inc CONTENT "${rsoi_wire_list}")
+# RSOI's Cyclone configuration, compiled in as a string (dds_transport.cpp).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds_rsoi.xml)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds_rsoi.xml rsoi_cyclone_xml)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/cyclonedds_rsoi.inc
+     CONTENT "R\"rsoi_xml(${rsoi_cyclone_xml})rsoi_xml\"\n" @ONLY)
 idlc_generate(TARGET rsoi_dds_idl FILES ${rsoi_dds_idl} INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/idl
               WARNINGS no-implicit-extensibility)
 # The generated C, compiled once and without the project's C++ warning flags.

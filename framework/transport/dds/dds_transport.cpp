@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -255,6 +256,50 @@ class DdsReader final : public RemoteReader {
 
 class DdsTransport;
 
+/// RSOI's Cyclone defaults (cyclonedds_rsoi.xml: fragment size, socket buffers, writer
+/// watermarks for large samples), followed by CYCLONEDDS_URI, whose settings win.
+std::string DomainConfig() {
+  static const char* const kDefaults =
+#include "cyclonedds_rsoi.inc"
+      ;
+  std::string config = kDefaults;
+  if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && *uri != '\0') config += std::string(",") + uri;
+  return config;
+}
+
+/// The DDS domains this process made with DomainConfig, shared by its transports on one domain
+/// id. A domain made before (by a ROS 2 transport, `rsoi topic`) is used as it is.
+class Domains {
+ public:
+  static void Acquire(int id) {
+    std::lock_guard<std::mutex> guard(mutex_);
+    Entry& e = entries_[id];
+    if (e.users++ > 0) return;
+    const std::string config = DomainConfig();
+    const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(id), config.c_str());
+    e.domain = d > 0 ? d : 0;  // < 0: already there (DDS_RETCODE_PRECONDITION_NOT_MET) or refused;
+                               // the participant's creation then reports what is wrong
+  }
+  /// Deletes a domain this process made once its last transport is gone, unless someone else's
+  /// participant still lives in it.
+  static void Release(int id) {
+    std::lock_guard<std::mutex> guard(mutex_);
+    auto it = entries_.find(id);
+    if (it == entries_.end() || --it->second.users > 0) return;
+    dds_entity_t child = 0;
+    if (it->second.domain > 0 && dds_get_children(it->second.domain, &child, 1) == 0) dds_delete(it->second.domain);
+    entries_.erase(it);
+  }
+
+ private:
+  struct Entry {
+    dds_entity_t domain = 0;
+    int users = 0;
+  };
+  static inline std::mutex mutex_;
+  static inline std::map<int, Entry> entries_;
+};
+
 /// Mode requests and reports on two reliable topics of the deployment's partition. Requests are
 /// transient-local, so a process that (re)joins late hears the last ones and enters the
 /// deployment's current mode.
@@ -290,10 +335,12 @@ class DdsModeBus final : public ModeBus {
 
 class DdsTransport final : public RemoteTransport {
  public:
-  DdsTransport(int domain_id, const std::string& partition, Handoff handoff) {
+  DdsTransport(int domain_id, const std::string& partition, Handoff handoff) : domain_id_(domain_id) {
     if (handoff == Handoff::kThread) publisher_thread_ = std::make_unique<PublisherThread>("rsoi-dds-pub");
+    Domains::Acquire(domain_id);
     participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id), nullptr, nullptr);
     if (participant_ < 0) {
+      Domains::Release(domain_id);
       throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id) + ": " +
                                Reason(participant_) + " (check CYCLONEDDS_URI)");
     }
@@ -304,6 +351,7 @@ class DdsTransport final : public RemoteTransport {
     if (publisher_ < 0 || subscriber_ < 0) {
       const dds_return_t rc = publisher_ < 0 ? publisher_ : subscriber_;
       dds_delete(participant_);
+      Domains::Release(domain_id);
       throw std::runtime_error("cannot create the DDS publisher/subscriber of partition '" + partition +
                                "': " + Reason(rc));
     }
@@ -311,6 +359,7 @@ class DdsTransport final : public RemoteTransport {
   ~DdsTransport() override {
     if (publisher_thread_) publisher_thread_->Stop();
     dds_delete(participant_);
+    Domains::Release(domain_id_);
   }
   DdsTransport(const DdsTransport&) = delete;
   DdsTransport& operator=(const DdsTransport&) = delete;
@@ -375,6 +424,7 @@ class DdsTransport final : public RemoteTransport {
     return t;
   }
 
+  int domain_id_;
   dds_entity_t participant_ = 0;
   dds_entity_t publisher_ = 0;
   dds_entity_t subscriber_ = 0;
