@@ -1,19 +1,24 @@
 // DDS transport timing (Google Benchmark), run by hand or by dds_vs_ddsperf.sh, never by ctest:
 //   DdsWrenchRoundTrip/H    a Wrench to a pong process and back, through the RemoteWriter /
 //                           RemoteReader the ports use (p50/p99 counters in microseconds); H:
-//                           inline (written by the caller) or thread (by the publisher thread)
+//                           inline (written by the caller) or thread (by the publisher thread).
+//                           Both ends block in RemoteReader::WaitUnread, as an on_input instance
+//                           fed from another process does (the executor's arrival group)
 //   IntraWrenchRoundTrip    the same round trip through two intra-process channels
 //   Ros2PoseRoundTrip/H     a Pose over the ROS 2 endpoints (PoseStamped, CDR) to the simulated
 //                           dVRK (tests/peers/crtk_psm_peer --echo, native Cyclone C) and back
 //   DdsCloudOneWay/N        a point cloud of N points (xyz, normals, rgb, row, col) to another
 //                           process: write -> taken and converted on the other side (steady clock,
-//                           shared by processes on one host)
+//                           shared by processes on one host), the receiver waiting on arrival
+//                           (/N/0: through the publisher thread, /N/1: written inline)
+//   DdsStereoOneWay         the same with a 1280x768 rgb8 stereo pair (5.9 MB)
 // The peer processes are this program re-executed with --pong / --cloud-echo.
 #include <benchmark/benchmark.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <string>
@@ -63,15 +68,15 @@ class Peer {
   pid_t pid_;
 };
 
-/// Polls the reader, yielding the core between polls: a poll loop that never yields starves the
-/// transport's own publisher thread on a busy machine (a tick sleeps between periods; this loop
-/// stands in for many ticks), and the inline variant yields alike.
+/// Takes the next sample, blocking in WaitUnread until one arrives: what an arrival group's
+/// thread does for an on_input instance whose trigger comes from another process.
 template <class T>
-bool Spin(RemoteReader& r, T& value, std::int64_t give_up_ns) {
+bool Await(RemoteReader& r, T& value, std::int64_t give_up_ns) {
   rsoi::detail::SampleInfo info;
   while (!r.Pop(&value, &info)) {
-    if (SteadyNs() > give_up_ns) return false;
-    std::this_thread::yield();
+    const std::int64_t left = give_up_ns - SteadyNs();
+    if (left <= 0) return false;
+    (void)r.WaitUnread(std::min<std::int64_t>(left, 100'000'000));
   }
   return true;
 }
@@ -103,7 +108,7 @@ void DdsWrenchRoundTrip(benchmark::State& state, Handoff handoff) {
   for (int i = 0; i < 200; ++i) {  // warm up (and let the pong's reader match too)
     ping.header.seq = static_cast<std::uint64_t>(i);
     w->Push(&ping, 0);
-    (void)Spin(*r, back, SteadyNs() + 100'000'000);
+    (void)Await(*r, back, SteadyNs() + 100'000'000);
   }
   LatencyHistogram h;
   std::uint64_t seq = 1'000'000;
@@ -112,7 +117,7 @@ void DdsWrenchRoundTrip(benchmark::State& state, Handoff handoff) {
     const std::int64_t t0 = SteadyNs();
     w->Push(&ping, 0);
     do {
-      if (!Spin(*r, back, t0 + 1'000'000'000)) {
+      if (!Await(*r, back, t0 + 1'000'000'000)) {
         state.SkipWithError("no pong within 1 s");
         return;
       }
@@ -198,7 +203,7 @@ void Ros2PoseRoundTrip(benchmark::State& state, Handoff handoff) {
   for (int i = 0; i < 200; ++i) {
     ping.header.stamp_ns = i + 1;
     w->Push(&ping, 0);
-    (void)Spin(*r, back, SteadyNs() + 100'000'000);
+    (void)Await(*r, back, SteadyNs() + 100'000'000);
   }
   LatencyHistogram h;
   TimeNs id = 1'000'000;
@@ -207,7 +212,7 @@ void Ros2PoseRoundTrip(benchmark::State& state, Handoff handoff) {
     const std::int64_t t0 = SteadyNs();
     w->Push(&ping, 0);
     do {
-      if (!Spin(*r, back, t0 + 1'000'000'000)) {
+      if (!Await(*r, back, t0 + 1'000'000'000)) {
         state.SkipWithError("no echo within 1 s");
         return;
       }
@@ -241,8 +246,9 @@ msg::PointCloud Cloud(std::size_t n) {
 
 void DdsCloudOneWay(benchmark::State& state) {
   const std::string part = Partition();
-  Peer echo("--cloud-echo", part);
-  auto t = CreateDdsTransport(kDomain, part);
+  const Handoff handoff = state.range(1) == 1 ? Handoff::kInline : Handoff::kThread;
+  Peer echo("--cloud-echo", part, handoff);
+  auto t = CreateDdsTransport(kDomain, part, handoff);
   auto w = t->CreateWriter("bench/cloud", "rsoi.msg.PointCloud", 1, Reliable());
   auto r = t->CreateReader("bench/cloud_latency", "rsoi.msg.Vector3", 1, Reliable());
   TimeNs now = 0;
@@ -259,7 +265,7 @@ void DdsCloudOneWay(benchmark::State& state) {
     w->Push(&cloud, 0);
     // The echo answers with the one-way latency it measured on arrival (x, ns).
     do {
-      if (!Spin(*r, latency, SteadyNs() + 2'000'000'000)) {
+      if (!Await(*r, latency, SteadyNs() + 2'000'000'000)) {
         state.SkipWithError("no answer within 2 s");
         return;
       }
@@ -271,7 +277,57 @@ void DdsCloudOneWay(benchmark::State& state) {
   Report(state, h);
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * state.range(0) * 35);  // bytes a point
 }
-BENCHMARK(DdsCloudOneWay)->Arg(8000)->Arg(100000)->UseManualTime()->Iterations(200)->Unit(benchmark::kMicrosecond);
+// Args: points, and 0 = through the publisher thread (the real clock's way) or 1 = written inline.
+BENCHMARK(DdsCloudOneWay)
+    ->Args({8000, 0})
+    ->Args({100000, 0})
+    ->Args({100000, 1})
+    ->UseManualTime()
+    ->Iterations(200)
+    ->Unit(benchmark::kMicrosecond);
+
+msg::Image Picture(std::uint32_t w, std::uint32_t h, std::uint8_t fill) {
+  msg::Image im;
+  im.width = w;
+  im.height = h;
+  im.stride = w * 3;
+  im.encoding = "rgb8";
+  im.data = std::make_shared<const std::vector<std::uint8_t>>(static_cast<std::size_t>(im.stride) * h, fill);
+  return im;
+}
+
+void DdsStereoOneWay(benchmark::State& state) {
+  const std::string part = Partition();
+  Peer echo("--stereo-echo", part);
+  auto t = CreateDdsTransport(kDomain, part);
+  auto w = t->CreateWriter("bench/stereo", "rsoi.msg.StereoImage", 1, Reliable());
+  auto r = t->CreateReader("bench/stereo_latency", "rsoi.msg.Vector3", 1, Reliable());
+  TimeNs now = 0;
+  r->SetClock(&now);
+  WaitMatched(*r, *w);
+  msg::StereoImage pair{{}, Picture(1280, 768, 1), Picture(1280, 768, 2)};
+  msg::Vector3 latency;
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  LatencyHistogram h;
+  std::uint64_t seq = 0;
+  for (auto _ : state) {
+    pair.header.seq = ++seq;
+    pair.header.stamp_ns = SteadyNs();
+    w->Push(&pair, 0);
+    do {
+      if (!Await(*r, latency, SteadyNs() + 2'000'000'000)) {
+        state.SkipWithError("no answer within 2 s");
+        return;
+      }
+    } while (latency.header.seq != seq);
+    const auto one_way = static_cast<std::int64_t>(latency.value.x());
+    h.Record(one_way);
+    state.SetIterationTime(static_cast<double>(one_way) * 1e-9);
+  }
+  Report(state, h);
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * 2 * 1280 * 768 * 3);
+}
+BENCHMARK(DdsStereoOneWay)->UseManualTime()->Iterations(200)->Unit(benchmark::kMicrosecond);
 
 volatile sig_atomic_t g_stop = 0;
 extern "C" void OnTerm(int) { g_stop = 1; }
@@ -288,25 +344,31 @@ int Pong(const std::string& part, Handoff handoff) {
     if (r->Pop(&v, &info)) {
       w->Push(&v, 0);
     } else {
-      std::this_thread::yield();
+      (void)r->WaitUnread(100'000'000);
     }
   }
   return 0;
 }
 
-int CloudEcho(const std::string& part) {
-  auto t = CreateDdsTransport(kDomain, part);
-  auto r = t->CreateReader("bench/cloud", "rsoi.msg.PointCloud", 1, Reliable());
-  auto w = t->CreateWriter("bench/cloud_latency", "rsoi.msg.Vector3", 1, Reliable());
+/// Answers each large sample of type T on `topic` with the one-way latency it measured on its
+/// arrival (taken and converted), waiting on arrival in between.
+template <class T>
+int LargeEcho(const std::string& part, const char* topic, const char* answer_topic, Handoff handoff) {
+  auto t = CreateDdsTransport(kDomain, part, handoff);
+  auto r = t->CreateReader(topic, std::string(T::kTypeName), 1, Reliable());
+  auto w = t->CreateWriter(answer_topic, "rsoi.msg.Vector3", 1, Reliable());
   TimeNs now = 0;
   r->SetClock(&now);
-  msg::PointCloud cloud;
+  T value;
   msg::Vector3 answer;
   rsoi::detail::SampleInfo info;
   while (!g_stop) {
-    if (!r->Pop(&cloud, &info)) continue;
-    answer.value.x() = static_cast<double>(SteadyNs() - cloud.header.stamp_ns);
-    answer.header.seq = cloud.header.seq;
+    if (!r->Pop(&value, &info)) {
+      (void)r->WaitUnread(100'000'000);
+      continue;
+    }
+    answer.value.x() = static_cast<double>(SteadyNs() - value.header.stamp_ns);
+    answer.header.seq = value.header.seq;
     w->Push(&answer, 0);
   }
   return 0;
@@ -315,10 +377,14 @@ int CloudEcho(const std::string& part) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 4 && (std::strcmp(argv[1], "--pong") == 0 || std::strcmp(argv[1], "--cloud-echo") == 0)) {
+  const std::string role = argc == 4 ? argv[1] : "";
+  if (role == "--pong" || role == "--cloud-echo" || role == "--stereo-echo") {
     signal(SIGTERM, OnTerm);
     const Handoff handoff = std::strcmp(argv[3], "thread") == 0 ? Handoff::kThread : Handoff::kInline;
-    return std::strcmp(argv[1], "--pong") == 0 ? Pong(argv[2], handoff) : CloudEcho(argv[2]);
+    if (role == "--pong") return Pong(argv[2], handoff);
+    if (role == "--cloud-echo")
+      return LargeEcho<msg::PointCloud>(argv[2], "bench/cloud", "bench/cloud_latency", handoff);
+    return LargeEcho<msg::StereoImage>(argv[2], "bench/stereo", "bench/stereo_latency", handoff);
   }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

@@ -1,8 +1,14 @@
 #!/bin/sh
-# Runs Cyclone's ddsperf ping/pong and rsoi_dds_bench on this machine in one go, at the payload
-# size of a Wrench on the wire, and prints both round trips and their ratio.
+# Runs Cyclone's ddsperf ping/pong and rsoi_dds_bench on this machine in one go and prints both:
+#   - the small-sample round trip (a Wrench on the wire, 72 bytes), p50 and p99;
+#   - the one-way latency of a 100 000-point cloud (3.5 MB) and of a 1280x768 rgb8 stereo pair
+#     (5.9 MB), against ddsperf's round trip of the same payload size halved.
 #   tests/bench/dds_vs_ddsperf.sh [BUILD_DIR]      (default: build)
-# Both use the same CYCLONEDDS_URI (default: the loopback-only test configuration).
+# Both sides run under the same Cyclone configuration: RSOI's defaults
+# (framework/transport/dds/cyclonedds_rsoi.xml, which the transport applies itself) followed by
+# CYCLONEDDS_URI (default: the loopback-only test configuration). ddsperf is also run under
+# CYCLONEDDS_URI alone (Cyclone's own defaults), for comparison. Our readers block in
+# RemoteReader::WaitUnread, the path of an on_input instance fed from another process.
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-build}
@@ -11,57 +17,91 @@ bench="$build/tests/bench/rsoi_dds_bench"
 command -v ddsperf >/dev/null || { echo "ddsperf not found (Debian package cyclonedds-tools)" >&2; exit 2; }
 : "${CYCLONEDDS_URI:=file://$here/../support/cyclonedds_loopback.xml}"
 export CYCLONEDDS_URI
+plain_uri=$CYCLONEDDS_URI
+rsoi_uri="$(cat "$here/../../framework/transport/dds/cyclonedds_rsoi.xml"),$CYCLONEDDS_URI"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-# A Wrench in XCDR2: header (int64 stamp, empty string = 4 + 1 + 3 pad, uint64 seq) + 6 doubles
-# = 72 bytes of payload; ddsperf's KS topic of "size 72" carries the same number.
-size=72
-domain=98
-ddsperf -D 12 -i $domain pong waitset >"$tmp/pong.txt" 2>&1 &
-pong=$!
-sleep 0.5
-ddsperf -D 10 -i $domain ping size $size waitset >"$tmp/ping.txt" 2>&1 || true
-kill $pong 2>/dev/null || true
-wait $pong 2>/dev/null || true
+# ddsperf ping/pong (waitset at both ends) of SIZE bytes for 10 s under URI: OUT gets the output.
+ddsperf_pingpong() {  # URI SIZE OUT
+  CYCLONEDDS_URI=$1 ddsperf -D 12 -i 98 pong waitset >"$tmp/pong.txt" 2>&1 &
+  pong=$!
+  sleep 0.5
+  CYCLONEDDS_URI=$1 ddsperf -D 10 -i 98 ping size "$2" waitset >"$3" 2>&1 || true
+  kill $pong 2>/dev/null || true
+  wait $pong 2>/dev/null || true
+}
+
+# A Wrench in XCDR2: header (int64 stamp, empty string = 4 + 1 + 3 pad, uint64 seq, uint64
+# writer_seq) + 6 doubles = 80 bytes of payload; ddsperf's KS topic of "size 80" carries the same.
+small=80
+cloud=3500000   # 100 000 points x 35 bytes (xyz, normals, rgb, row, col)
+stereo=5898240  # two 1280 x 768 rgb8 images
+ddsperf_pingpong "$rsoi_uri" $small "$tmp/ping_small.txt"
+ddsperf_pingpong "$rsoi_uri" $cloud "$tmp/ping_cloud.txt"
+ddsperf_pingpong "$rsoi_uri" $stereo "$tmp/ping_stereo.txt"
+ddsperf_pingpong "$plain_uri" $cloud "$tmp/ping_cloud_plain.txt"
 
 "$bench" --benchmark_format=json --benchmark_out="$tmp/ours.json" --benchmark_out_format=json >/dev/null
 
-python3 - "$tmp/ping.txt" "$tmp/ours.json" $size <<'PY'
+python3 - "$tmp" <<'PY'
 import json, re, sys
-lines = [l for l in open(sys.argv[1]) if " size " in l and "50%" in l]
-if not lines:
-    sys.exit("ddsperf printed no ping statistics:\n" + open(sys.argv[1]).read())
-last = lines[-1]  # a one-second window after warm-up
-p50 = float(re.search(r"50% ([0-9.]+)us", last).group(1))
-p99 = float(re.search(r"99% ([0-9.]+)us", last).group(1))
-ours = {b["name"]: b for b in json.load(open(sys.argv[2]))["benchmarks"]}
+tmp = sys.argv[1]
+def ddsperf(name):
+    text = open(f"{tmp}/{name}").read()
+    lines = [l for l in text.splitlines() if " size " in l and "50%" in l]
+    if not lines:
+        sys.exit(f"ddsperf printed no ping statistics ({name}):\n" + text)
+    # ddsperf prints one-second windows; after the first (warm-up) each window's p50 and p99 are
+    # combined as the count-weighted median over the windows, and the worst window's p99 is kept
+    windows = lines[1:] or lines
+    def weighted_median(q):
+        vals = sorted((float(re.search(q + r" ([0-9.]+)us", l).group(1)), int(re.search(r"cnt (\d+)", l).group(1)))
+                      for l in windows)
+        total = sum(c for _, c in vals)
+        acc = 0
+        for v, c in vals:
+            acc += c
+            if acc * 2 >= total:
+                return v, total
+        return vals[-1][0], total
+    p50, total = weighted_median("50%")
+    p99, _ = weighted_median("99%")
+    worst = max(float(re.search(r"99% ([0-9.]+)us", l).group(1)) for l in windows)
+    return p50, p99, total, worst
+ours = {b["name"]: b for b in json.load(open(f"{tmp}/ours.json"))["benchmarks"]}
 def get(name):
-    return ours.get(f"{name}/iterations:20000/manual_time")
+    return ours.get(name)
+p50, p99, n, worst = ddsperf("ping_small.txt")
 intra = ours["IntraWrenchRoundTrip/iterations:1000000"]
-print(f"payload {sys.argv[3]} bytes, round trip (us)                      p50       p99")
-print(f"  ddsperf ping/pong (waitset)                    {p50:9.2f} {p99:9.2f}")
+print(f"small samples, round trip (us)                   p50       p99")
+print(f"  ddsperf ping/pong (waitset), {n} round trips {p50:9.2f} {p99:9.2f}   (worst one-second window's p99 {worst:.1f})")
 print(f"  rsoi intra-process channels                    {intra['p50_us']:9.3f} {intra['p99_us']:9.3f}")
-# inline: written by the calling thread (sim clock); thread: through the publisher threads (real clock)
 for h in ("inline", "thread"):
-    dds = get(f"DdsWrenchRoundTrip/{h}")
-    ros = get(f"Ros2PoseRoundTrip/{h}")
+    dds = get(f"DdsWrenchRoundTrip/{h}/iterations:20000/manual_time")
+    ros = get(f"Ros2PoseRoundTrip/{h}/iterations:20000/manual_time")
     if not dds:
         continue
-    print(f"  [{h}] rsoi DDS ports (Wrench)                {dds['p50_us']:9.2f} {dds['p99_us']:9.2f}")
-    print(f"  [{h}] ratio rsoi DDS / ddsperf               {dds['p50_us'] / p50:9.2f} {dds['p99_us'] / p99:9.2f}   (target p50 <= 1.2)")
+    print(f"  [{h}] rsoi DDS ports (Wrench), on arrival    {dds['p50_us']:9.2f} {dds['p99_us']:9.2f}")
+    print(f"  [{h}] ratio rsoi DDS / ddsperf               {dds['p50_us'] / p50:9.2f} {dds['p99_us'] / p99:9.2f}")
     if ros:
         print(f"  [{h}] rsoi ROS 2 (Pose) to the simulated dVRK {ros['p50_us']:9.2f} {ros['p99_us']:9.2f}")
-        print(f"  [{h}] ratio ROS 2 / rsoi DDS                 {ros['p50_us'] / dds['p50_us']:9.2f} {ros['p99_us'] / dds['p99_us']:9.2f}   (target p50 <= 1.2)")
         print(f"  [{h}] ratio ROS 2 / ddsperf                  {ros['p50_us'] / p50:9.2f} {ros['p99_us'] / p99:9.2f}")
-th, il = get("DdsWrenchRoundTrip/thread"), get("DdsWrenchRoundTrip/inline")
-if th and il:
-    print(f"  publisher thread / inline, DDS                 {th['p50_us'] / il['p50_us']:9.2f} {th['p99_us'] / il['p99_us']:9.2f}")
-th, il = get("Ros2PoseRoundTrip/thread"), get("Ros2PoseRoundTrip/inline")
-if th and il:
-    print(f"  publisher thread / inline, ROS 2               {th['p50_us'] / il['p50_us']:9.2f} {th['p99_us'] / il['p99_us']:9.2f}")
-for n in (8000, 100000):
-    b = ours.get(f"DdsCloudOneWay/{n}/iterations:200/manual_time")
+print(f"large samples, one way (ms)                      p50       p99   ratio p50 (target <= 1.5)")
+for label, file, bench in (("100 000-point cloud, 3.5 MB", "ping_cloud.txt", "DdsCloudOneWay/100000/0/iterations:200/manual_time"),
+                           ("1280x768 rgb8 stereo pair, 5.9 MB", "ping_stereo.txt", "DdsStereoOneWay/iterations:200/manual_time")):
+    p50, p99, n, _ = ddsperf(file)
+    print(f"  {label}")
+    print(f"    ddsperf round trip / 2, {n:4d} round trips   {p50 / 2e3:9.2f} {p99 / 2e3:9.2f}")
+    b = get(bench)
     if b:
-        print(f"  point cloud {n:>6} points, one way  p50 {b['p50_us']:9.1f}  p99 {b['p99_us']:9.1f}")
+        print(f"    rsoi DDS ports (publisher thread)          {b['p50_us'] / 1e3:9.2f} {b['p99_us'] / 1e3:9.2f}   {b['p50_us'] / (p50 / 2):5.2f}")
+    b = get(bench.replace("/100000/0/", "/100000/1/"))
+    if b and "Cloud" in bench:
+        print(f"    rsoi DDS ports (written inline)            {b['p50_us'] / 1e3:9.2f} {b['p99_us'] / 1e3:9.2f}   {b['p50_us'] / (p50 / 2):5.2f}")
+p50, p99, n, _ = ddsperf("ping_cloud_plain.txt")
+print(f"  3.5 MB, ddsperf under Cyclone's defaults (CYCLONEDDS_URI only): {p50 / 2e3:.2f} / {p99 / 2e3:.2f} ms ({n} round trips)")
+b = get("DdsCloudOneWay/8000/0/iterations:200/manual_time")
+if b:
+    print(f"  8 000-point cloud (280 kB), rsoi one way: {b['p50_us'] / 1e3:.2f} / {b['p99_us'] / 1e3:.2f} ms")
 PY
