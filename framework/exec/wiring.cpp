@@ -229,6 +229,7 @@ nlohmann::json Wiring::ConnectionsSummary() const {
                            {"stale_events", r.stale_events}};
       if (r_end) {
         cj["lost"] = r.lost;
+        cj["before_first"] = r.before_first;
         cj["deadline_missed"] = r.deadline_missed;
         cj["peers_lost"] = r.peers_lost;
         cj["matched_writers"] = r.matched;

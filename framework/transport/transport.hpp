@@ -30,6 +30,9 @@ struct RemoteStats {
   /// numbers (overwritten in the reader's keep-last history before they were taken, or lost on
   /// a best-effort link) plus, on a latest connection, samples replaced by a newer one
   std::uint64_t lost = 0;
+  /// reader: samples its writers wrote before the first one this reader took from them (written
+  /// before it matched, or taken by no one: not counted lost)
+  std::uint64_t before_first = 0;
   std::uint32_t matched = 0;  ///< current number of matched peers
 };
 

@@ -174,6 +174,7 @@ class DdsReader final : public RemoteReader {
     s.stale_events = stale_events_.load();
     s.peers_lost = peers_lost_.load();
     s.lost = lost_.load();
+    s.before_first = before_first_.load();
     dds_requested_deadline_missed_status_t dl{};
     if (dds_get_requested_deadline_missed_status(reader_, &dl) == DDS_RETCODE_OK) {
       deadline_missed_ += dl.total_count_change;
@@ -218,6 +219,7 @@ class DdsReader final : public RemoteReader {
       return;
     }
     last_seq_.emplace_back(writer, seq);
+    before_first_.fetch_add(seq - 1, std::memory_order_relaxed);
   }
 
   void PollLiveliness() {
@@ -249,6 +251,7 @@ class DdsReader final : public RemoteReader {
   std::atomic<std::uint64_t> stale_events_{0};
   std::atomic<std::uint64_t> peers_lost_{0};
   std::atomic<std::uint64_t> lost_{0};
+  std::atomic<std::uint64_t> before_first_{0};
   std::vector<std::pair<dds_instance_handle_t, std::uint64_t>> last_seq_;  // per writer: last number taken
   ArrivalWait arrival_wait_;
   mutable std::uint64_t deadline_missed_ = 0;

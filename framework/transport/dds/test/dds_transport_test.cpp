@@ -154,6 +154,8 @@ TEST(DdsTransport, LatestKeepsOnlyTheNewest) {
   EXPECT_EQ(got.header.seq, 5u);
   rsoi::detail::SampleInfo info;
   EXPECT_FALSE(r->Pop(&got, &info));
+  EXPECT_EQ(r->stats().lost, 0u);          // the first sample this reader took from the writer
+  EXPECT_EQ(r->stats().before_first, 4u);  // the four the history replaced before it
 }
 
 // A reader that falls behind a queue connection loses what its keep-last history overwrote, and
@@ -179,6 +181,7 @@ TEST(DdsTransport, OverwrittenSamplesAreCountedLost) {
   EXPECT_EQ(seqs, (std::vector<std::uint64_t>{98, 99, 100, 101}));
   EXPECT_EQ(r->stats().read, 5u);
   EXPECT_EQ(r->stats().lost, 96u);
+  EXPECT_EQ(r->stats().before_first, 0u);
   EXPECT_EQ(w->stats().written, 101u);
 }
 
