@@ -254,21 +254,26 @@ void Executor::RunGroupReal(std::size_t gi, std::int64_t t0, TimeNs end_ns, cons
 void Executor::RunArrivalGroup(RateGroup& g, std::int64_t t0, TimeNs end_ns, const StopSignal& stop) {
   // How long a wait lasts at most, so a stop is seen without a sample arriving.
   constexpr TimeNs kStopCheckNs = 50'000'000;
+  std::uint64_t read_at_last_check = ~std::uint64_t{0};
   while (!stop.Stopping()) {
     TimeNs now = WallNs() - t0;
     if (end_ns > 0 && now >= end_ns) break;
     const TimeNs wait = end_ns > 0 ? std::min(kStopCheckNs, end_ns - now) : kStopCheckNs;
     if (!g.arrival->WaitUnread(wait)) continue;
     now = WallNs() - t0;
-    const std::uint64_t read_before = g.arrival->stats().read;
     {
       std::shared_lock<std::shared_mutex> lock(tick_mutex_);
       RunTick(g, now);
     }
-    // A tick that took nothing (the instance inactive, or not reading its trigger) would spin on
-    // the waiting sample: wait a fastest-group period instead, as a polled instance would.
-    if (g.arrival->HasUnread() && g.arrival->stats().read == read_before)
-      std::this_thread::sleep_for(std::chrono::nanoseconds(groups_[0].period_ns));
+    // Samples still waiting: a burst (each tick takes one), or an instance that takes nothing
+    // (inactive, or not reading its trigger), which would spin on the sample. When nothing was
+    // taken since the last such check, wait a fastest-group period, as a polled instance would.
+    // (Only then is stats() called: never between an arrival and its tick.)
+    if (g.arrival->HasUnread()) {
+      const std::uint64_t read = g.arrival->stats().read;
+      if (read == read_at_last_check) std::this_thread::sleep_for(std::chrono::nanoseconds(groups_[0].period_ns));
+      read_at_last_check = read;
+    }
   }
 }
 

@@ -177,9 +177,9 @@ class DdsReader final : public RemoteReader {
     s.before_first = before_first_.load();
     dds_requested_deadline_missed_status_t dl{};
     if (dds_get_requested_deadline_missed_status(reader_, &dl) == DDS_RETCODE_OK) {
-      deadline_missed_ += dl.total_count_change;
+      deadline_missed_.fetch_add(dl.total_count_change, std::memory_order_relaxed);
     }
-    s.deadline_missed = deadline_missed_;
+    s.deadline_missed = deadline_missed_.load(std::memory_order_relaxed);
     dds_subscription_matched_status_t st{};
     if (dds_get_subscription_matched_status(reader_, &st) == DDS_RETCODE_OK) s.matched = st.current_count;
     return s;
@@ -254,7 +254,7 @@ class DdsReader final : public RemoteReader {
   std::atomic<std::uint64_t> before_first_{0};
   std::vector<std::pair<dds_instance_handle_t, std::uint64_t>> last_seq_;  // per writer: last number taken
   ArrivalWait arrival_wait_;
-  mutable std::uint64_t deadline_missed_ = 0;
+  mutable std::atomic<std::uint64_t> deadline_missed_{0};  // stats() runs on the arrival group's thread too
 };
 
 class DdsTransport;

@@ -135,14 +135,16 @@ TEST(MultiProcess, TypedDataCrossIntactAndBothSidesSummarise) {
   EXPECT_GT(moved, 100u);
 }
 
-// The consumer's process ticks at 30 Hz only; polled from that tick, a 1 kHz queue of depth 16
-// overflowed and lost about 97 % of the samples. It wakes on each arrival instead and takes every
+// The consumer's process ticks at 30 Hz only; polled from that tick (one step a tick), a 1 kHz
+// queue lost about 97 % of the samples whatever its depth. It wakes on each arrival instead and takes every
 // sample: the recorded values are the counter's, without a gap, and the reader counts none lost.
 TEST(MultiProcess, AnOnInputInstanceWakesOnArrivalAndConsumesEverySampleOfA1kHzQueue) {
   const fs::path out = Temp("arrival");
   const std::string part = Partition("arrival");
-  RsoiProcess vision(Args("arrival.json", "vision", out / "vision", 46, part, 4.0), out / "vision.log");
-  Sleep(0.5);  // the consumer's reader is up (and usually matched) before the counter starts
+  RsoiProcess vision(Args("arrival.json", "vision", out / "vision", 46, part, 6.0), out / "vision.log");
+  // The consumer runs before the counter starts: samples that arrive while its process is still
+  // setting up would fill the reader's 16 places before anyone takes them (and count as lost).
+  Sleep(2.0);
   RsoiProcess robot(Args("arrival.json", "robot", out / "robot", 46, part, 2.0), out / "robot.log");
   ASSERT_EQ(robot.Wait(), 0) << Slurp(out / "robot.log");
   ASSERT_EQ(vision.Wait(), 0) << Slurp(out / "vision.log");
