@@ -6,10 +6,13 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <mutex>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include <dds/dds.h>
 #include <spdlog/spdlog.h>
@@ -25,6 +28,7 @@ namespace {
 using dds::WireType;
 
 using dds::Apply;
+using dds::ArrivalWait;
 using dds::Qos;
 using dds::Reason;
 
@@ -104,6 +108,7 @@ class DdsWriter final : public RemoteWriter, public Drainable {
  private:
   void Write(const void* value) {
     type_.ToWire(value, sample_.get(), scratch_);
+    type_.SetWriterSeq(sample_.get(), ++writer_seq_);
     const dds_return_t rc = dds_write(writer_, sample_.get());
     if (rc < 0) {
       if (write_errors_.fetch_add(1) == 0) spdlog::warn("dds topic '{}': write failed: {}", topic_, Reason(rc));
@@ -120,6 +125,7 @@ class DdsWriter final : public RemoteWriter, public Drainable {
   PublisherThread* publisher_;
   std::unique_ptr<SampleRing> ring_;
   std::uint64_t drops_logged_ = 0;  // the publisher thread's
+  std::uint64_t writer_seq_ = 0;    // the writing thread's: the last sample number written
   std::atomic<std::uint64_t> written_{0};
   std::atomic<std::uint64_t> write_errors_{0};
 };
@@ -134,6 +140,7 @@ class DdsReader final : public RemoteReader {
         latest_(latest),
         pending_(type.ops->create()) {}
   ~DdsReader() override {
+    arrival_wait_.Reset();
     dds_delete(reader_);
     dds_sample_free(wire_.get(), type_.descriptor, DDS_FREE_CONTENTS);
     type_.ops->destroy(pending_);
@@ -144,6 +151,12 @@ class DdsReader final : public RemoteReader {
   void SetClock(const TimeNs* now) override { now_ = now; }
 
   bool HasUnread() override { return Fetch(); }
+
+  bool WaitUnread(TimeNs timeout_ns) override {
+    if (Fetch()) return true;
+    (void)arrival_wait_.Wait(&reader_, 1, timeout_ns);
+    return Fetch();
+  }
 
   bool Pop(void* dst, rsoi::detail::SampleInfo* info) override {
     if (!Fetch()) return false;
@@ -163,11 +176,13 @@ class DdsReader final : public RemoteReader {
     s.read = read_.load();
     s.stale_events = stale_events_.load();
     s.peers_lost = peers_lost_.load();
+    s.lost = lost_.load();
+    s.before_first = before_first_.load();
     dds_requested_deadline_missed_status_t dl{};
     if (dds_get_requested_deadline_missed_status(reader_, &dl) == DDS_RETCODE_OK) {
-      deadline_missed_ += dl.total_count_change;
+      deadline_missed_.fetch_add(dl.total_count_change, std::memory_order_relaxed);
     }
-    s.deadline_missed = deadline_missed_;
+    s.deadline_missed = deadline_missed_.load(std::memory_order_relaxed);
     dds_subscription_matched_status_t st{};
     if (dds_get_subscription_matched_status(reader_, &st) == DDS_RETCODE_OK) s.matched = st.current_count;
     return s;
@@ -186,12 +201,28 @@ class DdsReader final : public RemoteReader {
       const dds_return_t n = dds_take(reader_, buf, &si, 1, 1);
       if (n <= 0) break;
       if (si.valid_data) {
+        CountGap(si.publication_handle, type_.WriterSeq(buf[0]));
+        if (has_pending_) lost_.fetch_add(1, std::memory_order_relaxed);  // latest: replaced unread
         type_.FromWire(buf[0], pending_);
         has_pending_ = true;
         arrival_ = now_ ? *now_ : 0;
       }
     }
     return has_pending_;
+  }
+
+  /// Counts the samples a writer numbered between its last one taken here and this one. A
+  /// writer's first sample sets the start (a late joiner has not lost what came before it).
+  void CountGap(dds_instance_handle_t writer, std::uint64_t seq) {
+    if (seq == 0) return;  // a writer without sample numbers
+    for (auto& [handle, last] : last_seq_) {
+      if (handle != writer) continue;
+      if (seq > last + 1) lost_.fetch_add(seq - last - 1, std::memory_order_relaxed);
+      last = std::max(last, seq);
+      return;
+    }
+    last_seq_.emplace_back(writer, seq);
+    before_first_.fetch_add(seq - 1, std::memory_order_relaxed);
   }
 
   void PollLiveliness() {
@@ -222,10 +253,58 @@ class DdsReader final : public RemoteReader {
   std::atomic<std::uint64_t> read_{0};
   std::atomic<std::uint64_t> stale_events_{0};
   std::atomic<std::uint64_t> peers_lost_{0};
-  mutable std::uint64_t deadline_missed_ = 0;
+  std::atomic<std::uint64_t> lost_{0};
+  std::atomic<std::uint64_t> before_first_{0};
+  std::vector<std::pair<dds_instance_handle_t, std::uint64_t>> last_seq_;  // per writer: last number taken
+  ArrivalWait arrival_wait_;
+  mutable std::atomic<std::uint64_t> deadline_missed_{0};  // stats() runs on the arrival group's thread too
 };
 
 class DdsTransport;
+
+/// RSOI's Cyclone defaults (cyclonedds_rsoi.xml: fragment size, socket buffers, writer
+/// watermarks for large samples), followed by CYCLONEDDS_URI, whose settings win.
+std::string DomainConfig() {
+  static const char* const kDefaults =
+#include "cyclonedds_rsoi.inc"
+      ;
+  std::string config = kDefaults;
+  if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && *uri != '\0') config += std::string(",") + uri;
+  return config;
+}
+
+/// The DDS domains this process made with DomainConfig, shared by its transports on one domain
+/// id. A domain made before (by a ROS 2 transport, `rsoi topic`) is used as it is.
+class Domains {
+ public:
+  static void Acquire(int id) {
+    std::lock_guard<std::mutex> guard(mutex_);
+    Entry& e = entries_[id];
+    if (e.users++ > 0) return;
+    const std::string config = DomainConfig();
+    const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(id), config.c_str());
+    e.domain = d > 0 ? d : 0;  // < 0: already there (DDS_RETCODE_PRECONDITION_NOT_MET) or refused;
+                               // the participant's creation then reports what is wrong
+  }
+  /// Deletes a domain this process made once its last transport is gone, unless someone else's
+  /// participant still lives in it.
+  static void Release(int id) {
+    std::lock_guard<std::mutex> guard(mutex_);
+    auto it = entries_.find(id);
+    if (it == entries_.end() || --it->second.users > 0) return;
+    dds_entity_t child = 0;
+    if (it->second.domain > 0 && dds_get_children(it->second.domain, &child, 1) == 0) dds_delete(it->second.domain);
+    entries_.erase(it);
+  }
+
+ private:
+  struct Entry {
+    dds_entity_t domain = 0;
+    int users = 0;
+  };
+  static inline std::mutex mutex_;
+  static inline std::map<int, Entry> entries_;
+};
 
 /// Mode requests and reports on two reliable topics of the deployment's partition. Requests are
 /// transient-local, so a process that (re)joins late hears the last ones and enters the
@@ -262,10 +341,13 @@ class DdsModeBus final : public ModeBus {
 
 class DdsTransport final : public RemoteTransport {
  public:
-  DdsTransport(int domain_id, const std::string& partition, Handoff handoff, const ParticipantSecurity* security) {
+  DdsTransport(int domain_id, const std::string& partition, Handoff handoff, const ParticipantSecurity* security)
+      : domain_id_(domain_id) {
     if (handoff == Handoff::kThread) publisher_thread_ = std::make_unique<PublisherThread>("rsoi-dds-pub");
+    Domains::Acquire(domain_id);
     participant_ = dds::CreateParticipant(domain_id, security);
     if (participant_ < 0) {
+      Domains::Release(domain_id);
       throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id) + ": " +
                                Reason(participant_) + dds::ParticipantHint(security));
     }
@@ -276,6 +358,7 @@ class DdsTransport final : public RemoteTransport {
     if (publisher_ < 0 || subscriber_ < 0) {
       const dds_return_t rc = publisher_ < 0 ? publisher_ : subscriber_;
       dds_delete(participant_);
+      Domains::Release(domain_id);
       throw std::runtime_error("cannot create the DDS publisher/subscriber of partition '" + partition +
                                "': " + Reason(rc));
     }
@@ -283,6 +366,7 @@ class DdsTransport final : public RemoteTransport {
   ~DdsTransport() override {
     if (publisher_thread_) publisher_thread_->Stop();
     dds_delete(participant_);
+    Domains::Release(domain_id_);
   }
   DdsTransport(const DdsTransport&) = delete;
   DdsTransport& operator=(const DdsTransport&) = delete;
@@ -350,6 +434,7 @@ class DdsTransport final : public RemoteTransport {
     return t;
   }
 
+  int domain_id_;
   dds_entity_t participant_ = 0;
   dds_entity_t publisher_ = 0;
   dds_entity_t subscriber_ = 0;
