@@ -126,9 +126,10 @@ Texture ReadTexture(const Reader& r, const json* v) {
   t.contrast = r.Number(o, p, "contrast", 0.0, 1.0, false, t.contrast);
   t.feature_m = r.Number(o, p, "feature_m", 0.0, kInf, true, t.feature_m);
   if (const json* s = Reader::Find(o, "octaves")) {
-    if (!s->is_number_integer() || s->get<int>() < 1 || s->get<int>() > 8)
+    // Compared as 64 bits: get<int>() wraps 4294967297 to 1, which would pass.
+    if (!s->is_number_integer() || s->get<std::int64_t>() < 1 || s->get<std::int64_t>() > 8)
       r.Fail(p + "/octaves", "an integer in [1, 8]", s);
-    t.octaves = s->get<int>();
+    t.octaves = static_cast<int>(s->get<std::int64_t>());
   }
   t.spot_spacing_m = r.Number(o, p, "spot_spacing_m", 0.0, kInf, false, t.spot_spacing_m);
   const double half = t.spot_spacing_m > 0.0 ? 0.5 * t.spot_spacing_m : kInf;

@@ -91,5 +91,13 @@ TEST_F(PhantomLoad, TheLumpMustLieInsideThePhantom) {
           ": /lump/depth_m: expected a number > 0 and below the surface height at /lump/center_m (0.02 m), got 0.03");
 }
 
+// Found reading the loader for the phantom fuzz target (tests/fuzz/corpus/phantom/regress_*):
+// get<int>() wrapped 4294967297 to 1, which passed the range check.
+TEST_F(PhantomLoad, OctavesBeyondAnIntAreRefusedNotWrapped) {
+  EXPECT_EQ(Error([](json& d) { d["texture"]["octaves"] = 4294967297LL; }),
+            path_ + ": /texture/octaves: expected an integer in [1, 8], got 4294967297");
+  EXPECT_EQ(Error([](json& d) { d["texture"]["octaves"] = 8; }), "<loaded>");
+}
+
 }  // namespace
 }  // namespace rsoi::phantom

@@ -47,6 +47,24 @@ cv::Matx<double, M, N> Matrix(const json& root, const std::string& pointer, cons
   return m;
 }
 
+/// An optional number at the top level: `fallback` when absent, an error naming it when not a
+/// number (json::value would throw a type_error without the file).
+double OptionalNumber(const json& root, const std::string& key, double fallback, const std::string& file) {
+  const auto it = root.find(key);
+  if (it == root.end()) return fallback;
+  if (!it->is_number()) throw std::runtime_error(file + ": /" + key + ": expected a number, got " + it->dump());
+  return it->get<double>();
+}
+
+/// A count in [lo, hi] from a number that must be a whole one (no cast of 1e300 to int).
+int WholeNumber(double v, int lo, int hi, const std::string& where, const std::string& file) {
+  if (!(v >= lo && v <= hi) || v != std::floor(v)) {
+    throw std::runtime_error(file + ": " + where + ": expected a whole number from " + std::to_string(lo) + " to " +
+                             std::to_string(hi) + ", got " + json(v).dump());
+  }
+  return static_cast<int>(v);
+}
+
 double Number(const json& root, const std::string& pointer, const std::string& file) {
   const json::json_pointer ptr(pointer);
   if (!root.contains(ptr) || !root.at(ptr).is_number()) {
@@ -131,9 +149,9 @@ StereoCalibration LoadCalibration(const std::filesystem::path& path) {
   }
   StereoCalibration c;
   const auto size = Matrix<1, 2>(root, "/image_size", file);
-  c.image_size = {static_cast<int>(size(0)), static_cast<int>(size(1))};
-  if (c.image_size.width < 2 || c.image_size.height < 2)
-    throw std::runtime_error(file + ": /image_size: expected >= 2 pixels");
+  // 2 pixels at least (a camera model needs a centre), 100000 at most (no sensor is larger).
+  c.image_size = {WholeNumber(size(0), 2, 100000, "/image_size/0", file),
+                  WholeNumber(size(1), 2, 100000, "/image_size/1", file)};
   c.left = ReadCamera(root, "/left", file);
   c.right = ReadCamera(root, "/right", file);
   c.rotation = Matrix<3, 3>(root, "/rotation", file);
@@ -143,11 +161,11 @@ StereoCalibration LoadCalibration(const std::filesystem::path& path) {
   if (!(c.baseline_m > 0.0))
     throw std::runtime_error(file + ": /baseline_m: expected a number > 0, got " + std::to_string(c.baseline_m));
   if (!(c.left.p(0, 0) > 0.0)) throw std::runtime_error(file + ": /left/p/0: expected a focal length > 0");
-  c.rms_px = root.value("rms_px", 0.0);
-  c.left_rms_px = root.value("left_rms_px", 0.0);
-  c.right_rms_px = root.value("right_rms_px", 0.0);
-  c.pairs_used = root.value("pairs_used", 0);
-  c.square_size_m = root.value("square_size_m", 0.0);
+  c.rms_px = OptionalNumber(root, "rms_px", 0.0, file);
+  c.left_rms_px = OptionalNumber(root, "left_rms_px", 0.0, file);
+  c.right_rms_px = OptionalNumber(root, "right_rms_px", 0.0, file);
+  c.pairs_used = WholeNumber(OptionalNumber(root, "pairs_used", 0.0, file), 0, 1000000, "/pairs_used", file);
+  c.square_size_m = OptionalNumber(root, "square_size_m", 0.0, file);
   return c;
 }
 

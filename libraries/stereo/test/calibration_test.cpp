@@ -127,5 +127,35 @@ TEST(LoadCalibration, NamesTheFileAndPointerOfABadValue) {
   }
 }
 
+// Found by the calibration fuzz target (tests/fuzz/corpus/calibration/regress_*): an image size
+// beyond an int was cast regardless (undefined behaviour), and an optional figure that was not
+// a number escaped as nlohmann's type_error, without the file.
+TEST(LoadCalibration, RefusesSizesBeyondRangeAndOptionalFiguresThatAreNotNumbers) {
+  const std::string good = R"("left": {"k": [800,0,320,0,800,240,0,0,1], "r": [1,0,0,0,1,0,0,0,1],
+      "p": [800,0,320,0,0,800,240,0,0,0,1,0], "d": []},
+    "right": {"k": [800,0,320,0,800,240,0,0,1], "r": [1,0,0,0,1,0,0,0,1],
+      "p": [800,0,320,-4,0,800,240,0,0,0,1,0], "d": []},
+    "rotation": [1,0,0,0,1,0,0,0,1], "translation_m": [-0.005,0,0], "baseline_m": 0.005)";
+  const fs::path f = kOut / "bad_figures.json";
+  auto message = [&](const std::string& text) {
+    std::ofstream(f) << text;
+    try {
+      (void)LoadCalibration(f);
+      return std::string("no error");
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+  };
+  EXPECT_EQ(message(R"({"image_size": [1e300, 480], )" + good + "}"),
+            f.string() + ": /image_size/0: expected a whole number from 2 to 100000, got 1e+300");
+  EXPECT_EQ(message(R"({"image_size": [640, 480.5], )" + good + "}"),
+            f.string() + ": /image_size/1: expected a whole number from 2 to 100000, got 480.5");
+  EXPECT_EQ(message(R"({"image_size": [640, 480], "rms_px": "low", )" + good + "}"),
+            f.string() + ": /rms_px: expected a number, got \"low\"");
+  EXPECT_EQ(message(R"({"image_size": [640, 480], "pairs_used": 1e30, )" + good + "}"),
+            f.string() + ": /pairs_used: expected a whole number from 0 to 1000000, got 1e+30");
+  EXPECT_EQ(message(R"({"image_size": [640, 480], "pairs_used": 12, )" + good + "}"), "no error");
+}
+
 }  // namespace
 }  // namespace rsoi::stereo
