@@ -1,5 +1,8 @@
 #include "manifest/manifest.hpp"
 
+#include <fmt/format.h>
+
+#include "common/limits.hpp"
 #include "common/text.hpp"
 #include "rsoi/abi.hpp"
 #include "schema/embedded_schemas.hpp"
@@ -215,6 +218,13 @@ std::optional<ValidatedDeployment> ValidateManifest(const fs::path& path, const 
   // Stage 1: syntax.
   auto doc = ReadJsonFile(path, file, out);
   if (!doc) return std::nullopt;
+  // Before the schema, which would check each of them.
+  if (const auto it = doc->find("instances"); it != doc->end() && it->is_array() && it->size() > kMaxInstances) {
+    out.push_back(Error(file, "/instances",
+                        fmt::format("{} instances, over the limit of {} (kMaxInstances in {}; raise it there)",
+                                    it->size(), kMaxInstances, kLimitsFile)));
+    return std::nullopt;
+  }
   // Stage 2: the manifest schema (unknown keys rejected).
   static const SchemaValidator schema(json::parse(kManifestSchemaText));
   if (!schema.Validate(*doc, file, "", out)) return std::nullopt;

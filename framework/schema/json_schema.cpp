@@ -11,6 +11,7 @@
 #include <valijson/validation_results.hpp>
 #include <valijson/validator.hpp>
 
+#include "common/limits.hpp"
 #include "common/text.hpp"
 
 namespace rsoi::framework {
@@ -85,9 +86,12 @@ std::string SyntaxMessage(std::string_view text, const json::parse_error& e) {
 
 /// Follows a SAX parse to know the JSON pointer of the value being read, so that a number that
 /// overflows a double (nlohmann throws out_of_range 406 for "1e999", with no position) can be
-/// reported where it is.
+/// reported where it is; and stops at the first value beyond the document limits
+/// (common/limits.hpp: nesting depth, string and key bytes), saying which and where.
 class PointerTracker final : public nlohmann::json_sax<json> {
  public:
+  /// Why the parse stopped at a limit ("" when it did not); Pointer() is where.
+  const std::string& limit_problem() const { return limit_problem_; }
   std::string Pointer() const {
     std::string p;
     for (const auto& f : frames_) p += "/" + (f.array ? std::to_string(f.index) : PointerToken(f.key));
@@ -98,18 +102,24 @@ class PointerTracker final : public nlohmann::json_sax<json> {
   bool number_integer(number_integer_t) override { return Value(); }
   bool number_unsigned(number_unsigned_t) override { return Value(); }
   bool number_float(number_float_t, const string_t&) override { return Value(); }
-  bool string(string_t&) override { return Value(); }
+  bool string(string_t& v) override { return Length(v, "string") && Value(); }
   bool binary(binary_t&) override { return Value(); }
   bool start_object(std::size_t) override {
+    if (!Depth()) return false;
     frames_.push_back({false, 0, ""});
     return true;
   }
   bool key(string_t& k) override {
+    if (!Length(k, "key")) {
+      frames_.pop_back();  // where: the object with the key
+      return false;
+    }
     frames_.back().key = k;
     return true;
   }
   bool end_object() override { return End(); }
   bool start_array(std::size_t) override {
+    if (!Depth()) return false;
     frames_.push_back({true, 0, ""});
     return true;
   }
@@ -130,12 +140,45 @@ class PointerTracker final : public nlohmann::json_sax<json> {
     frames_.pop_back();
     return Value();
   }
+  bool Depth() {
+    if (frames_.size() < kMaxJsonDepth) return true;
+    limit_problem_ =
+        fmt::format("arrays and objects nested more than {} deep, over the limit (kMaxJsonDepth in {}; raise it there)",
+                    kMaxJsonDepth, kLimitsFile);
+    return false;
+  }
+  bool Length(const std::string& v, const char* what) {
+    if (v.size() <= kMaxJsonStringBytes) return true;
+    limit_problem_ = fmt::format("a {} of {} bytes, over the limit of {} (kMaxJsonStringBytes in {}; raise it there)",
+                                 what, v.size(), kMaxJsonStringBytes, kLimitsFile);
+    return false;
+  }
   std::vector<Frame> frames_;
+  std::string limit_problem_;
 };
 
 }  // namespace
 
 std::optional<json> ParseJson(std::string_view text, const std::string& file, Diagnostics& out) {
+  if (text.size() > kMaxJsonDocumentBytes) {
+    out.push_back(Error(file, "",
+                        fmt::format("the document is {} bytes, over the limit of {} (kMaxJsonDocumentBytes in {}; "
+                                    "raise it there)",
+                                    text.size(), kMaxJsonDocumentBytes, kLimitsFile)));
+    return std::nullopt;
+  }
+  // The limits first, with a SAX pass that builds nothing: a document nested 100000 deep would
+  // otherwise reach the recursive code after the parser (schema validation, copies, messages).
+  PointerTracker limits;
+  try {
+    (void)json::sax_parse(text, &limits);
+  } catch (const json::exception&) {
+    // a number beyond a double: json::parse below reports it
+  }
+  if (!limits.limit_problem().empty()) {
+    out.push_back(Error(file, limits.Pointer(), limits.limit_problem()));
+    return std::nullopt;
+  }
   try {
     return json::parse(text);
   } catch (const json::out_of_range& e) {
@@ -170,6 +213,16 @@ std::optional<json> ReadJsonFile(const std::filesystem::path& path, const std::s
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     out.push_back(Error(file, "", std::filesystem::exists(path) ? "cannot read the file" : "no such file"));
+    return std::nullopt;
+  }
+  // Not read at all when over the document limit (ParseJson says so for text it is given).
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > kMaxJsonDocumentBytes) {
+    out.push_back(Error(file, "",
+                        fmt::format("the file is {} bytes, over the limit of {} (kMaxJsonDocumentBytes in {}; raise "
+                                    "it there)",
+                                    bytes, kMaxJsonDocumentBytes, kLimitsFile)));
     return std::nullopt;
   }
   std::ostringstream buf;

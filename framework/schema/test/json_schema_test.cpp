@@ -93,6 +93,40 @@ TEST(ParseJson, ReportsLineColumnAndTrailingCommas) {
   EXPECT_EQ(d[0].ToString(), "e.json: invalid JSON: the file is empty");
 }
 
+TEST(ParseJson, RefusesADocumentBeyondTheLimitsNamingEachAndWhere) {
+  Diagnostics d;
+  // 64 levels are fine, the 65th is not: the pointer is the value that opens it.
+  std::string deep = "{\"a\": " + std::string(63, '[') + std::string(63, ']') + "}";
+  EXPECT_TRUE(ParseJson(deep, "m.json", d)) << d.at(0).ToString();
+  deep = "{\"a\": [1, " + std::string(64, '[') + std::string(64, ']') + "]}";
+  EXPECT_FALSE(ParseJson(deep, "m.json", d));
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(
+      d[0].ToString(), "m.json: /a/1" +
+                           [] {
+                             std::string p;
+                             for (int i = 0; i < 62; ++i) p += "/0";
+                             return p;
+                           }() +
+                           ": arrays and objects nested more than 64 deep, over the limit (kMaxJsonDepth in "
+                           "framework/common/limits.hpp; raise it there)");
+  d.clear();
+  EXPECT_FALSE(ParseJson("{\"name\": \"" + std::string(65537, 'x') + "\"}", "m.json", d));
+  EXPECT_EQ(d.at(0).ToString(),
+            "m.json: /name: a string of 65537 bytes, over the limit of 65536 (kMaxJsonStringBytes in "
+            "framework/common/limits.hpp; raise it there)");
+  d.clear();
+  EXPECT_FALSE(ParseJson("{\"" + std::string(65537, 'k') + "\": 1}", "m.json", d));
+  EXPECT_EQ(d.at(0).ToString(),
+            "m.json: a key of 65537 bytes, over the limit of 65536 (kMaxJsonStringBytes in "
+            "framework/common/limits.hpp; raise it there)");
+  d.clear();
+  EXPECT_FALSE(ParseJson(std::string((4u << 20) + 1, ' '), "m.json", d));
+  EXPECT_EQ(d.at(0).ToString(),
+            "m.json: the document is 4194305 bytes, over the limit of 4194304 (kMaxJsonDocumentBytes in "
+            "framework/common/limits.hpp; raise it there)");
+}
+
 TEST(ParseJson, ReportsAMissingFile) {
   Diagnostics d;
   EXPECT_FALSE(ReadJsonFile("/nonexistent/x.json", "x.json", d));
