@@ -16,7 +16,8 @@ add_library(rsoi_loader STATIC loader/plugin_info.cpp loader/library.cpp)
 target_compile_definitions(rsoi_loader PRIVATE RSOI_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
 target_link_libraries(rsoi_loader PUBLIC rsoi_common rsoi::sdk Boost::filesystem ${CMAKE_DL_LIBS} PRIVATE rsoi_build_flags)
 
-add_library(rsoi_manifest STATIC manifest/manifest.cpp manifest/semantics.cpp manifest/ros2_semantics.cpp graph/graph.cpp)
+add_library(rsoi_manifest STATIC manifest/manifest.cpp manifest/semantics.cpp manifest/ros2_semantics.cpp graph/graph.cpp
+            transport/received_limits.cpp)
 target_link_libraries(rsoi_manifest PUBLIC rsoi_loader PRIVATE rsoi::ros2 rsoi_build_flags)
 
 add_library(rsoi_transport_intra STATIC transport/intra/channel.cpp)
@@ -50,11 +51,16 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/serve/web_assets.hpp.tmp "${web
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/serve/web_assets.hpp.tmp
                ${CMAKE_CURRENT_BINARY_DIR}/generated/serve/web_assets.hpp COPYONLY)
 
+# What a live-view client sends, after the WebSocket framing (a library of its own for the fuzz target).
+add_library(rsoi_client_protocol STATIC serve/client_protocol.cpp)
+target_link_libraries(rsoi_client_protocol PUBLIC rsoi_manifest rsoi::ros2 nlohmann_json::nlohmann_json fmt::fmt
+                      PRIVATE rsoi_build_flags)
+
 add_library(rsoi_exec STATIC exec/instance.cpp exec/local_instances.cpp exec/wiring.cpp exec/executor.cpp exec/modes.cpp
             exec/recording.cpp exec/run_report.cpp exec/deployment.cpp exec/progress.cpp
             # The live view (`rsoi run --serve`): HTTP + WebSocket (Boost.Beast) on a thread of its own.
             serve/live_view.cpp serve/sessions.cpp serve/jpeg.cpp)
-target_link_libraries(rsoi_exec PUBLIC rsoi_transport_intra rsoi_transport_dds rsoi_transport_ros2 rsoi_manifest rsoi_record Boost::headers spdlog::spdlog fmt::fmt
+target_link_libraries(rsoi_exec PUBLIC rsoi_client_protocol rsoi_transport_intra rsoi_transport_dds rsoi_transport_ros2 rsoi_manifest rsoi_record Boost::headers spdlog::spdlog fmt::fmt
                       Threads::Threads PRIVATE opencv_core opencv_imgproc opencv_imgcodecs rsoi_build_flags)
 target_compile_definitions(rsoi_exec PRIVATE RSOI_VERSION="${PROJECT_VERSION}")
 
@@ -74,12 +80,14 @@ if(RSOI_BUILD_TESTS)
     loader/test/loader_test.cpp
     graph/test/graph_test.cpp
     transport/intra/test/channel_test.cpp
+    transport/test/received_limits_test.cpp
     exec/test/histogram_test.cpp
     exec/test/deployment_test.cpp
     exec/test/progress_test.cpp
     cli/test/resolve_manifest_test.cpp
     record/test/recorder_test.cpp
-    serve/test/live_view_test.cpp)
+    serve/test/live_view_test.cpp
+    serve/test/client_protocol_test.cpp)
   target_link_libraries(rsoi_framework_test PRIVATE rsoi_cli rsoi_test_harness rsoi_build_flags GTest::gtest_main)
   target_compile_definitions(rsoi_framework_test PRIVATE
     RSOI_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/test_plugins"

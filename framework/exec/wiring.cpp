@@ -224,10 +224,11 @@ nlohmann::json Wiring::ConnectionsSummary() const {
                            {"delay", 0},
                            {"samples", w.written},
                            {"read", r.read},
-                           {"drops", w.write_errors + w.queue_drops},
+                           {"drops", w.write_errors + w.queue_drops + r.write_errors},
                            {"overwritten", 0},
                            {"stale_events", r.stale_events}};
       if (r_end) {
+        cj["rejected"] = r.write_errors;  // beyond the received-sample limits (transport/received_limits.hpp)
         cj["deadline_missed"] = r.deadline_missed;
         cj["peers_lost"] = r.peers_lost;
         cj["matched_writers"] = r.matched;

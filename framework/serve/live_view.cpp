@@ -292,20 +292,23 @@ json LiveView::Impl::State() {
 
 std::string LiveView::Impl::Deliver(std::size_t i, std::string_view payload) {
   RemoteInput& r = remote_inputs[i];
-  try {
-    ros2::CdrReader reader(reinterpret_cast<const std::uint8_t*>(payload.data()), payload.size());
-    r.mapping->decode(reader, 0, 0, r.value);
-  } catch (const std::exception& e) {
+  if (std::string why = DecodeClientSample(*r.mapping, *r.type, r.value, payload, r.topic, r.ros_type); !why.empty()) {
     ++r.rejected;
-    return r.topic + ": not a " + r.ros_type + " in CDR (" + e.what() + "); not delivered";
-  }
-  if (const std::string bad = msg::FirstNonFinite(*r.type, r.value); !bad.empty()) {
-    ++r.rejected;
-    return r.topic + ": " + bad + "; not delivered";
+    return why;
   }
   r.channel->Push(r.value, sources.now->load(std::memory_order_relaxed));
   ++r.received;
   return "";
+}
+
+ClientHost LiveView::Impl::MakeClientHost() {
+  ClientHost h;
+  h.channels = channels.size();
+  for (const auto& r : remote_inputs) h.remote.push_back({r.topic, r.port, r.ros_type});
+  h.update_wanted = [this] { UpdateWanted(); };
+  h.deliver = [this](std::size_t i, std::string_view payload) { return Deliver(i, payload); };
+  h.submit_mode = [this](const std::string& mode) { return sources.modes->Submit(mode); };
+  return h;
 }
 
 json LiveView::Impl::SummaryNow() const {

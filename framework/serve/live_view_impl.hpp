@@ -31,6 +31,7 @@
 #include "rsoi/msg/text.hpp"
 #include "rsoi/msg/vision.hpp"
 #include "rsoi/ros2/mapping.hpp"
+#include "serve/client_protocol.hpp"
 #include "serve/jpeg.hpp"
 #include "serve/live_tap.hpp"
 #include "serve/web_assets.hpp"
@@ -255,6 +256,8 @@ struct LiveView::Impl {
   void CloseClients();
   /// A client's sample for remote input `i`; "" when it was handed over, else why not.
   std::string Deliver(std::size_t i, std::string_view payload);
+  /// What a WebSocket client's protocol needs of the view: channels, remote inputs, Deliver.
+  live::ClientHost MakeClientHost();
 };
 
 // A Foxglove WebSocket client.

@@ -7,7 +7,11 @@ using namespace live;  // NOLINT(google-build-using-namespace): the private help
 
 class LiveView::Impl::WsSession : public std::enable_shared_from_this<WsSession> {
  public:
-  WsSession(Impl& impl, tcp::socket socket, std::uint64_t id) : impl_(impl), ws_(std::move(socket)) {
+  WsSession(Impl& impl, tcp::socket socket, std::uint64_t id)
+      : impl_(impl),
+        ws_(std::move(socket)),
+        host_(impl.MakeClientHost()),
+        protocol_(host_, [this](int level, const std::string& message) { Status(level, message); }) {
     stats_.id = id;
     stats_.kind = "foxglove";
     stats_.remote = Remote(beast::get_lowest_layer(ws_).socket());
@@ -30,7 +34,7 @@ class LiveView::Impl::WsSession : public std::enable_shared_from_this<WsSession>
   /// A data frame for every subscription of this client to `channel`.
   void Offer(std::uint32_t channel, std::uint64_t log_time,
              const std::shared_ptr<const std::vector<std::uint8_t>>& data) {
-    for (const auto& [sub, ch] : subscriptions_) {
+    for (const auto& [sub, ch] : protocol_.subscriptions()) {
       if (ch != channel) continue;
       if (data_frames_ >= impl_.options.client_queue_frames ||
           data_bytes_ + data->size() > impl_.options.client_queue_bytes) {
@@ -48,8 +52,8 @@ class LiveView::Impl::WsSession : public std::enable_shared_from_this<WsSession>
     }
   }
   bool Subscribed(std::uint32_t channel) const {
-    return std::any_of(subscriptions_.begin(), subscriptions_.end(),
-                       [&](const auto& s) { return s.second == channel; });
+    const auto& subs = protocol_.subscriptions();
+    return std::any_of(subs.begin(), subs.end(), [&](const auto& s) { return s.second == channel; });
   }
   void Close() {
     if (closed_) return;
@@ -57,12 +61,12 @@ class LiveView::Impl::WsSession : public std::enable_shared_from_this<WsSession>
     beast::error_code ec;
     beast::get_lowest_layer(ws_).socket().close(ec);
     stats_.closed_ns = SteadyNs();
-    stats_.subscriptions = subscriptions_.size();
+    stats_.subscriptions = protocol_.subscriptions().size();
     impl_.Forget(this);
   }
   ClientStats stats() const {
     ClientStats s = stats_;
-    s.subscriptions = subscriptions_.size();
+    s.subscriptions = protocol_.subscriptions().size();
     return s;
   }
 
@@ -104,90 +108,11 @@ class LiveView::Impl::WsSession : public std::enable_shared_from_this<WsSession>
     const auto bytes = in_.data();
     const std::string_view data(static_cast<const char*>(bytes.data()), bytes.size());
     if (!ws_.got_text()) {
-      OnBinary(data);
+      protocol_.OnBinary(data);
     } else {
-      OnText(data);
+      protocol_.OnText(data);
     }
     in_.consume(in_.size());
-  }
-
-  void OnText(std::string_view data) {
-    const json msg = json::parse(data, nullptr, false);
-    if (!msg.is_object() || !msg.contains("op") || !msg["op"].is_string()) {
-      return Status(2, "expected a JSON object with an \"op\"");
-    }
-    const std::string op = msg["op"];
-    try {
-      if (op == "subscribe") {
-        for (const auto& s : msg.at("subscriptions")) {
-          const auto sub = s.at("id").get<std::uint32_t>();
-          const auto ch = s.at("channelId").get<std::uint32_t>();
-          if (ch >= impl_.channels.size()) {
-            Status(1, "no channel " + std::to_string(ch));
-            continue;
-          }
-          subscriptions_[sub] = ch;
-        }
-        impl_.UpdateWanted();
-      } else if (op == "unsubscribe") {
-        for (const auto& id : msg.at("subscriptionIds")) subscriptions_.erase(id.get<std::uint32_t>());
-        impl_.UpdateWanted();
-      } else if (op == "advertise") {
-        for (const auto& c : msg.at("channels")) {
-          const auto id = c.at("id").get<std::uint32_t>();
-          const std::string topic = c.at("topic");
-          const std::string encoding = c.at("encoding");
-          const auto& remote = impl_.remote_inputs;
-          const auto r = std::find_if(remote.begin(), remote.end(), [&](const auto& x) { return x.topic == topic; });
-          if (topic == "/runtime/mode_command") {
-            if (encoding != "json") {
-              Status(2, "/runtime/mode_command takes json, not " + encoding);
-            } else {
-              client_channels_[id] = kModeCommand;
-            }
-          } else if (r != remote.end()) {
-            const std::string schema = c.value("schemaName", r->ros_type);
-            if (encoding != "cdr" || schema != r->ros_type) {
-              Status(2, fmt::format("{} ({}) takes cdr of {}, not {} of {}", topic, r->port, r->ros_type, encoding,
-                                    schema));
-            } else {
-              client_channels_[id] = static_cast<std::size_t>(r - remote.begin());
-            }
-          } else {
-            std::vector<std::string> takes{"/runtime/mode_command"};
-            for (const auto& x : remote) takes.push_back(x.topic);
-            Status(1, topic + " takes no client messages here (these do: " + fmt::format("{}", fmt::join(takes, ", ")) +
-                          "; an input takes them when the manifest marks it \"remote_input\": true)");
-          }
-        }
-      } else if (op == "unadvertise") {
-        for (const auto& id : msg.at("channelIds")) client_channels_.erase(id.get<std::uint32_t>());
-      } else {
-        Status(1, "unsupported op \"" + op + "\"");
-      }
-    } catch (const std::exception& e) {
-      Status(2, "bad " + op + " message: " + e.what());
-    }
-  }
-
-  void OnBinary(std::string_view data) {
-    if (data.size() < 5 || static_cast<std::uint8_t>(data[0]) != 0x01) return Status(2, "unknown binary message");
-    std::uint32_t channel = 0;
-    for (int i = 0; i < 4; ++i)
-      channel |= static_cast<std::uint32_t>(static_cast<std::uint8_t>(data[1 + i])) << (8 * i);
-    const auto target = client_channels_.find(channel);
-    if (target == client_channels_.end())
-      return Status(2, "client channel " + std::to_string(channel) + " not advertised");
-    if (target->second != kModeCommand) {
-      const std::string why = impl_.Deliver(target->second, data.substr(5));
-      if (!why.empty()) Status(2, why);
-      return;
-    }
-    const json msg = json::parse(data.substr(5), nullptr, false);
-    if (!msg.is_object() || !msg.contains("mode") || !msg["mode"].is_string())
-      return Status(2, "a ModeCommand is {\"mode\": \"<name>\"}");
-    const std::uint64_t id = impl_.sources.modes->Submit(msg["mode"].get<std::string>());
-    Status(0, "mode " + msg["mode"].get<std::string>() + " requested (request_id " + std::to_string(id) + ")");
   }
 
   void SendText(std::string message) {
@@ -239,9 +164,8 @@ class LiveView::Impl::WsSession : public std::enable_shared_from_this<WsSession>
   bool closed_ = false;
   std::size_t data_frames_ = 0;
   std::size_t data_bytes_ = 0;
-  std::map<std::uint32_t, std::uint32_t> subscriptions_;  // subscription id -> channel id
-  static constexpr std::size_t kModeCommand = static_cast<std::size_t>(-1);
-  std::map<std::uint32_t, std::size_t> client_channels_;  // client channel id -> remote input (or kModeCommand)
+  ClientHost host_;
+  ClientProtocol protocol_;  // subscriptions and advertised channels (client_protocol.hpp)
   ClientStats stats_;
 };
 

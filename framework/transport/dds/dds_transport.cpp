@@ -15,6 +15,7 @@
 
 #include "transport/dds/dds_qos.hpp"
 #include "transport/dds/wire_types.hpp"
+#include "transport/received_limits.hpp"
 
 namespace rsoi::framework {
 
@@ -158,6 +159,7 @@ class DdsReader final : public RemoteReader {
   RemoteStats stats() const override {
     RemoteStats s;
     s.read = read_.load();
+    s.write_errors = rejected_.load();  // on a reader: samples refused by the received-sample limits
     s.stale_events = stale_events_.load();
     s.peers_lost = peers_lost_.load();
     dds_requested_deadline_missed_status_t dl{};
@@ -184,6 +186,13 @@ class DdsReader final : public RemoteReader {
       if (n <= 0) break;
       if (si.valid_data) {
         type_.FromWire(buf[0], pending_);
+        // Within the received-sample limits (an image whose pixels fit its size, a cloud within
+        // kMaxCloudPoints with consistent per-point arrays), or dropped and counted.
+        if (std::string why = ReceivedSampleProblem(*type_.ops, pending_); !why.empty()) {
+          has_pending_ = false;  // pending_ holds the refused sample now
+          if (rejected_.fetch_add(1) == 0) spdlog::warn("dds topic '{}': a sample was dropped: {}", topic_, why);
+          continue;
+        }
         has_pending_ = true;
         arrival_ = now_ ? *now_ : 0;
       }
@@ -217,6 +226,7 @@ class DdsReader final : public RemoteReader {
   std::uint32_t alive_ = 0;
   bool ever_alive_ = false;
   std::atomic<std::uint64_t> read_{0};
+  std::atomic<std::uint64_t> rejected_{0};
   std::atomic<std::uint64_t> stale_events_{0};
   std::atomic<std::uint64_t> peers_lost_{0};
   mutable std::uint64_t deadline_missed_ = 0;

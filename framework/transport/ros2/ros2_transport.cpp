@@ -15,6 +15,7 @@
 #include "rsoi/ros2/mapping.hpp"
 #include "rsoi/type.hpp"
 #include "transport/dds/dds_qos.hpp"
+#include "transport/received_limits.hpp"
 #include "transport/ros2/raw_cdr.hpp"
 
 namespace rsoi::framework {
@@ -225,10 +226,15 @@ class Ros2Reader final : public RemoteReader {
             mapping_.decode(r, i, offset, pending_);
             seen_[i] = true;
             if (i == 0 && Complete()) {
+              // Decoded but beyond the received-sample limits (an image whose pixels do not fit
+              // its size, a cloud of 1e9 points): dropped like a sample that does not decode.
+              if (std::string why = ReceivedSampleProblem(ops_, pending_); !why.empty()) throw std::runtime_error(why);
               has_pending_ = true;
               arrival_ = now_ ? *now_ : 0;
             }
           } catch (const std::exception& e) {
+            // pending_ holds what the bad sample overwrote: not delivered, whatever came before.
+            has_pending_ = false;
             if (decode_errors_.fetch_add(1) == 0) {
               spdlog::warn("ROS 2 topic '{}': a sample that does not decode as {} was dropped: {}", topic_,
                            mapping_.parts[i].type, e.what());
