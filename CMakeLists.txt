@@ -8,6 +8,10 @@ option(RSOI_BUILD_TESTS "Build unit, integration and manifest tests" ON)
 # Timing programs are run by hand, not by ctest: off by default so a newcomer's first build does
 # not compile them; CI (.ci/run) builds them so they keep compiling.
 option(RSOI_BUILD_BENCHMARKS "Build Google Benchmark programs under tests/bench" OFF)
+# libFuzzer targets (tests/fuzz) with ASan + UBSan, everything instrumented for coverage: clang only,
+# in a build dir of its own (scripts/fuzz makes build-fuzz/). Off: the targets build with a plain
+# driver and ctest runs their checked-in corpora.
+option(RSOI_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (needs CMAKE_CXX_COMPILER=clang++-14)" OFF)
 option(RSOI_PRECOMPILE_HEADERS "Precompile the heavy third-party headers once per build (cmake/RsoiPrecompiledHeaders.cmake)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -65,6 +69,16 @@ if(RSOI_SANITIZE)
   target_link_options(rsoi_build_flags INTERFACE -fsanitize=${RSOI_SANITIZE})
 endif()
 
+if(RSOI_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RSOI_BUILD_FUZZERS needs clang for libFuzzer, not ${CMAKE_CXX_COMPILER_ID} "
+                        "${CMAKE_CXX_COMPILER}: configure a build dir of its own with "
+                        "-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 (scripts/fuzz does)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/sdk/cmake)
 include(RsoiPlugin)
 
@@ -100,6 +114,9 @@ add_subdirectory(libraries/teleoperation)  # four-channel teleoperation: Control
 add_subdirectory(plugins)
 if(RSOI_BUILD_TESTS OR RSOI_BUILD_BENCHMARKS)
   add_subdirectory(tests)
+endif()
+if(RSOI_BUILD_TESTS OR RSOI_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)  # the fuzz targets; their corpora as ctest regression tests
 endif()
 
 if(RSOI_PRECOMPILE_HEADERS)

@@ -10,7 +10,7 @@ rsoi_packages=(
   libopencv-dev opencv-doc libpcl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   liblz4-dev libzstd-dev zlib1g-dev
-  graphviz clang-format clang-tidy
+  graphviz clang-format clang-tidy libfuzzer-14-dev libclang-rt-14-dev
   libopenigtlink-dev openigtlink-examples
   chromium
 )

@@ -1,0 +1,52 @@
+// Fuzz target: a DDS sample as another host sends it, through what a reader does with it:
+// Cyclone's own CDR normalisation (dds_stream_normalize_data: lengths, sequence counts against
+// the payload, byte order, XCDR1/XCDR2 headers) and deserialisation into the idlc-generated
+// struct (dds_stream_read), then WireType::FromWire into the SDK value and the received-sample
+// limits (image dimensions and stride, cloud points and per-point arrays). The first byte picks
+// the wire type; bit 0 of the second byte the byte order, bit 1 XCDR2; the rest is the sample's
+// CDR body. A sample Cyclone refuses never reaches FromWire, as on a live reader.
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <vector>
+
+#include <dds/dds.h>
+#include <dds/ddsi/ddsi_cdrstream.h>
+
+#include "fuzz_support.hpp"
+#include "transport/dds/wire_types.hpp"
+#include "transport/received_limits.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size < 2) return 0;
+  const auto& types = rsoi::framework::dds::WireTypes();
+  const rsoi::framework::dds::WireType& t = types[data[0] % types.size()];
+  const bool bswap = (data[1] & 1) != 0;
+  // XCDR2 only with RSOI_FUZZ_XCDR2=1: Debian's Cyclone DDS 0.10.2 reads past the buffer on some
+  // XCDR2 samples its own normaliser accepted (an open finding outside the tree, README
+  // "Fuzzing"; tests/fuzz/open/), which would stop every run within seconds.
+  static const bool xcdr2_allowed = std::getenv("RSOI_FUZZ_XCDR2") != nullptr;
+  if ((data[1] & 2) != 0 && !xcdr2_allowed) return 0;
+  const std::uint32_t xcdr = (data[1] & 2) != 0 ? std::uint32_t{2} : std::uint32_t{1};  // the XCDR version
+  // Cyclone normalises in place, in a buffer aligned as a received one is.
+  const std::size_t n = size - 2;
+  std::vector<std::uint64_t> buf((n + 7) / 8 + 1, 0);
+  std::memcpy(buf.data(), data + 2, n);
+  char* bytes = reinterpret_cast<char*>(buf.data());
+  std::uint32_t off = 0;
+  if (dds_stream_normalize_data(bytes, &off, static_cast<std::uint32_t>(n), bswap, xcdr, t.descriptor->m_ops) ==
+      nullptr) {
+    return 0;
+  }
+  void* wire = std::calloc(1, t.descriptor->m_size);
+  dds_istream_t is;
+  dds_istream_init(&is, static_cast<std::uint32_t>(n), bytes, xcdr);
+  dds_stream_read(&is, static_cast<char*>(wire), t.descriptor->m_ops);
+  dds_istream_fini(&is);
+  const std::unique_ptr<void, void (*)(void*) noexcept> value(t.ops->create(), t.ops->destroy);
+  t.FromWire(wire, value.get());
+  dds_stream_free_sample(wire, t.descriptor->m_ops);
+  std::free(wire);
+  (void)rsoi::framework::ReceivedSampleProblem(*t.ops, value.get());
+  return 0;
+}
