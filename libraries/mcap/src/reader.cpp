@@ -221,6 +221,14 @@ const std::uint8_t* Decompress(const std::string& path, std::uint64_t chunk_at, 
     }
     out = c.records;
   } else if (c.compression == "zstd") {
+    // The frame says how much it holds (every writer but a streaming one): a small chunk claiming
+    // a large uncompressed_size is refused before that much is allocated and zeroed.
+    const unsigned long long framed = ZSTD_getFrameContentSize(c.records, static_cast<std::size_t>(c.records_size));
+    if (framed == ZSTD_CONTENTSIZE_ERROR) throw Error(where + ": zstd decompression failed: not a zstd frame");
+    if (framed != ZSTD_CONTENTSIZE_UNKNOWN && framed != c.uncompressed_size) {
+      throw Error(where + ": zstd data decompresses to " + std::to_string(framed) + " bytes, uncompressed_size says " +
+                  std::to_string(usize));
+    }
     buf.resize(std::max<std::size_t>(usize, 1));
     const std::size_t n = ZSTD_decompress(buf.data(), usize, c.records, static_cast<std::size_t>(c.records_size));
     if (ZSTD_isError(n)) throw Error(where + ": zstd decompression failed: " + ZSTD_getErrorName(n));
@@ -230,6 +238,12 @@ const std::uint8_t* Decompress(const std::string& path, std::uint64_t chunk_at, 
     }
     out = buf.data();
   } else if (c.compression == "lz4") {
+    // LZ4 expands at most 255-fold (a length byte stands for 255 more): beyond that the
+    // uncompressed_size is a lie, refused before it is allocated.
+    if (c.uncompressed_size / 255 > c.records_size + 64) {
+      throw Error(where + ": uncompressed_size " + std::to_string(usize) + " is more than lz4 data of " +
+                  std::to_string(c.records_size) + " bytes can hold");
+    }
     buf.resize(std::max<std::size_t>(usize, 1));
     LZ4F_dctx* dctx = nullptr;
     if (LZ4F_isError(LZ4F_createDecompressionContext(&dctx, LZ4F_VERSION))) {

@@ -286,6 +286,37 @@ TEST_F(McapTest, EveryPrefixReadsAsTruncated) {
   EXPECT_GT(counts.size(), 5u);                  // then fewer, chunk by chunk
 }
 
+// Found by the mcap fuzz target (tests/fuzz/corpus/mcap/regress_zstd_chunk_claims_1gib): a
+// chunk of a few bytes claiming an uncompressed_size near the 1 GiB limit had that much allocated
+// and zeroed before decompression failed (16 s under ASan). The size is checked against what the
+// compressed data can hold first.
+TEST_F(McapTest, AChunkClaimingMoreThanItsDataHoldsIsRefusedBeforeAllocating) {
+  for (const auto compression : {Compression::kZstd, Compression::kLz4}) {
+    const std::string path = Path("claims.mcap");
+    WriteFile(path, MakeMessages(5), Options(compression, 1 << 20));
+    auto bytes = Slurp(path);
+    const std::size_t chunk = FirstChunk(bytes);
+    const std::size_t usize_at = chunk + 1 + 8 + 8 + 8;  // opcode, length, start and end times
+    const std::uint64_t real = U64At(bytes, usize_at);
+    const std::uint64_t claim = std::uint64_t{1} << 29;
+    for (std::size_t i = 0; i < 8; ++i) bytes[usize_at + i] = static_cast<std::uint8_t>((claim >> (8 * i)) & 0xff);
+    Spit(path, bytes, bytes.size());
+    const std::string where = path + ": chunk at byte " + std::to_string(chunk) + ": ";
+    try {
+      ReadAll(path);
+      FAIL() << "no error";
+    } catch (const Error& e) {
+      if (compression == Compression::kZstd) {
+        EXPECT_EQ(e.what(), where + "zstd data decompresses to " + std::to_string(real) +
+                                " bytes, uncompressed_size says 536870912");
+      } else {
+        EXPECT_EQ(std::string(e.what()).substr(0, where.size() + 36), where + "uncompressed_size 536870912 is more ")
+            << e.what();
+      }
+    }
+  }
+}
+
 TEST_F(McapTest, FlippedByteInAChunkIsACrcError) {
   const std::string path = Path("crc.mcap");
   WriteFile(path, MakeMessages(50), Options(Compression::kNone, 1 << 20));
