@@ -229,6 +229,12 @@ const std::uint8_t* Decompress(const std::string& path, std::uint64_t chunk_at, 
       throw Error(where + ": zstd data decompresses to " + std::to_string(framed) + " bytes, uncompressed_size says " +
                   std::to_string(usize));
     }
+    // Without it, zstd's largest expansion bounds the claim: a 3-byte RLE block header stands for
+    // at most one 128 KiB block.
+    if (framed == ZSTD_CONTENTSIZE_UNKNOWN && c.uncompressed_size / (128 * 1024) > c.records_size / 3 + 1) {
+      throw Error(where + ": uncompressed_size " + std::to_string(usize) + " is more than zstd data of " +
+                  std::to_string(c.records_size) + " bytes can hold");
+    }
     buf.resize(std::max<std::size_t>(usize, 1));
     const std::size_t n = ZSTD_decompress(buf.data(), usize, c.records, static_cast<std::size_t>(c.records_size));
     if (ZSTD_isError(n)) throw Error(where + ": zstd decompression failed: " + ZSTD_getErrorName(n));
