@@ -238,12 +238,13 @@ nlohmann::json Wiring::ConnectionsSummary() const {
                            {"delay", 0},
                            {"samples", w.written},
                            {"read", r.read},
-                           {"drops", w.write_errors + w.queue_drops},
+                           {"drops", w.write_errors + w.queue_drops + r.write_errors},
                            {"overwritten", r.lost},
                            {"stale_events", r.stale_events}};
       if (r_end) {
         cj["lost"] = r.lost;
         cj["before_first"] = r.before_first;
+        cj["rejected"] = r.write_errors;  // beyond the received-sample limits (transport/received_limits.hpp)
         cj["deadline_missed"] = r.deadline_missed;
         cj["peers_lost"] = r.peers_lost;
         cj["matched_writers"] = r.matched;

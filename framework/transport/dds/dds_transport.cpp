@@ -20,6 +20,7 @@
 #include "transport/dds/dds_qos.hpp"
 #include "transport/dds/security.hpp"
 #include "transport/dds/wire_types.hpp"
+#include "transport/received_limits.hpp"
 
 namespace rsoi::framework {
 
@@ -174,6 +175,7 @@ class DdsReader final : public RemoteReader {
   RemoteStats stats() const override {
     RemoteStats s;
     s.read = read_.load();
+    s.write_errors = rejected_.load();  // on a reader: samples refused by the received-sample limits
     s.stale_events = stale_events_.load();
     s.peers_lost = peers_lost_.load();
     s.lost = lost_.load();
@@ -204,6 +206,13 @@ class DdsReader final : public RemoteReader {
         CountGap(si.publication_handle, type_.WriterSeq(buf[0]));
         if (has_pending_) lost_.fetch_add(1, std::memory_order_relaxed);  // latest: replaced unread
         type_.FromWire(buf[0], pending_);
+        // Within the received-sample limits (an image whose pixels fit its size, a cloud within
+        // kMaxCloudPoints with consistent per-point arrays), or dropped and counted.
+        if (std::string why = ReceivedSampleProblem(*type_.ops, pending_); !why.empty()) {
+          has_pending_ = false;  // pending_ holds the refused sample now
+          if (rejected_.fetch_add(1) == 0) spdlog::warn("dds topic '{}': a sample was dropped: {}", topic_, why);
+          continue;
+        }
         has_pending_ = true;
         arrival_ = now_ ? *now_ : 0;
       }
@@ -251,6 +260,7 @@ class DdsReader final : public RemoteReader {
   std::uint32_t alive_ = 0;
   bool ever_alive_ = false;
   std::atomic<std::uint64_t> read_{0};
+  std::atomic<std::uint64_t> rejected_{0};
   std::atomic<std::uint64_t> stale_events_{0};
   std::atomic<std::uint64_t> peers_lost_{0};
   std::atomic<std::uint64_t> lost_{0};
