@@ -3,9 +3,15 @@
 // same pair in the same run. Images: the Middlebury Aloe pair of opencv-doc resized to
 // 1280 x 768 (disparities ~40-180 px, real holes), or a synthetic textured pair without it.
 //
+// BM_PipelineVsRawBM runs both on the same pair, alternating frame by frame, and reports the
+// pipeline's frame rate over raw StereoBM's as `fps_ratio_to_raw_bm` (both timed in the same
+// loop, so a load that changes during the run weighs on both alike).
+//
 //   build/tests/bench/rsoi_stereo_bench --benchmark_counters_tabular=true
+//   build/tests/bench/rsoi_stereo_bench --benchmark_filter=PipelineVsRaw --benchmark_format=json
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <filesystem>
 
 #include <opencv2/calib3d.hpp>
@@ -109,6 +115,45 @@ BENCHMARK_CAPTURE(BM_Reconstruction, sgbm, MatcherKind::kSemiGlobal, true)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(3);
+
+// The whole pipeline over the whole image (ROI = image: padding, BM with the left-right check,
+// speckle filter, hole interpolation, cloud) and raw cv::StereoBM, alternating; both from the
+// same images, the pipeline from rgb8 as the plugin receives them, raw BM from grey.
+void BM_PipelineVsRawBM(benchmark::State& state) {
+  const Pair& p = Images();
+  auto bm = cv::StereoBM::create(NumDisparities(1, 200), 13);
+  bm->setMinDisparity(1);
+  Reconstruction rec{ReconstructionOptions{}};
+  const RectifiedCamera cam = Camera();
+  cv::Mat raw, d;
+  msg::PointCloudData cloud;
+  using Clock = std::chrono::steady_clock;
+  Clock::duration raw_time{}, pipeline_time{};
+  bool raw_first = true;
+  for (auto _ : state) {
+    for (int i = 0; i < 2; ++i) {
+      const auto t0 = Clock::now();
+      if (raw_first == (i == 0)) {
+        bm->compute(p.gray_left, p.gray_right, raw);
+        raw_time += Clock::now() - t0;
+      } else {
+        rec.Process(p.left, p.right, cam, d, cloud);
+        pipeline_time += Clock::now() - t0;
+      }
+    }
+    raw_first = !raw_first;
+    benchmark::DoNotOptimize(cloud.xyz.data());
+  }
+  const double n = static_cast<double>(state.iterations());
+  const double raw_s = std::chrono::duration<double>(raw_time).count();
+  const double pipeline_s = std::chrono::duration<double>(pipeline_time).count();
+  state.counters["raw_bm_fps"] = n / raw_s;
+  state.counters["pipeline_fps"] = n / pipeline_s;
+  state.counters["fps_ratio_to_raw_bm"] = raw_s / pipeline_s;
+  state.counters["points"] = static_cast<double>(cloud.size());
+  state.counters["threads"] = cv::getNumThreads();
+}
+BENCHMARK(BM_PipelineVsRawBM)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 
 void BM_HoleInterpolation(benchmark::State& state) {
   const Pair& p = Images();

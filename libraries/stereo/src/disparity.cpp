@@ -41,24 +41,26 @@ void CheckOptions(const MatcherOptions& o) {
   }
 }
 
+cv::Ptr<cv::StereoBM> DisparityMatcher::CreateBlockMatcher(const MatcherOptions& o) {
+  auto bm = cv::StereoBM::create(NumDisparities(o.min_disparity, o.max_disparity), o.block_size);
+  bm->setMinDisparity(o.min_disparity);
+  bm->setPreFilterType(o.prefilter_xsobel ? cv::StereoBM::PREFILTER_XSOBEL
+                                          : cv::StereoBM::PREFILTER_NORMALIZED_RESPONSE);
+  bm->setPreFilterSize(o.prefilter_size);
+  bm->setPreFilterCap(o.prefilter_cap);
+  bm->setTextureThreshold(o.texture_threshold);
+  bm->setUniquenessRatio(o.uniqueness_ratio);
+  // Speckles are removed per band, on the band's thread (OpenCV's BM runs cv::filterSpeckles on
+  // one thread after its parallel part).
+  bm->setSpeckleWindowSize(0);
+  bm->setDisp12MaxDiff(o.disp12_max_diff);
+  return bm;
+}
+
 DisparityMatcher::DisparityMatcher(const MatcherOptions& o) : options_(o) {
   CheckOptions(o);
-  const int n = NumDisparities(o.min_disparity, o.max_disparity);
-  if (o.kind == MatcherKind::kBlockMatching) {
-    auto bm = cv::StereoBM::create(n, o.block_size);
-    bm->setMinDisparity(o.min_disparity);
-    bm->setPreFilterType(o.prefilter_xsobel ? cv::StereoBM::PREFILTER_XSOBEL
-                                            : cv::StereoBM::PREFILTER_NORMALIZED_RESPONSE);
-    bm->setPreFilterSize(o.prefilter_size);
-    bm->setPreFilterCap(o.prefilter_cap);
-    bm->setTextureThreshold(o.texture_threshold);
-    bm->setUniquenessRatio(o.uniqueness_ratio);
-    // Speckles are removed below, in parallel bands (OpenCV's BM runs cv::filterSpeckles on one
-    // thread after its parallel part).
-    bm->setSpeckleWindowSize(0);
-    bm->setDisp12MaxDiff(o.disp12_max_diff);
-    matcher_ = bm;
-  } else {
+  if (o.kind == MatcherKind::kSemiGlobal) {
+    const int n = NumDisparities(o.min_disparity, o.max_disparity);
     const int area = o.block_size * o.block_size;
     matcher_ = cv::StereoSGBM::create(o.min_disparity, n, o.block_size, o.sgbm_p1 > 0 ? o.sgbm_p1 : 8 * area,
                                       o.sgbm_p2 > 0 ? o.sgbm_p2 : 32 * area, o.disp12_max_diff, o.prefilter_cap,
@@ -70,49 +72,120 @@ void DisparityMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Ma
   if (left.type() != CV_8UC1 || right.type() != CV_8UC1 || left.size() != right.size()) {
     throw std::invalid_argument("DisparityMatcher: expected two CV_8UC1 images of one size");
   }
-  const cv::Mat* l = &left;
-  const cv::Mat* r = &right;
-  if (options_.lowpass_sigma > 0.0) {
-    cv::GaussianBlur(left, blur_left_, {0, 0}, options_.lowpass_sigma);
-    cv::GaussianBlur(right, blur_right_, {0, 0}, options_.lowpass_sigma);
-    l = &blur_left_;
-    r = &blur_right_;
+  const int pad =
+      options_.full_width ? options_.min_disparity + NumDisparities(options_.min_disparity, options_.max_disparity) : 0;
+  // Low-pass (and pad) both images on two threads; with padding the blur writes straight into the
+  // padded images, whose black border is written once.
+  const cv::Mat* inputs[2] = {&left, &right};
+  const bool blur = options_.lowpass_sigma > 0.0;
+  if (pad > 0) {
+    for (cv::Mat* m : {&padded_left_, &padded_right_}) {
+      const cv::Size size(left.cols + pad, left.rows);
+      if (m->size() != size || m->type() != CV_8UC1) {
+        m->create(size, CV_8UC1);
+        m->setTo(0);
+      }
+    }
   }
-  int pad = 0;
-  if (options_.full_width) {
-    pad = options_.min_disparity + NumDisparities(options_.min_disparity, options_.max_disparity);
-    cv::copyMakeBorder(*l, padded_left_, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
-    cv::copyMakeBorder(*r, padded_right_, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
-    l = &padded_left_;
-    r = &padded_right_;
+  cv::Mat* staged[2] = {pad > 0 ? &padded_left_ : &blur_left_, pad > 0 ? &padded_right_ : &blur_right_};
+  if (blur || pad > 0) {
+    cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& r) {
+      for (int i = r.start; i < r.end; ++i) {
+        if (pad == 0) {
+          cv::GaussianBlur(*inputs[i], *staged[i], {0, 0}, options_.lowpass_sigma);
+          continue;
+        }
+        cv::Mat dst = (*staged[i])(cv::Rect(pad, 0, left.cols, left.rows));
+        if (blur) {
+          cv::GaussianBlur(*inputs[i], dst, {0, 0}, options_.lowpass_sigma);
+        } else {
+          inputs[i]->copyTo(dst);
+        }
+      }
+    });
   }
-  matcher_->compute(*l, *r, fixed_point_);
-  if (options_.kind == MatcherKind::kBlockMatching && options_.speckle_window > 0) {
-    const int bands = std::max(1, std::min(cv::getNumThreads(), left.rows / 64));
-    speckle_buffers_.resize(static_cast<std::size_t>(bands));
-    cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
-      for (int b = range.start; b < range.end; ++b) {
-        const int y0 = left.rows * b / bands, y1 = left.rows * (b + 1) / bands;
-        cv::Mat band = fixed_point_(cv::Rect(pad, y0, left.cols, y1 - y0));
+  const cv::Mat& l = blur || pad > 0 ? *staged[0] : left;
+  const cv::Mat& r = blur || pad > 0 ? *staged[1] : right;
+  fixed_point_.create(l.size(), CV_16SC1);
+  disparity.create(left.size(), CV_32FC1);
+  if (options_.kind == MatcherKind::kBlockMatching) {
+    MatchBands(l, r, pad, disparity);
+  } else {
+    matcher_->compute(l, r, fixed_point_);
+    ToPixels(pad, 0, left.rows, disparity);
+  }
+}
+
+void DisparityMatcher::ToPixels(int pad, int y0, int y1, cv::Mat& disparity) const {
+  const int lo = options_.min_disparity * cv::StereoMatcher::DISP_SCALE;
+  const int hi = options_.max_disparity * cv::StereoMatcher::DISP_SCALE;
+  constexpr float kScale = 1.0f / static_cast<float>(cv::StereoMatcher::DISP_SCALE);
+  const int w = disparity.cols;
+  for (int y = y0; y < y1; ++y) {
+    const std::int16_t* __restrict in = fixed_point_.ptr<std::int16_t>(y) + pad;
+    float* __restrict out = disparity.ptr<float>(y);
+    for (int x = 0; x < w; ++x) {
+      const int v = in[x];
+      // x * 16: the match must lie inside the right image (not in the padding).
+      const bool outside = (v < lo) | (v > hi) | (v > x * cv::StereoMatcher::DISP_SCALE);
+      out[x] = outside ? 0.0f : static_cast<float>(v) * kScale;
+    }
+  }
+}
+
+void DisparityMatcher::MatchBands(const cv::Mat& l, const cv::Mat& r, int pad, cv::Mat& disparity) {
+  // OpenCV's StereoBM cuts the image into stripes of ~120 rows, each matched with 7 rows of
+  // context above and below, and runs them on its threads: 7 stripes of 768 rows on 2 threads
+  // take 4 stripes' time. Here the image is cut into as many row bands as OpenCV has threads
+  // (the speckle filter's bands, as before), each matched in sub-bands short enough to be one
+  // stripe of OpenCV's, by a StereoBM of its own, serially on that band's thread, then
+  // speckle-filtered and converted there: balanced, and one pass over the band while it is in
+  // cache. A sub-band carries OpenCV's context rows (block / 2 + 1, the x-Sobel pre-filter's
+  // row included), so every disparity is the one StereoBM gives on the whole image.
+  const int rows = l.rows;
+  const int bands = std::max(1, std::min(cv::getNumThreads(), rows / 64));
+  const int context = options_.block_size / 2 + 1;
+  const int ndisp = NumDisparities(options_.min_disparity, options_.max_disparity);
+  // OpenCV's stripe height (stereobm.cpp: maxStripeSize) for these images.
+  const bool shorts = options_.prefilter_cap <= 31 && options_.block_size <= 21;
+  const double n0 = shorts ? 8e6 : 2e6;
+  const int stripe =
+      static_cast<int>(std::max(n0 / (static_cast<double>(l.cols) * ndisp), (options_.block_size - 1) * 10.0));
+  const int sub_rows = std::max(8, stripe - 2 * context - 1);
+  std::size_t total = 0;
+  std::vector<int> first(static_cast<std::size_t>(bands) + 1, 0);
+  for (int b = 0; b < bands; ++b) {
+    const int y0 = rows * b / bands, y1 = rows * (b + 1) / bands;
+    first[static_cast<std::size_t>(b)] = static_cast<int>(total);
+    total += static_cast<std::size_t>((y1 - y0 + sub_rows - 1) / sub_rows);
+  }
+  first[static_cast<std::size_t>(bands)] = static_cast<int>(total);
+  while (band_matchers_.size() < total) band_matchers_.push_back(CreateBlockMatcher(options_));
+  band_out_.resize(std::max(band_out_.size(), total));
+  speckle_buffers_.resize(static_cast<std::size_t>(bands));
+  cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
+    for (int b = range.start; b < range.end; ++b) {
+      const int y0 = rows * b / bands, y1 = rows * (b + 1) / bands;
+      const int parts = first[static_cast<std::size_t>(b) + 1] - first[static_cast<std::size_t>(b)];
+      for (int p = 0; p < parts; ++p) {
+        const int s0 = y0 + (y1 - y0) * p / parts, s1 = y0 + (y1 - y0) * (p + 1) / parts;
+        int c0 = std::max(0, s0 - context);
+        const int c1 = std::min(rows, s1 + context);
+        // The x-Sobel pre-filter works on row pairs and leaves the last row of an image with an
+        // odd row count flat: the sub-band reaching the bottom keeps the image's parity.
+        if (c1 == rows && (c1 - c0) % 2 != rows % 2 && c0 > 0) --c0;
+        const auto k = static_cast<std::size_t>(first[static_cast<std::size_t>(b)] + p);
+        cv::Mat& out = band_out_[k];
+        band_matchers_[k]->compute(l.rowRange(c0, c1), r.rowRange(c0, c1), out);
+        out.rowRange(s0 - c0, s1 - c0).copyTo(fixed_point_.rowRange(s0, s1));
+      }
+      if (options_.speckle_window > 0) {
+        cv::Mat band = fixed_point_(cv::Rect(pad, y0, disparity.cols, y1 - y0));
         cv::filterSpeckles(band, (options_.min_disparity - 1) * cv::StereoMatcher::DISP_SCALE, options_.speckle_window,
                            options_.speckle_range * cv::StereoMatcher::DISP_SCALE,
                            speckle_buffers_[static_cast<std::size_t>(b)]);
       }
-    });
-  }
-  disparity.create(left.size(), CV_32FC1);
-  const int lo = options_.min_disparity * cv::StereoMatcher::DISP_SCALE;
-  const int hi = options_.max_disparity * cv::StereoMatcher::DISP_SCALE;
-  constexpr float kScale = 1.0f / static_cast<float>(cv::StereoMatcher::DISP_SCALE);
-  cv::parallel_for_(cv::Range(0, left.rows), [&](const cv::Range& rows) {
-    for (int y = rows.start; y < rows.end; ++y) {
-      const std::int16_t* in = fixed_point_.ptr<std::int16_t>(y) + pad;
-      float* out = disparity.ptr<float>(y);
-      for (int x = 0; x < left.cols; ++x) {
-        const int v = in[x];
-        // x * 16: the match must lie inside the right image (not in the padding).
-        out[x] = (v < lo || v > hi || v > x * cv::StereoMatcher::DISP_SCALE) ? 0.0f : static_cast<float>(v) * kScale;
-      }
+      ToPixels(pad, y0, y1, disparity);
     }
   });
 }

@@ -114,8 +114,12 @@ FrameStats Reconstruction::Process(const cv::Mat& left, const cv::Mat& right, co
   const cv::Mat* gl = l;
   const cv::Mat* gr = r;
   if (l->type() == CV_8UC3) {
-    cv::cvtColor(*l, gray_left_, cv::COLOR_RGB2GRAY);
-    cv::cvtColor(*r, gray_right_, cv::COLOR_RGB2GRAY);
+    // Both images at once, one per thread.
+    const cv::Mat* colour[2] = {l, r};
+    cv::Mat* grey[2] = {&gray_left_, &gray_right_};
+    cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& range) {
+      for (int i = range.start; i < range.end; ++i) cv::cvtColor(*colour[i], *grey[i], cv::COLOR_RGB2GRAY);
+    });
     gl = &gray_left_;
     gr = &gray_right_;
   }

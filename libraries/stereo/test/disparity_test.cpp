@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "rsoi/stereo/disparity.hpp"
@@ -113,6 +114,66 @@ TEST_P(MatcherTest, FullWidthMatchesTheLeftColumnsOverTheDisparitiesThatFit) {
 
 INSTANTIATE_TEST_SUITE_P(BothMatchers, MatcherTest,
                          ::testing::Values(MatcherKind::kBlockMatching, MatcherKind::kSemiGlobal));
+
+// The block matcher runs in row bands of its own (one StereoBM per sub-band, each one stripe
+// of OpenCV's, with its context rows): every disparity must be the one a single StereoBM gives
+// on the whole padded image, on either parity of the row count, with and without the left-right
+// check, and with the speckle filter on one thread (one band) as cv::filterSpeckles on the whole.
+TEST(DisparityMatcher, TheBandedBlockMatcherGivesWholeImageStereoBMsDisparities) {
+  for (const int rows : {501, 500}) {
+    // Disparity growing down the image (10 .. 45 px) and a flat, textureless patch.
+    const cv::Size size(420, rows);
+    auto [left, right] = ShiftedPair(cv::Size(size.width + 64, rows), 0, 11);
+    for (int y = 0; y < rows; ++y) {
+      const int shift = 10 + 35 * y / rows;
+      left(cv::Rect(shift, y, size.width, 1)).copyTo(right(cv::Rect(0, y, size.width, 1)));
+    }
+    left = left(cv::Rect(cv::Point(), size)).clone();
+    right = right(cv::Rect(cv::Point(), size)).clone();
+    left(cv::Rect(200, 100, 60, 60)).setTo(128);
+    for (const int lr : {1, -1}) {
+      for (const int speckle : {0, 50}) {
+        MatcherOptions o;
+        o.min_disparity = 1;
+        o.max_disparity = 60;
+        o.lowpass_sigma = 0.0;
+        o.disp12_max_diff = lr;
+        o.speckle_window = speckle;
+        const int threads = cv::getNumThreads();
+        if (speckle > 0) cv::setNumThreads(1);
+        DisparityMatcher m(o);
+        cv::Mat banded;
+        m.Compute(left, right, banded);
+        cv::setNumThreads(threads);
+
+        const int n = NumDisparities(o.min_disparity, o.max_disparity);
+        const int pad = o.min_disparity + n;
+        auto bm = cv::StereoBM::create(n, o.block_size);
+        bm->setMinDisparity(o.min_disparity);
+        bm->setUniquenessRatio(o.uniqueness_ratio);
+        bm->setDisp12MaxDiff(lr);
+        cv::Mat pl, pr, fp;
+        cv::copyMakeBorder(left, pl, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
+        cv::copyMakeBorder(right, pr, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
+        bm->compute(pl, pr, fp);
+        if (speckle > 0) cv::filterSpeckles(fp, 0, speckle, o.speckle_range * 16);
+        int valid = 0, differing = 0;
+        for (int y = 0; y < rows; ++y) {
+          for (int x = 0; x < size.width; ++x) {
+            const int v = fp.at<std::int16_t>(y, x + pad);
+            const float want = (v < 16 * o.min_disparity || v > 16 * o.max_disparity || v > 16 * x)
+                                   ? 0.0f
+                                   : static_cast<float>(v) / 16.0f;
+            differing += banded.at<float>(y, x) != want ? 1 : 0;
+            valid += want > 0.0f ? 1 : 0;
+          }
+        }
+        EXPECT_EQ(differing, 0) << rows << " rows, lr " << lr << ", speckle " << speckle;
+        EXPECT_GT(valid, rows * size.width / 2) << "most pixels are matched";
+      }
+    }
+  }
+}
 
 TEST(HoleInterpolator, AveragesTheNearestValidPixelInEachOfEightDirections) {
   cv::Mat d(41, 41, CV_32FC1, cv::Scalar(0));

@@ -58,8 +58,14 @@ class DisparityMatcher {
   void set_full_width(bool on) { options_.full_width = on; }
 
  private:
+  static cv::Ptr<cv::StereoBM> CreateBlockMatcher(const MatcherOptions& o);
+  void MatchBands(const cv::Mat& l, const cv::Mat& r, int pad, cv::Mat& disparity);
+  void ToPixels(int pad, int y0, int y1, cv::Mat& disparity) const;
+
   MatcherOptions options_;
-  cv::Ptr<cv::StereoMatcher> matcher_;
+  cv::Ptr<cv::StereoMatcher> matcher_;  ///< SGBM; BM runs per band (band_matchers_)
+  std::vector<cv::Ptr<cv::StereoBM>> band_matchers_;
+  std::vector<cv::Mat> band_out_;
   cv::Mat blur_left_, blur_right_, padded_left_, padded_right_, fixed_point_;
   std::vector<cv::Mat> speckle_buffers_;
 };
