@@ -67,10 +67,21 @@ TEST(Palpation, FindsTheLumpOnTheDefaultPhantomAndRunsTwiceIdentically) {
   EXPECT_GE(m.at("ppv").get<double>(), 0.8);
   EXPECT_LE(m.at("centroid_error_m").get<double>(), 0.005);
   EXPECT_GE(m.at("palpations").get<int>(), 100);
-  // Every mapped palpation's final K against the phantom's truth at its point. Off the lump's
-  // blend rim within 5 % (rls_hunt_crossley's testbed test checks each); the maxima are the rim,
-  // where the tool slides down the hill's flank into softer tissue.
+  // Every mapped palpation's final K and k against the phantom's tissue under the tool when that
+  // estimate was made (the phantom's law acts at the tip; on the lump's blend rim the tool slides
+  // up to 0.7 mm down the hill's flank, into softer tissue, so the contact point's truth is not
+  // what it felt: there K read 15-17 % "low"). k is within 5 % at every palpation; K is not yet
+  // on the rim (up to 8.5 % low, n read 1.51 instead of 1.50 there).
   const json k = m.at("stiffness_index_error");
+  const json kk = m.at("stiffness_error");
+  const json at_contact = m.at("stiffness_index_error_at_contact");
+  std::printf(
+      "k error: soft median %.4f max %.4f, lump median %.4f max %.4f; K at the contact point: max %.4f / %.4f\n",
+      kk.at("soft_median").get<double>(), kk.at("soft_max").get<double>(), kk.at("lump_median").get<double>(),
+      kk.at("lump_max").get<double>(), at_contact.at("soft_max").get<double>(),
+      at_contact.at("lump_max").get<double>());
+  EXPECT_LE(kk.at("soft_max").get<double>(), 0.05);
+  EXPECT_LE(kk.at("lump_max").get<double>(), 0.05);
   std::printf(
       "K error: soft median %.4f max %.4f, lump median %.4f max %.4f; fixed threshold %.4f: TPR %.3f, PPV %.3f, "
       "centroid error %.2f mm\n",
@@ -80,8 +91,8 @@ TEST(Palpation, FindsTheLumpOnTheDefaultPhantomAndRunsTwiceIdentically) {
       m.at("fixed").at("centroid_error_m").get<double>() * 1000.0);
   EXPECT_LE(k.at("soft_median").get<double>(), 0.02);
   EXPECT_LE(k.at("lump_median").get<double>(), 0.02);
-  EXPECT_LE(k.at("soft_max").get<double>(), 0.25);
-  EXPECT_LE(k.at("lump_max").get<double>(), 0.25);
+  EXPECT_LE(k.at("soft_max").get<double>(), 0.10);
+  EXPECT_LE(k.at("lump_max").get<double>(), 0.10);
   EXPECT_EQ(m.at("palpations").get<int>(), 138) << "3 touches and 135 raster palpations, no chatter";
   for (const char* f : {"overlay_left.png", "overlay_right.png", "stiffness_map.png", "roc.csv", "roc.png",
                         "metrics.json", "palpations.csv", "convergence.png", "registration.json", "summary.json"}) {

@@ -46,7 +46,11 @@ class LumpEvaluation final : public rsoi::Component {
             "local_to_robot",
             {.units = "m", .doc = "Pose of the map's local frame in the robot frame.", .required = false})),
         estimate_(DeclareInput<rsoi::msg::TissueEstimate>(
-            "estimate", {.units = "", .doc = "Tissue estimates (a queue), to count palpations.", .required = false})) {}
+            "estimate", {.units = "", .doc = "Tissue estimates (a queue), to count palpations.", .required = false})),
+        tool_pose_(DeclareInput<rsoi::msg::Pose>(
+            "tool_pose", {.units = "m",
+                          .doc = "The tool tip (a queue), to score each estimate where it was made.",
+                          .required = false})) {}
 
  protected:
   rsoi::CallbackReturn OnConfigure(const rsoi::Config& config) override {
@@ -92,6 +96,8 @@ class LumpEvaluation final : public rsoi::Component {
     palpations_ = 0;
     in_contact_ = false;
     scores_.Reset();
+    tool_.clear();
+    tool_.reserve(1024);
     local_ = Eigen::Isometry3d::Identity();
     return rsoi::CallbackReturn::kSuccess;
   }
@@ -105,11 +111,17 @@ class LumpEvaluation final : public rsoi::Component {
         local_.linear() = t.rotation.normalized().toRotationMatrix();
       }
     }
+    if (tool_pose_.connected()) {
+      while (tool_pose_.Read() == rsoi::ReadStatus::kNew) {
+        tool_.push_back({tool_pose_.value().header.stamp_ns, tool_pose_.value().position});
+      }
+    }
     if (estimate_.connected()) {
       while (estimate_.Read() == rsoi::ReadStatus::kNew) {
-        const bool c = estimate_.value().in_contact;
+        const rsoi::msg::TissueEstimate& e = estimate_.value();
+        const bool c = e.in_contact;
         if (c && !in_contact_) ++palpations_;
-        scores_.Add(estimate_.value());
+        scores_.Add(e, ToolAt(e.header.stamp_ns));
         in_contact_ = c;
       }
     }
@@ -135,6 +147,16 @@ class LumpEvaluation final : public rsoi::Component {
   }
 
  private:
+  // The tool tip at `stamp`: the last pose stamped at or before it (poses older than that one
+  // are dropped, estimates arrive in order); none when unconnected or not yet received.
+  std::optional<Eigen::Vector3d> ToolAt(rsoi::TimeNs stamp) {
+    std::size_t i = 0;
+    while (i + 1 < tool_.size() && tool_[i + 1].first <= stamp) ++i;
+    tool_.erase(tool_.begin(), tool_.begin() + static_cast<std::ptrdiff_t>(i));
+    if (tool_.empty() || tool_.front().first > stamp) return std::nullopt;
+    return tool_.front().second;
+  }
+
   // Phantom-frame (x, y) of texel (c, r): its centre in the local x-y plane, through the robot frame.
   Eigen::Vector2d TexelInPhantom(int c, int r) const {
     const Eigen::Vector3d local(roi_.x() + (c + 0.5) * texel_, roi_.y() + (r + 0.5) * texel_, 0.0);
@@ -244,6 +266,10 @@ class LumpEvaluation final : public rsoi::Component {
     const Spread lump_index = scores_.Settled(true, true, &ignored);
     return "  \"stiffness_index_error\": " + SpreadJson(scores_.IndexError(false), scores_.IndexError(true)) +
            ",\n  \"stiffness_error\": " + SpreadJson(scores_.StiffnessError(false), scores_.StiffnessError(true)) +
+           ",\n  \"stiffness_index_error_at_contact\": " +
+           SpreadJson(scores_.IndexError(false, true), scores_.IndexError(true, true)) +
+           ",\n  \"stiffness_error_at_contact\": " +
+           SpreadJson(scores_.StiffnessError(false, true), scores_.StiffnessError(true, true)) +
            ",\n  \"settle_tolerance\": " + Num(scores_.tolerance()) +
            ",\n  \"stiffness_settled_s\": " + SpreadJson(soft_k, lump_k) +
            ",\n  \"stiffness_index_settled_s\": " + SpreadJson(soft_index, lump_index) +
@@ -331,6 +357,7 @@ class LumpEvaluation final : public rsoi::Component {
   rsoi::InputPort<rsoi::msg::Image>& map_values_;
   rsoi::InputPort<rsoi::msg::Transform>& local_to_robot_;
   rsoi::InputPort<rsoi::msg::TissueEstimate>& estimate_;
+  rsoi::InputPort<rsoi::msg::Pose>& tool_pose_;
 
   std::optional<rsoi::phantom::Phantom> phantom_;
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
@@ -352,6 +379,7 @@ class LumpEvaluation final : public rsoi::Component {
   rsoi::lump_evaluation::PalpationScores scores_;
 
   std::optional<rsoi::msg::Image> last_;
+  std::vector<std::pair<rsoi::TimeNs, Eigen::Vector3d>> tool_;
   Eigen::Isometry3d local_ = Eigen::Isometry3d::Identity();
   std::uint64_t palpations_ = 0;
   bool in_contact_ = false;

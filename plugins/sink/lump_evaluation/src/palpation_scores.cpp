@@ -51,12 +51,21 @@ void PalpationScores::Start(const msg::TissueEstimate& e) {
   p.true_k = t.k;
   p.true_n = t.n;
   p.true_index = t.k * std::pow(x_c_, t.n);
+  p.end_at = p.at;
+  p.end_k = p.true_k;
+  p.end_index = p.true_index;
   current_ = p;
   index_inside_since_s_.reset();
   k_inside_since_s_.reset();
 }
 
-void PalpationScores::Add(const msg::TissueEstimate& e) {
+double PalpationScores::IndexAt(const Eigen::Vector2d& at, double* k) const {
+  const phantom::HuntCrossley t = phantom_->TissueAt(at.x(), at.y(), sample_depth_);
+  *k = t.k;
+  return t.k * std::pow(x_c_, t.n);
+}
+
+void PalpationScores::Add(const msg::TissueEstimate& e, const std::optional<Eigen::Vector3d>& tool) {
   const double now = ToSeconds(e.header.stamp_ns);
   if (e.in_contact && !current_ && e.contact_location.allFinite()) Start(e);
   if (e.in_contact && current_) {
@@ -71,6 +80,7 @@ void PalpationScores::Add(const msg::TissueEstimate& e) {
       current_->mapped = true;
       current_->index = e.stiffness_index;
       current_->k = e.stiffness;
+      if (tool && tool->allFinite()) current_->end_at = (*tool - origin_).head<2>();
     }
     last_stamp_s_ = now;
   }
@@ -80,24 +90,28 @@ void PalpationScores::Add(const msg::TissueEstimate& e) {
 void PalpationScores::Finish(double release_s) {
   PalpationScore& p = *current_;
   p.contact_s = release_s - p.onset_s;
+  p.end_index = IndexAt(p.end_at, &p.end_k);
+  p.slide_m = (p.end_at - p.at).norm();
   if (index_inside_since_s_) p.index_settled_s = *index_inside_since_s_ - p.onset_s;
   if (k_inside_since_s_) p.k_settled_s = *k_inside_since_s_ - p.onset_s;
   scores_.push_back(p);
   current_.reset();
 }
 
-Spread PalpationScores::IndexError(bool lump) const {
+Spread PalpationScores::IndexError(bool lump, bool at_contact) const {
   std::vector<double> v;
   for (const PalpationScore& p : scores_) {
-    if (p.mapped && p.lump == lump) v.push_back(std::abs(p.index - p.true_index) / p.true_index);
+    const double truth = at_contact ? p.true_index : p.end_index;
+    if (p.mapped && p.lump == lump) v.push_back(std::abs(p.index - truth) / truth);
   }
   return SpreadOf(v);
 }
 
-Spread PalpationScores::StiffnessError(bool lump) const {
+Spread PalpationScores::StiffnessError(bool lump, bool at_contact) const {
   std::vector<double> v;
   for (const PalpationScore& p : scores_) {
-    if (p.mapped && p.lump == lump) v.push_back(std::abs(p.k - p.true_k) / p.true_k);
+    const double truth = at_contact ? p.true_k : p.end_k;
+    if (p.mapped && p.lump == lump) v.push_back(std::abs(p.k - truth) / truth);
   }
   return SpreadOf(v);
 }
@@ -130,12 +144,17 @@ void PalpationScores::WriteCsv(const std::string& path) const {
   if (f == nullptr) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
   std::fprintf(f,
                "onset_s,contact_s,x_m,y_m,lump_fraction,lump,true_k,true_n,true_K,mapped,K,k,K_error,k_error,"
-               "K_settled_s,k_settled_s\n");
+               "K_settled_s,k_settled_s,end_x_m,end_y_m,slide_m,end_true_k,end_true_K,K_error_at_contact,"
+               "k_error_at_contact\n");
   for (const PalpationScore& p : scores_) {
-    std::fprintf(f, "%.6f,%.6f,%.6f,%.6f,%.6g,%d,%.6g,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%s,%s\n", p.onset_s, p.contact_s,
-                 p.at.x(), p.at.y(), p.lump_fraction, p.lump ? 1 : 0, p.true_k, p.true_n, p.true_index,
-                 p.mapped ? 1 : 0, p.index, p.k, p.mapped ? p.index / p.true_index - 1.0 : NAN,
-                 p.mapped ? p.k / p.true_k - 1.0 : NAN, Opt(p.index_settled_s).c_str(), Opt(p.k_settled_s).c_str());
+    std::fprintf(f,
+                 "%.6f,%.6f,%.6f,%.6f,%.6g,%d,%.6g,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%s,%s,%.6f,%.6f,%.6g,%.6g,%.6g,"
+                 "%.6g,%.6g\n",
+                 p.onset_s, p.contact_s, p.at.x(), p.at.y(), p.lump_fraction, p.lump ? 1 : 0, p.true_k, p.true_n,
+                 p.true_index, p.mapped ? 1 : 0, p.index, p.k, p.mapped ? p.index / p.end_index - 1.0 : NAN,
+                 p.mapped ? p.k / p.end_k - 1.0 : NAN, Opt(p.index_settled_s).c_str(), Opt(p.k_settled_s).c_str(),
+                 p.end_at.x(), p.end_at.y(), p.slide_m, p.end_k, p.end_index,
+                 p.mapped ? p.index / p.true_index - 1.0 : NAN, p.mapped ? p.k / p.true_k - 1.0 : NAN);
   }
   std::fclose(f);
 }

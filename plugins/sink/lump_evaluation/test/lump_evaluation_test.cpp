@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <rsoi/phantom/phantom.hpp>
 
+#include "../src/palpation_scores.hpp"
 #include "harness.hpp"
 #include "rsoi/msg/all.hpp"
 
@@ -134,6 +135,52 @@ TEST_F(LumpEvaluationTest, EveryPalpationIsScoredAgainstTheTruthAtItsPoint) {
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, palpations_);
   EXPECT_TRUE(std::ifstream(h_.output_dir() + "/convergence.png").good());
+}
+
+// A palpation that touches the slab's lump at its blend rim and slides 2 mm outwards, onto soft
+// tissue, while the estimator reports the tissue it now feels: scored against the tissue under
+// the tool at the final estimate it is exact; against the contact point it reads low; without the
+// tool's position the contact point is all there is.
+TEST(PalpationScores, AFinalEstimateIsScoredAgainstTheTissueUnderTheToolWhenItWasMade) {
+  const auto phantom = phantom::Phantom::Load(std::string(RSOI_PHANTOM_DIR) + "/slab.json");
+  const double depth = phantom.lump_depth();
+  const Eigen::Vector2d at(0.05 + 0.01 + 0.0015, 0.05);  // half-way through the 3 mm blend
+  const Eigen::Vector2d end = at + Eigen::Vector2d(0.002, 0.0);
+  const auto soft = phantom.TissueAt(end.x(), end.y(), depth);
+  ASSERT_GT(phantom.LumpFraction(at.x(), at.y(), depth), 0.2);
+  ASSERT_EQ(phantom.LumpFraction(end.x(), end.y(), depth), 0.0);
+  for (const bool with_tool : {true, false}) {
+    lump_evaluation::PalpationScores scores;
+    scores.Configure(&phantom, Eigen::Vector3d::Zero(), depth, 0.003, 0.05, 0.5);
+    msg::TissueEstimate e;
+    e.in_contact = true;
+    e.contact_location = Eigen::Vector3d(at.x(), at.y(), phantom.Height(at.x(), at.y()));
+    for (int i = 0; i <= 100; ++i) {
+      const double s = i / 100.0;
+      const Eigen::Vector2d tool = at + s * (end - at);
+      e.header.stamp_ns = 1'000'000'000 + i * 1'000'000;
+      e.converged = i >= 50;
+      e.stiffness = soft.k;
+      e.stiffness_index = soft.k * std::pow(0.003, soft.n);
+      scores.Add(e,
+                 with_tool ? std::optional<Eigen::Vector3d>(Eigen::Vector3d(tool.x(), tool.y(), 0.0)) : std::nullopt);
+    }
+    e.in_contact = false;
+    e.header.stamp_ns += 1'000'000;
+    scores.Add(e);
+    ASSERT_EQ(scores.scores().size(), 1U);
+    const lump_evaluation::PalpationScore& p = scores.scores()[0];
+    const bool lump = p.lump;
+    if (with_tool) {
+      EXPECT_NEAR(p.slide_m, 0.002, 1e-12);
+      EXPECT_LT(scores.IndexError(lump).max, 1e-12);
+      EXPECT_LT(scores.StiffnessError(lump).max, 1e-12);
+    } else {
+      EXPECT_EQ(p.slide_m, 0.0);
+      EXPECT_NEAR(scores.IndexError(lump).max, scores.IndexError(lump, true).max, 1e-15);
+    }
+    EXPECT_GT(scores.IndexError(lump, true).max, 0.1) << "the contact point is stiffer than where the tool ended";
+  }
 }
 
 TEST_F(LumpEvaluationTest, AMapOfTheWrongPlaceScoresBadly) {
