@@ -94,6 +94,12 @@ TEST(Palpation, FindsTheLumpOnTheDefaultPhantomAndRunsTwiceIdentically) {
   EXPECT_LE(k.at("soft_max").get<double>(), 0.10);
   EXPECT_LE(k.at("lump_max").get<double>(), 0.10);
   EXPECT_EQ(m.at("palpations").get<int>(), 138) << "3 touches and 135 raster palpations, no chatter";
+  // Truth-free: the fixed colour range's middle reads TPR 0.75 here; the map's own half maximum
+  // (measured 1.153 N: TPR 0.86, PPV 1.00, 0.27 mm) finds the lump.
+  const json half = m.at("half_maximum");
+  EXPECT_GE(half.at("tpr").get<double>(), 0.8);
+  EXPECT_GE(half.at("ppv").get<double>(), 0.8);
+  EXPECT_LE(half.at("centroid_error_m").get<double>(), 0.003);
   for (const char* f : {"overlay_left.png", "overlay_right.png", "stiffness_map.png", "roc.csv", "roc.png",
                         "metrics.json", "palpations.csv", "convergence.png", "registration.json", "summary.json"}) {
     EXPECT_TRUE(fs::exists(dirs[0] / f)) << f;
@@ -155,6 +161,7 @@ TEST(Palpation, ASeededSweepOfLumpsAnywhereInTheRasterIsFoundAtTheFixedThreshold
   std::mt19937_64 rng(21);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   double worst_fixed_tpr = 1.0, worst_fixed_ppv = 1.0, worst_fixed_error = 0.0;
+  double worst_half_tpr = 1.0, worst_half_ppv = 1.0, worst_half_error = 0.0;
   for (int i = 0; i < 5; ++i) {
     const double r = 0.006 + 0.002 * unit(rng);
     // The rastered area in the phantom frame: x 0.020..0.118, y 0.032..0.088; the lump inside it.
@@ -177,6 +184,11 @@ TEST(Palpation, ASeededSweepOfLumpsAnywhereInTheRasterIsFoundAtTheFixedThreshold
     const json metrics = Metrics(out);
     const json best = metrics.at("best");
     const json fixed = metrics.at("fixed");
+    const json half = metrics.at("half_maximum");
+    std::printf("lump %d: half maximum %.4g: TPR %.3f, PPV %.3f, %.2f mm\n", i, half.at("threshold").get<double>(),
+                half.at("tpr").get<double>(), half.at("ppv").get<double>(),
+                half.at("centroid_error_m").get<double>() * 1e3);
+    std::fflush(stdout);
     std::printf(
         "lump %d at (%.4f, %.4f), radius %.1f mm: best %.3g N: TPR %.3f, PPV %.3f, %.2f mm; fixed %.4g N: TPR %.3f, "
         "PPV %.3f, %.2f mm; K error soft median %.4f, lump median %.4f\n",
@@ -186,6 +198,9 @@ TEST(Palpation, ASeededSweepOfLumpsAnywhereInTheRasterIsFoundAtTheFixedThreshold
         fixed.at("centroid_error_m").get<double>() * 1e3,
         metrics.at("stiffness_index_error").at("soft_median").get<double>(),
         metrics.at("stiffness_index_error").at("lump_median").get<double>());
+    worst_half_tpr = std::min(worst_half_tpr, half.at("tpr").get<double>());
+    worst_half_ppv = std::min(worst_half_ppv, half.at("ppv").get<double>());
+    worst_half_error = std::max(worst_half_error, half.at("centroid_error_m").get<double>());
     worst_fixed_tpr = std::min(worst_fixed_tpr, fixed.at("tpr").get<double>());
     worst_fixed_ppv = std::min(worst_fixed_ppv, fixed.at("ppv").get<double>());
     worst_fixed_error = std::max(worst_fixed_error, fixed.at("centroid_error_m").get<double>());
@@ -200,6 +215,12 @@ TEST(Palpation, ASeededSweepOfLumpsAnywhereInTheRasterIsFoundAtTheFixedThreshold
   EXPECT_GE(worst_fixed_ppv, 0.85);
   EXPECT_LE(worst_fixed_error, 0.003);
   EXPECT_GE(worst_fixed_tpr, 0.6);
+  // At the map's own half maximum (also truth-free): TPR 0.76-0.95, PPV 0.87-0.99, centroid error
+  // <= 1.3 mm; the two lumps on the left hill (2 and 4) still read TPR 0.76 and 0.78 — their edge
+  // reads low (best thresholds 1.04 and 1.07 N against 1.15 N). Bounds that hold:
+  EXPECT_GE(worst_half_ppv, 0.85);
+  EXPECT_LE(worst_half_error, 0.003);
+  EXPECT_GE(worst_half_tpr, 0.7);
 }
 
 }  // namespace

@@ -208,6 +208,8 @@ class LumpEvaluation final : public rsoi::Component {
       if (rows[i].tpr + rows[i].ppv > rows[best].tpr + rows[best].ppv) best = i;
     }
     const std::optional<Row> fixed = fixed_threshold_ ? std::optional<Row>(row_at(*fixed_threshold_)) : std::nullopt;
+    const std::optional<double> half = HalfMaximum(stiffness);
+    half_maximum_ = half ? std::optional<Row>(row_at(*half)) : std::nullopt;
     WriteCsv(rows);
     WritePlot(rows, best);
     scores_.WriteCsv(OutputPath(palpations_file_));
@@ -221,6 +223,21 @@ class LumpEvaluation final : public rsoi::Component {
       Log(rsoi::LogLevel::kInfo, "fixed threshold " + Num(fixed->threshold) + ": TPR " + Num(fixed->tpr) + ", PPV " +
                                      Num(fixed->ppv) + ", centroid error " + Num(fixed->centroid_error) + " m");
     }
+  }
+
+  // The map's own half maximum: half-way between its background — the median of the covered
+  // texels, soft tissue where the lump is small against the palpated area — and its peak (the
+  // highest covered texel). Chosen without the truth, like a fixed threshold, but from the contrast
+  // the map shows rather than the colour range: the map blends each palpation with its neighbours,
+  // so a lump reads lower than its true stiffness, the less so the more palpations fall inside it.
+  static std::optional<double> HalfMaximum(std::vector<float> values) {
+    values.erase(std::remove_if(values.begin(), values.end(), [](float v) { return !std::isfinite(v); }), values.end());
+    if (values.size() < 2) return std::nullopt;
+    const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+    std::nth_element(values.begin(), middle, values.end());
+    const double background = *middle;
+    const double peak = *std::max_element(values.begin(), values.end());
+    return 0.5 * (background + peak);
   }
 
   std::FILE* Open(const std::string& name, std::string* path) const {
@@ -287,11 +304,12 @@ class LumpEvaluation final : public rsoi::Component {
         "{\n  \"tpr\": %.9g,\n  \"ppv\": %.9g,\n  \"centroid_error_m\": %s,\n  \"threshold\": %.9g,\n"
         "  \"palpations\": %llu,\n  \"lump_texels\": %zu,\n  \"detected_texels\": %zu,\n"
         "  \"texel_m\": %.9g,\n  \"lump_center_m\": [%.9g, %.9g],\n  \"detected_centroid_m\": %s,\n"
-        "  \"best\": %s,\n  \"fixed\": %s,\n%s\n}\n",
+        "  \"best\": %s,\n  \"fixed\": %s,\n  \"half_maximum\": %s,\n%s\n}\n",
         best.tpr, best.ppv, Num(best.centroid_error).c_str(), best.threshold,
         static_cast<unsigned long long>(palpations_), lump_texels, best.detected, texel_, centre.x(), centre.y(),
         best.centroid ? ("[" + Num(best.centroid->x()) + ", " + Num(best.centroid->y()) + "]").c_str() : "null",
-        RowJson(best).c_str(), fixed ? RowJson(*fixed).c_str() : "null", PalpationJson().c_str());
+        RowJson(best).c_str(), fixed ? RowJson(*fixed).c_str() : "null",
+        half_maximum_ ? RowJson(*half_maximum_).c_str() : "null", PalpationJson().c_str());
     std::fclose(f);
   }
 
@@ -374,6 +392,7 @@ class LumpEvaluation final : public rsoi::Component {
   std::string metrics_file_;
   std::string units_;
   std::optional<double> fixed_threshold_;
+  std::optional<Row> half_maximum_;
   std::string palpations_file_;
   std::string convergence_plot_file_;
   rsoi::lump_evaluation::PalpationScores scores_;

@@ -129,6 +129,12 @@ TEST_F(LumpEvaluationTest, EveryPalpationIsScoredAgainstTheTruthAtItsPoint) {
   EXPECT_DOUBLE_EQ(m.at("fixed").at("threshold").get<double>(), 1.0);
   EXPECT_GE(m.at("fixed").at("tpr").get<double>(), 0.0);
   EXPECT_EQ(m.at("best").at("tpr").get<double>(), m.at("tpr").get<double>());
+  // The map's half maximum: half-way between its soft background (K 0.822 N) and its peak (at
+  // most the lump's 1.561 N), chosen without the truth.
+  const double half = m.at("half_maximum").at("threshold").get<double>();
+  const double soft = 5000.0 * std::pow(0.003, 1.5), lump = 9500.0 * std::pow(0.003, 1.5);
+  EXPECT_GT(half, 0.5 * (soft + lump) - 0.1);
+  EXPECT_LE(half, 0.5 * (soft + lump) + 1e-9);
   std::ifstream csv(h_.output_dir() + "/palpations.csv");
   std::string line;
   int rows = -1;
