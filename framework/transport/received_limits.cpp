@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "common/limits.hpp"
+#include "rsoi/msg/inspect.hpp"
 #include "rsoi/msg/vision.hpp"
 
 namespace rsoi::framework {
@@ -58,7 +59,9 @@ std::string CloudProblem(const msg::PointCloud& c) {
 
 }  // namespace
 
-std::string ReceivedSampleProblem(const TypeOps& type, const void* value) {
+namespace {
+
+std::string StructureProblem(const TypeOps& type, const void* value) {
   const std::string_view name = type.name;
   if (name == msg::Image::kTypeName) return ImageProblem(*static_cast<const msg::Image*>(value), "image");
   if (name == msg::StereoImage::kTypeName) {
@@ -67,6 +70,18 @@ std::string ReceivedSampleProblem(const TypeOps& type, const void* value) {
     return ImageProblem(s.right, "right image");
   }
   if (name == msg::PointCloud::kTypeName) return CloudProblem(*static_cast<const msg::PointCloud*>(value));
+  return "";
+}
+
+}  // namespace
+
+std::string ReceivedSampleProblem(const TypeOps& type, const void* value) {
+  if (std::string why = StructureProblem(type, value); !why.empty()) return why;
+  // Every value an instance writes is finite (the conformance suite checks it): a NaN or an
+  // infinity from another process comes from a broken or hostile peer, and a robot must not be
+  // commanded from it.
+  if (std::string bad = msg::FirstNonFinite(type, value); !bad.empty())
+    return bad + " (values written by instances are finite: the sender is broken or hostile)";
   return "";
 }
 

@@ -1,7 +1,10 @@
 #include "transport/received_limits.hpp"
 
+#include <limits>
+
 #include <gtest/gtest.h>
 
+#include "rsoi/msg/geometry.hpp"
 #include "rsoi/msg/vision.hpp"
 
 namespace rsoi::framework {
@@ -63,6 +66,25 @@ TEST(ReceivedSampleProblem, RefusesCloudsBeyondTheLimitOrWithMismatchedPerPointA
             "framework/common/limits.hpp; raise it there)");
   msg::PointCloud empty;
   EXPECT_EQ(ReceivedSampleProblem(TypeOpsOf<msg::PointCloud>(), &empty), "");
+}
+
+TEST(ReceivedSampleProblem, RefusesNaNAndInfinitiesAnywhere) {
+  msg::Pose p;
+  p.position = {0.1, 0.2, 0.3};
+  EXPECT_EQ(ReceivedSampleProblem(TypeOpsOf<msg::Pose>(), &p), "");
+  p.position.y() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(ReceivedSampleProblem(TypeOpsOf<msg::Pose>(), &p),
+            "Pose.position.y is NaN (values written by instances are finite: the sender is broken or hostile)");
+  p.position.y() = 0.2;
+  p.orientation.w() = -std::numeric_limits<double>::infinity();
+  EXPECT_NE(ReceivedSampleProblem(TypeOpsOf<msg::Pose>(), &p).find("is -inf"), std::string::npos);
+  auto d = std::make_shared<msg::PointCloudData>();
+  d->xyz.assign(3, Eigen::Vector3f(0.f, 0.f, 1.f));
+  d->xyz[2].z() = std::numeric_limits<float>::infinity();
+  msg::PointCloud c;
+  c.data = d;
+  EXPECT_NE(ReceivedSampleProblem(TypeOpsOf<msg::PointCloud>(), &c).find(" is inf (values written by instances"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <thread>
 
@@ -380,6 +381,73 @@ TEST(MultiProcess, AProcessWhosePeersNeverComeStartsAfterTheWaitAndSaysWho) {
             std::string::npos)
       << Slurp(out / "robot.log");
   EXPECT_EQ(r["stop_reason"], "completed");
+}
+
+TEST(MultiProcess, AHostilePeerSendingNaNAndInfinitiesNeverMovesTheArm) {
+  // A participant of our own on the robot's command topic, with the type and QoS the robot
+  // expects: first 1 s of valid targets (x = 0.25; the arm must follow, or the test could not
+  // fail), then 1 s of structurally valid samples holding NaN and infinities, stamped far in the
+  // future. The robot drops each of them (counted, logged once), and its arm, left without fresh
+  // data, holds at 0.25.
+  using namespace rsoi::framework;
+  const fs::path out = Temp("hostile");
+  const std::string part = Partition("hostile");
+  std::vector<std::string> args = Args("two_process.json", "robot", out / "robot", 57, part, 4.0);
+  args.insert(args.end(), {"--wait-peers", "0"});
+  RsoiProcess robot(args, out / "robot.log");
+  QosDecl qos;  // what two_process.json declares: reliable, deadline 50 ms, lease 0.5 s
+  qos.writer.deadline_s = qos.reader.deadline_s = 0.05;
+  qos.writer.liveliness_lease_s = qos.reader.liveliness_lease_s = 0.5;
+  auto t = CreateDdsTransport(57, part, Handoff::kInline);
+  auto w = t->CreateWriter("rsoi/command/out", "rsoi.msg.Vector3", 1, qos);
+  for (int i = 0; i < 1000 && w->stats().matched == 0; ++i) Sleep(0.01);
+  ASSERT_GT(w->stats().matched, 0u) << Slurp(out / "robot.log");
+  rsoi::msg::Vector3 v;
+  std::uint64_t seq = 0;
+  for (int i = 0; i < 1000; ++i, Sleep(0.001)) {
+    v.header.seq = ++seq;
+    v.value = {0.25, 0.0, 0.0};
+    w->Push(&v, 0);
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  int hostile = 0;
+  for (int i = 0; i < 1000; ++i, Sleep(0.001)) {
+    v.header.seq = ++seq;
+    v.header.stamp_ns = std::numeric_limits<std::int64_t>::max() / 2;  // ~146 years ahead
+    v.value = Eigen::Vector3d(nan, i % 2 == 0 ? inf : 0.25, i % 3 == 0 ? -inf : 0.0);
+    w->Push(&v, 0);
+    ++hostile;
+  }
+  ASSERT_EQ(robot.Wait(), 0) << Slurp(out / "robot.log");
+
+  const json r = Summary(out / "robot");
+  const json& c = Connection(r, "arm.target");
+  EXPECT_GE(c["read"].get<int>(), 100) << "the valid targets were followed";
+  // The 500 Hz arm takes the newest sample of its `latest` input: of the 1 kHz stream about one in
+  // two is taken (and dropped as hostile), the others are overwritten unread (counted as lost).
+  EXPECT_GE(c["rejected"].get<int>(), hostile / 10) << "the hostile samples are dropped and counted";
+  const std::string log = Slurp(out / "robot.log");
+  const std::string said =
+      "dds topic 'rsoi/command/out': a sample was dropped: Vector3.value.x is NaN (values written by instances "
+      "are finite: the sender is broken or hostile)";
+  EXPECT_NE(log.find(said), std::string::npos) << log;
+  EXPECT_EQ(log.find("a sample was dropped", log.find(said) + said.size()), std::string::npos)
+      << "logged once: " << log;
+  // The arm followed to 0.25, and from then on never took a non-finite value and held there.
+  const CsvTable pos(out / "robot" / "arm_position.csv");
+  ASSERT_GT(pos.rows(), 100u);
+  bool reached = false;
+  for (std::size_t i = 0; i < pos.rows(); ++i) {
+    for (const char* f : {"value.x", "value.y", "value.z"}) EXPECT_TRUE(std::isfinite(pos.At(i, f))) << "row " << i;
+    if (reached) {
+      EXPECT_EQ(pos.At(i, "value.x"), 0.25) << "row " << i;
+      EXPECT_EQ(pos.At(i, "value.y"), 0.0) << "row " << i;
+      EXPECT_EQ(pos.At(i, "value.z"), 0.0) << "row " << i;
+    }
+    reached = reached || pos.At(i, "value.x") == 0.25;
+  }
+  EXPECT_TRUE(reached);
 }
 
 // Large values between two processes through the transport itself: a forked writer process and
