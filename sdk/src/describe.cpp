@@ -402,6 +402,43 @@ bool HasFloats(const Desc& d) {
 }
 
 /// Appends "path is NaN" for the first non-finite scalar under `v`; true when found.
+// Whether any floating-point field is NaN or infinite, naming nothing: allocation-free, so a reader
+// can check every sample it takes on the tick (FindNonFinite then names the field).
+bool AnyNonFinite(const Desc& d, const void* v) {
+  if (!HasFloats(d)) return false;
+  switch (d.kind) {
+    case ValueKind::kFloat32:
+    case ValueKind::kFloat64:
+      return !std::isfinite(ScalarValue(d.kind, v));
+    case ValueKind::kArray:
+      for (std::size_t i = 0; i < d.count; ++i) {
+        if (AnyNonFinite(*d.element, d.element_at(Mut(v), i))) return true;
+      }
+      return false;
+    case ValueKind::kSequence: {
+      const std::size_t n = d.length(v);
+      const Desc& e = *d.element;
+      if (n > 0 && e.flat_count > 0)
+        return FirstBad(e.flat_kind, d.element_at(Mut(v), 0), n * e.flat_count) != n * e.flat_count;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (AnyNonFinite(e, d.element_at(Mut(v), i))) return true;
+      }
+      return false;
+    }
+    case ValueKind::kShared: {
+      const void* p = d.pointee(v);
+      return p != nullptr && AnyNonFinite(*d.element, p);
+    }
+    case ValueKind::kStruct:
+      for (std::size_t i = 0; i < d.field_count; ++i) {
+        if (AnyNonFinite(*d.fields[i].type, d.fields[i].get(Mut(v)))) return true;
+      }
+      return false;
+    default:
+      return false;
+  }
+}
+
 bool FindNonFinite(const Desc& d, const void* v, const std::string& path, std::string& found) {
   if (!HasFloats(d)) return false;
   switch (d.kind) {
@@ -645,7 +682,7 @@ bool AppendJson(const TypeOps& type, const void* value, std::string& out, const 
 }
 
 std::string FirstNonFinite(const TypeOps& type, const void* value) {
-  if (type.description == nullptr) return "";
+  if (type.description == nullptr || !AnyNonFinite(*type.description, value)) return "";
   std::string found;
   std::string_view name = type.name;
   if (const auto dot = name.rfind('.'); dot != std::string_view::npos) name.remove_prefix(dot + 1);
@@ -653,7 +690,9 @@ std::string FirstNonFinite(const TypeOps& type, const void* value) {
   return found;
 }
 
-bool AllFinite(const TypeOps& type, const void* value) { return FirstNonFinite(type, value).empty(); }
+bool AllFinite(const TypeOps& type, const void* value) {
+  return type.description == nullptr || !AnyNonFinite(*type.description, value);
+}
 
 bool Equal(const TypeOps& type, const void* a, const void* b) {
   return type.description != nullptr && EqualValues(*type.description, a, b);

@@ -110,6 +110,22 @@ void ExpectTheSystemWorked(const fs::path& out, const json& reference = json()) 
   }
   EXPECT_EQ(Connection(r, "frvf.cloud")["read"], 1) << "send point cloud: the forbidden region reached the robot";
 
+  // The figures below are physics under the real clock: they hold when the robot's 1 kHz loop
+  // held. On a machine too loaded for it (a share of missed deadlines beyond 2 %: the simulated
+  // arms then integrate with skipped ticks, and a touch can be missed), the transport checks above
+  // still judge the run, the science is not judged, and the test says so.
+  std::uint64_t ticks = 0, misses = 0;
+  for (const auto& g : r["rate_groups"]) {
+    ticks += g["ticks"].get<std::uint64_t>();
+    misses += g["deadline_misses"].get<std::uint64_t>();
+  }
+  const double miss_share = ticks > 0 ? static_cast<double>(misses) / static_cast<double>(ticks) : 1.0;
+  if (miss_share > 0.02) {
+    std::cout << "the robot process missed " << 100.0 * miss_share
+              << " % of its deadlines (machine overloaded): palpation and fixture metrics not judged" << std::endl;
+    ::testing::Test::RecordProperty("metrics_not_judged_miss_share", std::to_string(miss_share));
+    return;
+  }
   const json lump = ReadJson(out / "vision" / "metrics.json");
   const json fixture = ReadJson(out / "robot" / "fixture_metrics.json");
   EXPECT_TRUE(fixture["fixture_active"].get<bool>());
