@@ -277,11 +277,17 @@ msg::PointCloud Cloud(std::size_t n) {
   return c;
 }
 
-void DdsCloudOneWay(benchmark::State& state) {
-  const std::string part = Partition();
-  const Handoff handoff = state.range(1) == 1 ? Handoff::kInline : Handoff::kThread;
-  Peer echo("--cloud-echo", part, handoff);
-  auto t = CreateDdsTransport(kDomain, part, handoff);
+/// A cloud of state.range(0) points one way to the echo process, and its answer back; secured:
+/// both participants with DDS Security (every fragment of the cloud encrypted).
+void CloudOneWay(benchmark::State& state, Handoff handoff, bool secured) {
+  const std::optional<ParticipantSecurity> security = secured ? BenchSecurity("ping") : std::nullopt;
+  if (secured && !security) {
+    state.SkipWithError("set RSOI_BENCH_SECURITY (dds_vs_ddsperf.sh grants the cloud topics)");
+    return;
+  }
+  const std::string part = secured ? kSecuredPartition : Partition();
+  Peer echo("--cloud-echo", part, handoff, secured);
+  auto t = CreateDdsTransport(kDomain, part, handoff, security ? &*security : nullptr);
   auto w = t->CreateWriter("bench/cloud", "rsoi.msg.PointCloud", 1, Reliable());
   auto r = t->CreateReader("bench/cloud_latency", "rsoi.msg.Vector3", 1, Reliable());
   TimeNs now = 0;
@@ -310,6 +316,10 @@ void DdsCloudOneWay(benchmark::State& state) {
   Report(state, h);
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * state.range(0) * 35);  // bytes a point
 }
+
+void DdsCloudOneWay(benchmark::State& state) {
+  CloudOneWay(state, state.range(1) == 1 ? Handoff::kInline : Handoff::kThread, false);
+}
 // Args: points, and 0 = through the publisher thread (the real clock's way) or 1 = written inline.
 BENCHMARK(DdsCloudOneWay)
     ->Args({8000, 0})
@@ -319,41 +329,8 @@ BENCHMARK(DdsCloudOneWay)
     ->Iterations(200)
     ->Unit(benchmark::kMicrosecond);
 
-// The same one way with both participants secured (every fragment of the cloud encrypted).
-void DdsCloudOneWaySecured(benchmark::State& state) {
-  const std::optional<ParticipantSecurity> security = BenchSecurity("ping");
-  if (!security) {
-    state.SkipWithError("set RSOI_BENCH_SECURITY (dds_vs_ddsperf.sh grants the cloud topics)");
-    return;
-  }
-  Peer echo("--cloud-echo", kSecuredPartition, Handoff::kThread, true);
-  auto t = CreateDdsTransport(kDomain, kSecuredPartition, Handoff::kThread, &*security);
-  auto w = t->CreateWriter("bench/cloud", "rsoi.msg.PointCloud", 1, Reliable());
-  auto r = t->CreateReader("bench/cloud_latency", "rsoi.msg.Vector3", 1, Reliable());
-  TimeNs now = 0;
-  r->SetClock(&now);
-  WaitMatched(*r, *w);
-  msg::PointCloud cloud = Cloud(static_cast<std::size_t>(state.range(0)));
-  msg::Vector3 latency;
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  LatencyHistogram h;
-  std::uint64_t seq = 0;
-  for (auto _ : state) {
-    cloud.header.seq = ++seq;
-    cloud.header.stamp_ns = SteadyNs();
-    w->Push(&cloud, 0);
-    do {
-      if (!Await(*r, latency, SteadyNs() + 2'000'000'000)) {
-        state.SkipWithError("no answer within 2 s");
-        return;
-      }
-    } while (latency.header.seq != seq);
-    const auto one_way = static_cast<std::int64_t>(latency.value.x());
-    h.Record(one_way);
-    state.SetIterationTime(static_cast<double>(one_way) * 1e-9);
-  }
-  Report(state, h);
-}
+// The same one way with both participants secured (through the publisher thread).
+void DdsCloudOneWaySecured(benchmark::State& state) { CloudOneWay(state, Handoff::kThread, true); }
 BENCHMARK(DdsCloudOneWaySecured)
     ->Arg(8000)
     ->Arg(100000)
@@ -429,8 +406,7 @@ int Pong(const std::string& part, Handoff handoff, bool secured) {
 /// Answers each large sample of type T on `topic` with the one-way latency it measured on its
 /// arrival (taken and converted), waiting on arrival in between.
 template <class T>
-int LargeEcho(const std::string& part, const char* topic, const char* answer_topic, Handoff handoff,
-              bool secured) {
+int LargeEcho(const std::string& part, const char* topic, const char* answer_topic, Handoff handoff, bool secured) {
   const std::optional<ParticipantSecurity> security = secured ? BenchSecurity("pong") : std::nullopt;
   auto t = CreateDdsTransport(kDomain, part, handoff, security ? &*security : nullptr);
   auto r = t->CreateReader(topic, std::string(T::kTypeName), 1, Reliable());
