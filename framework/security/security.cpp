@@ -29,8 +29,7 @@ constexpr const char* kCaKey = "ca/ca.key.pem";
 // The runtime's own topics, which every process of a split deployment reads and writes: the mode
 // bus of framework/transport/dds (dds_transport.cpp) and the start barrier's announcements
 // (framework/exec/peer_barrier.hpp).
-constexpr const char* kModeTopics[] = {"rsoi/runtime/mode_request", "rsoi/runtime/mode_report",
-                                       "rsoi/runtime/ready"};
+constexpr const char* kModeTopics[] = {"rsoi/runtime/mode_request", "rsoi/runtime/mode_report", "rsoi/runtime/ready"};
 
 std::string Xml(const std::string& s) {
   std::string out;

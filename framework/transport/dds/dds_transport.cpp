@@ -52,8 +52,7 @@ class WireSample {
 /// thread converts and writes (Drain); kInline: Push converts and writes.
 class DdsWriter final : public RemoteWriter, public Drainable {
  public:
-  DdsWriter(dds_entity_t writer, const WireType& type, std::string topic, PublisherThread* publisher,
-            std::size_t slots)
+  DdsWriter(dds_entity_t writer, const WireType& type, std::string topic, PublisherThread* publisher, std::size_t slots)
       : writer_(writer), type_(type), sample_(type), topic_(std::move(topic)), publisher_(publisher) {
     if (publisher_ != nullptr) {
       ring_ = std::make_unique<SampleRing>(*type_.ops, slots);
