@@ -106,7 +106,12 @@ void ExpectTheSystemWorked(const fs::path& out, const json& reference = json()) 
     const int read = Connection(v, to)["read"].get<int>();
     EXPECT_GT(written, 10000) << to;
     EXPECT_LE(read, written) << to;
-    EXPECT_GE(read, written - 100) << to << ": a reliable queue connection lost samples";
+    // None lost (the reader counts the gaps in the writer's sample numbers) and none before the
+    // first (both started together); what was written but not read was in flight at the stop,
+    // a few ms of samples (more on an overloaded machine, whose publisher thread lags).
+    EXPECT_EQ(Connection(v, to)["lost"], 0) << to << ": a reliable queue connection lost samples";
+    EXPECT_EQ(Connection(v, to)["before_first"], 0) << to << ": samples written before the reader listened";
+    EXPECT_GE(read, written * 19 / 20) << to;
   }
   EXPECT_EQ(Connection(r, "frvf.cloud")["read"], 1) << "send point cloud: the forbidden region reached the robot";
 
