@@ -1,10 +1,13 @@
-// Fuzz target: a DDS sample as another host sends it, through what a reader does with it:
+// Fuzz target: a DDS sample as another host sends it, through what an RSOI reader does with it:
 // Cyclone's own CDR normalisation (dds_stream_normalize_data: lengths, sequence counts against
-// the payload, byte order, XCDR1/XCDR2 headers) and deserialisation into the idlc-generated
-// struct (dds_stream_read), then WireType::FromWire into the SDK value and the received-sample
-// limits (image dimensions and stride, cloud points and per-point arrays). The first byte picks
-// the wire type; bit 0 of the second byte the byte order, bit 1 XCDR2; the rest is the sample's
-// CDR body. A sample Cyclone refuses never reaches FromWire, as on a live reader.
+// the payload, byte order, XCDR1/XCDR2 headers), RSOI's check of the reads Cyclone will make
+// (WireSampleProblem: Debian's Cyclone 0.10.2 reads past some XCDR2 samples its normaliser
+// accepts, and aborts on others; transport/dds/wire_check.hpp), Cyclone's deserialisation into
+// the idlc-generated struct (dds_stream_read), then WireType::FromWire into the SDK value and the
+// received-sample limits (image dimensions and stride, cloud points and per-point arrays). The
+// first byte picks the wire type; bit 0 of the second byte the byte order, bit 1 XCDR2; the rest
+// is the sample's CDR body. A sample Cyclone or the check refuses never reaches the read, as on a
+// live reader; one that reaches it must be read within its bytes (checked, not only by ASan).
 #include <cstdlib>
 #include <cstring>
 #include <memory>
@@ -14,6 +17,7 @@
 #include <dds/ddsi/ddsi_cdrstream.h>
 
 #include "fuzz_support.hpp"
+#include "transport/dds/wire_check.hpp"
 #include "transport/dds/wire_types.hpp"
 #include "transport/received_limits.hpp"
 
@@ -22,11 +26,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto& types = rsoi::framework::dds::WireTypes();
   const rsoi::framework::dds::WireType& t = types[data[0] % types.size()];
   const bool bswap = (data[1] & 1) != 0;
-  // XCDR2 only with RSOI_FUZZ_XCDR2=1: Debian's Cyclone DDS 0.10.2 reads past the buffer on some
-  // XCDR2 samples its own normaliser accepted (an open finding outside the tree, README
-  // "Fuzzing"; tests/fuzz/open/), which would stop every run within seconds.
-  static const bool xcdr2_allowed = std::getenv("RSOI_FUZZ_XCDR2") != nullptr;
-  if ((data[1] & 2) != 0 && !xcdr2_allowed) return 0;
   const std::uint32_t xcdr = (data[1] & 2) != 0 ? std::uint32_t{2} : std::uint32_t{1};  // the XCDR version
   // Cyclone normalises in place, in a buffer aligned as a received one is.
   const std::size_t n = size - 2;
@@ -38,10 +37,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       nullptr) {
     return 0;
   }
+  if (rsoi::framework::dds::WireSampleProblem(t.descriptor->m_ops, reinterpret_cast<const unsigned char*>(bytes),
+                                              static_cast<std::uint32_t>(n), xcdr) != nullptr) {
+    return 0;
+  }
   void* wire = std::calloc(1, t.descriptor->m_size);
   dds_istream_t is;
   dds_istream_init(&is, static_cast<std::uint32_t>(n), bytes, xcdr);
   dds_stream_read(&is, static_cast<char*>(wire), t.descriptor->m_ops);
+  if (is.m_index > n) std::abort();  // read past the sample: the check let through what it must not
   dds_istream_fini(&is);
   const std::unique_ptr<void, void (*)(void*) noexcept> value(t.ops->create(), t.ops->destroy);
   t.FromWire(wire, value.get());

@@ -35,7 +35,7 @@ add_library(rsoi_dds_security STATIC security.cpp)
 target_include_directories(rsoi_dds_security PUBLIC ${PROJECT_SOURCE_DIR}/framework)
 target_link_libraries(rsoi_dds_security PRIVATE CycloneDDS::ddsc rsoi_build_flags)
 
-add_library(rsoi_transport_dds STATIC wire_types.cpp dds_transport.cpp $<TARGET_OBJECTS:rsoi_dds_wire>)
+add_library(rsoi_transport_dds STATIC wire_types.cpp wire_check.cpp dds_transport.cpp $<TARGET_OBJECTS:rsoi_dds_wire>)
 target_include_directories(rsoi_transport_dds PUBLIC ${PROJECT_SOURCE_DIR}/framework
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 add_dependencies(rsoi_transport_dds rsoi_dds_idl_generate)
@@ -44,9 +44,9 @@ target_link_libraries(rsoi_transport_dds PUBLIC rsoi_manifest rsoi::sdk CycloneD
 
 if(RSOI_BUILD_TESTS)
   # With the hand-off's own tests (framework/transport/test), which need no middleware.
-  add_executable(rsoi_dds_test test/wire_types_test.cpp test/dds_transport_test.cpp ../test/handoff_test.cpp
+  add_executable(rsoi_dds_test test/wire_types_test.cpp test/wire_check_test.cpp test/dds_transport_test.cpp ../test/handoff_test.cpp
                  ../test/malloc_probe.cpp)
-  target_link_libraries(rsoi_dds_test PRIVATE rsoi_transport_dds rsoi_build_flags GTest::gtest_main)
+  target_link_libraries(rsoi_dds_test PRIVATE rsoi_transport_dds rsoi_transport_ros2 rsoi_build_flags GTest::gtest_main)
   target_include_directories(rsoi_dds_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../test)
   gtest_discover_tests(rsoi_dds_test DISCOVERY_MODE PRE_TEST
                        PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/tests/support/cyclonedds_loopback.xml")

@@ -15,10 +15,12 @@
 #include <vector>
 
 #include <dds/dds.h>
+#include <dds/ddsi/ddsi_serdata.h>
 #include <spdlog/spdlog.h>
 
 #include "transport/dds/dds_qos.hpp"
 #include "transport/dds/security.hpp"
+#include "transport/dds/wire_check.hpp"
 #include "transport/dds/wire_types.hpp"
 #include "transport/received_limits.hpp"
 
@@ -191,20 +193,25 @@ class DdsReader final : public RemoteReader {
 
  private:
   /// Moves the next valid sample (the newest, for `latest`) into pending_; skips the
-  /// instance-state notifications DDS delivers when a writer goes away. Takes into wire_, not a
-  /// loan: Cyclone frees a loan's strings and sequences when it is returned, and so allocated
-  /// them afresh on every take; into our own struct it reuses them (no allocation once warm).
+  /// instance-state notifications DDS delivers when a writer goes away. Takes the serialized
+  /// sample (dds_takecdr) and checks it with WireSampleProblem before Cyclone deserialises it
+  /// (Debian's Cyclone would read past a hostile XCDR2 sample's end: wire_check.hpp). Then into
+  /// wire_, not a loan: Cyclone frees a loan's strings and sequences when it is returned, and so
+  /// allocated them afresh on every take; into our own struct it reuses them (no allocation once
+  /// warm).
   bool Fetch() {
     PollLiveliness();
     while (!has_pending_ || latest_) {
-      void* buf[1] = {wire_.get()};
+      ddsi_serdata* sd = nullptr;
       dds_sample_info_t si;
-      const dds_return_t n = dds_take(reader_, buf, &si, 1, 1);
+      const dds_return_t n = dds_takecdr(reader_, &sd, 1, &si, DDS_ANY_STATE);
       if (n <= 0) break;
-      if (si.valid_data) {
-        CountGap(si.publication_handle, type_.WriterSeq(buf[0]));
+      const bool valid = si.valid_data && Deserialise(sd);
+      ddsi_serdata_unref(sd);
+      if (valid) {
+        CountGap(si.publication_handle, type_.WriterSeq(wire_.get()));
         if (has_pending_) lost_.fetch_add(1, std::memory_order_relaxed);  // latest: replaced unread
-        type_.FromWire(buf[0], pending_);
+        type_.FromWire(wire_.get(), pending_);
         // Within the received-sample limits (an image whose pixels fit its size, a cloud within
         // kMaxCloudPoints with consistent per-point arrays), or dropped and counted.
         if (std::string why = ReceivedSampleProblem(*type_.ops, pending_); !why.empty()) {
@@ -217,6 +224,21 @@ class DdsReader final : public RemoteReader {
       }
     }
     return has_pending_;
+  }
+
+  /// Into wire_ when its CDR stays within what arrived; otherwise dropped and counted.
+  bool Deserialise(ddsi_serdata* sd) {
+    const std::uint32_t size = ddsi_serdata_size(sd);
+    ddsrt_iovec_t ref{};
+    ddsi_serdata* held = ddsi_serdata_to_ser_ref(sd, 0, size, &ref);
+    const char* why =
+        dds::SerializedSampleProblem(type_.descriptor->m_ops, static_cast<const unsigned char*>(ref.iov_base), size);
+    ddsi_serdata_to_ser_unref(held, &ref);
+    if (why != nullptr) {
+      if (rejected_.fetch_add(1) == 0) spdlog::warn("dds topic '{}': a sample was dropped: {}", topic_, why);
+      return false;
+    }
+    return ddsi_serdata_to_sample(sd, wire_.get(), nullptr, nullptr);
   }
 
   /// Counts the samples a writer numbered between its last one taken here and this one. A

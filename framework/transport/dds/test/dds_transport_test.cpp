@@ -10,8 +10,13 @@
 #include <thread>
 #include <vector>
 
+#include <dds/dds.h>
+#include <dds/ddsi/ddsi_cdrstream.h>
+
+#include "Vector3.h"
 #include "malloc_probe.hpp"
 #include "samples.hpp"
+#include "transport/ros2/raw_cdr.hpp"
 
 namespace rsoi::framework {
 namespace {
@@ -327,6 +332,96 @@ TEST(DdsTransport, ModeBusDeliversRequestsAndReportsToEveryone) {
   EXPECT_TRUE(Same(heard, cmd));
   ASSERT_TRUE(bus_a->TakeRequest(heard));  // its own, through local delivery
   EXPECT_EQ(heard.header.frame_id, "console");
+}
+
+TEST(DdsTransport, SamplesCycloneWouldMisreadAreDroppedCountedAndLoggedOnce) {
+  // A participant that is not RSOI, writing raw bytes on an RSOI topic with its type name: a
+  // StereoImage without its right image (valid XCDR2 that Debian's Cyclone 0.10.2 aborts the
+  // process reading) and a JointState claiming 14 doubles in 56 bytes (read past the end), then a
+  // well-formed Vector3 on another topic. The reader refuses the first two before Cyclone reads
+  // them (wire_check.hpp), counts them, and the process lives to read the third.
+  const std::string part = UniquePartition("misread");
+  auto transport = CreateDdsTransport(0, part);
+  auto stereo = transport->CreateReader("rsoi/test/misread_stereo", "rsoi.msg.StereoImage", 1, Reliable(8));
+  auto joints = transport->CreateReader("rsoi/test/misread_joints", "rsoi.msg.JointState", 1, Reliable(8));
+  auto fine = transport->CreateReader("rsoi/test/misread_fine", "rsoi.msg.Vector3", 1, Reliable(8));
+
+  const dds_entity_t pp = dds_create_participant(0, nullptr, nullptr);
+  ASSERT_GT(pp, 0);
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_partition1(q, part.c_str());
+  const dds_entity_t pub = dds_create_publisher(pp, q, nullptr);
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 8);
+  const dds_data_representation_id_t xcdr2 = DDS_DATA_REPRESENTATION_XCDR2;
+  dds_qset_data_representation(q, 1, &xcdr2);
+  struct Raw {
+    dds_entity_t writer;
+    ddsi_sertype* type;
+  };
+  auto raw = [&](const char* topic, const char* dds_type) {
+    ddsi_sertype* st = ros2dds::CreateRawSertype(dds_type, /*xcdr2=*/true);
+    const dds_entity_t t = dds_create_topic_sertype(pp, topic, &st, nullptr, nullptr, nullptr);
+    EXPECT_GT(t, 0) << topic;
+    return Raw{dds_create_writer(pub, t, q, nullptr), st};
+  };
+  const Raw w_stereo = raw("rsoi/test/misread_stereo", "rsoi::dds::StereoImage");
+  const Raw w_joints = raw("rsoi/test/misread_joints", "rsoi::dds::JointState");
+  const Raw w_fine = raw("rsoi/test/misread_fine", "rsoi::dds::Vector3");
+  dds_delete_qos(q);
+  for (int i = 0;
+       i < 500 && (stereo->stats().matched == 0 || joints->stats().matched == 0 || fine->stats().matched == 0); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(stereo->stats().matched, 1u);
+  ASSERT_EQ(joints->stats().matched, 1u);
+  ASSERT_EQ(fine->stats().matched, 1u);
+
+  auto write = [](const Raw& w, std::vector<std::uint8_t> body, std::uint8_t encoding = 0x09) {
+    body.insert(body.begin(), {0x00, encoding, 0x00, 0x00});  // 0x09 D_CDR2_LE: XCDR2, appendable
+    ASSERT_GE(dds_writecdr(w.writer, ros2dds::MakeSerdata(w.type, body.data(), body.size())), 0);
+  };
+  // The pair: its DHEADER (36) ends after the header and a left image whose own DHEADER is 0.
+  const std::vector<std::uint8_t> pair = {36, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,              // DHEADER, header.stamp_ns
+                                          1,  0, 0, 0, 0, 0, 0, 0,                          // header.frame_id "" (+pad)
+                                          0,  0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,  // seq, writer_seq
+                                          0,  0, 0, 0};                                     // left: DHEADER 0
+  write(w_stereo, pair);
+  std::vector<std::uint8_t> js = {0x84, 0,   0,  0, 0, 0,  0, 0, 0,  0, 0, 0, 1,   0,   0,   0,   0,   0,   0,
+                                  0,    0,   0,  0, 0, 0,  0, 0, 0,  0, 0, 0, 0,   0,   0,   0,   0,  // seq, writer_seq
+                                  0x24, 0,   0,  0, 2, 0,  0, 0, 10, 0, 0, 0, 'o', 'u', 't', 'e', 'r', '_', 'y',
+                                  'a',  'w', 0,  0, 0, 12, 0, 0, 0,  0, 0, 0, 0,   1,   0,   0,   0,   0,   0,
+                                  0,    0,   14, 0, 0, 0};
+  js.resize(136, 0);
+  write(w_joints, js);
+  dds_ostream_t os;
+  dds_ostream_init(&os, 0, 2);
+  rsoi_dds_Vector3 v{};
+  v.header.frame_id = const_cast<char*>("hostile_but_fine");
+  v.value[0] = 0.5;
+  dds_stream_write(&os, reinterpret_cast<const char*>(&v), rsoi_dds_Vector3_desc.m_ops);
+  write(w_fine, std::vector<std::uint8_t>(os.m_buffer, os.m_buffer + os.m_index), 0x07);  // CDR2_LE: final
+  dds_ostream_fini(&os);
+
+  TimeNs now = 0;
+  for (auto* r : {stereo.get(), joints.get(), fine.get()}) r->SetClock(&now);
+  msg::Vector3 got;
+  ASSERT_TRUE(Receive(*fine, got)) << "the process reads on";
+  EXPECT_EQ(got.header.frame_id, "hostile_but_fine");
+  EXPECT_EQ(got.value.x(), 0.5);
+  msg::StereoImage pair_got;
+  msg::JointState joints_got;
+  rsoi::detail::SampleInfo info;
+  for (int i = 0; i < 500 && (stereo->stats().write_errors == 0 || joints->stats().write_errors == 0); ++i) {
+    EXPECT_FALSE(stereo->Pop(&pair_got, &info));
+    EXPECT_FALSE(joints->Pop(&joints_got, &info));
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(stereo->stats().write_errors, 1u) << "refused and counted";
+  EXPECT_EQ(joints->stats().write_errors, 1u) << "refused and counted";
+  EXPECT_EQ(stereo->stats().read, 0u);
+  EXPECT_EQ(joints->stats().read, 0u);
+  dds_delete(pp);
 }
 
 }  // namespace
