@@ -7,8 +7,13 @@
 //   ToWire/Wrench, FromWire/Wrench                 vs  HandToWire/Wrench, HandFromWire/Wrench
 //                                                      (the wave-1 hand-written converter's code)
 //   ToWire/Cloud (borrows: O(1)), FromWire/Cloud   vs  HandFromWire/Cloud (memcpy of the arrays)
+//   WireCheck/Wrench, WireCheck/Cloud  the received-CDR check every DDS reader makes (XCDR2)
+//                                      vs  Normalize/Wrench, Normalize/Cloud (Cyclone's own
+//                                      dds_stream_normalize of the same bytes, done on receipt)
 // Run: build/tests/bench/rsoi_describe_bench [--benchmark_filter=Wire]
 #include <benchmark/benchmark.h>
+#include <dds/dds.h>
+#include <dds/ddsi/ddsi_cdrstream.h>
 
 #include <cmath>
 #include <cstdio>
@@ -20,6 +25,7 @@
 #include "rsoi/msg/all.hpp"
 #include "rsoi/msg/inspect.hpp"
 #include "rsoi/msg/text.hpp"
+#include "transport/dds/wire_check.hpp"
 #include "transport/dds/wire_types.hpp"
 
 namespace {
@@ -272,6 +278,60 @@ void BM_HandFromWireCloud(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_HandFromWireCloud)->Name("HandFromWire/Cloud");
+
+/// XCDR2 bytes of `value` as a writer sends them (the CDR body).
+template <class T>
+std::vector<unsigned char> Xcdr2(const char* type, const T& value) {
+  const auto* t = FindWireType(type, 1);
+  std::vector<std::uint64_t> wire((t->descriptor->m_size + 7) / 8, 0);
+  WriteScratch scratch;
+  t->ToWire(&value, wire.data(), scratch);
+  dds_ostream_t os;
+  dds_ostream_init(&os, 0, 2);
+  dds_stream_write(&os, reinterpret_cast<const char*>(wire.data()), t->descriptor->m_ops);
+  std::vector<unsigned char> out(os.m_buffer, os.m_buffer + os.m_index);
+  dds_ostream_fini(&os);
+  return out;
+}
+
+void WireCheck(benchmark::State& state, const char* type, const std::vector<unsigned char>& bytes) {
+  const auto* t = FindWireType(type, 1);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(framework::dds::WireSampleProblem(t->descriptor->m_ops, bytes.data(),
+                                                               static_cast<std::uint32_t>(bytes.size()), 2));
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * bytes.size()));
+}
+
+void Normalize(benchmark::State& state, const char* type, std::vector<unsigned char> bytes) {
+  const auto* t = FindWireType(type, 1);
+  std::vector<std::uint64_t> buf(bytes.size() / 8 + 1, 0);  // aligned as a received sample
+  std::memcpy(buf.data(), bytes.data(), bytes.size());
+  for (auto _ : state) {
+    std::uint32_t off = 0;
+    benchmark::DoNotOptimize(dds_stream_normalize_data(reinterpret_cast<char*>(buf.data()), &off,
+                                                       static_cast<std::uint32_t>(bytes.size()), false, 2,
+                                                       t->descriptor->m_ops));
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * bytes.size()));
+}
+
+void BM_WireCheckWrench(benchmark::State& state) {
+  WireCheck(state, "rsoi.msg.Wrench", Xcdr2("rsoi.msg.Wrench", MakeWrench()));
+}
+BENCHMARK(BM_WireCheckWrench)->Name("WireCheck/Wrench");
+void BM_NormalizeWrench(benchmark::State& state) {
+  Normalize(state, "rsoi.msg.Wrench", Xcdr2("rsoi.msg.Wrench", MakeWrench()));
+}
+BENCHMARK(BM_NormalizeWrench)->Name("Normalize/Wrench");
+void BM_WireCheckCloud(benchmark::State& state) {
+  WireCheck(state, "rsoi.msg.PointCloud", Xcdr2("rsoi.msg.PointCloud", MakeCloud(kCloud)));
+}
+BENCHMARK(BM_WireCheckCloud)->Name("WireCheck/Cloud");
+void BM_NormalizeCloud(benchmark::State& state) {
+  Normalize(state, "rsoi.msg.PointCloud", Xcdr2("rsoi.msg.PointCloud", MakeCloud(kCloud)));
+}
+BENCHMARK(BM_NormalizeCloud)->Name("Normalize/Cloud");
 
 }  // namespace
 
