@@ -59,11 +59,10 @@ TEST(VirtualFixtureDemo, TheFixtureKeepsTheSlaveAboveTheWallAndTeleoperationAlon
             kSpringM + m["surface_below_truth_max_m"].get<double>() + kOvershootM);
   EXPECT_EQ(m["tissue_penetration_max_m"].get<double>(), 0.0) << "inside the region the slave never touches the tissue";
   EXPECT_GT(m["cloud_points"].get<int>(), 100);
-  // Plane fits over 12 mm of the dense cloud (the plugin's default normal_method): 5.14 / 12.1
-  // degrees on this cloud (the dissertation's normal average filter: 9.26 / 26.8). The issue's
-  // target is 5 / 30; what is left of the mean is the reconstructed surface's own shape error
-  // (libraries/frvf/README.md).
-  EXPECT_LT(m["normal_error_deg_mean"].get<double>(), 5.3);
+  // Plane fits over 12 mm (the plugin's default normal_method) of the cloud a 9 px window
+  // matches: 4.66 / 11.6 degrees (with the dissertation's 13 px window 5.14 / 12.1, its normal
+  // average filter 9.26 / 26.8; libraries/frvf/README.md). The target: 5 / 30.
+  EXPECT_LT(m["normal_error_deg_mean"].get<double>(), 5.0);
   EXPECT_LT(m["normal_error_deg_max"].get<double>(), 13.0);
 
   EXPECT_FALSE(t["fixture_active"].get<bool>());
