@@ -364,19 +364,33 @@ Json ToJson(const Desc& d, const void* v, const JsonOptions& o, bool in_payload)
 
 // --- finiteness ----------------------------------------------------------------------------------
 
+/// Index of the first non-finite value among x[0..n): F's bits as U, a value whose exponent bits
+/// are all set is an infinity or a NaN. In blocks of 64 without an early exit, which the compiler
+/// vectorises (a received 100k-point cloud has 600k floats to look at), then the one bad block
+/// again one by one.
+template <class F, class U, U kExponent>
+std::size_t FirstBadOf(const F* x, std::size_t n) {
+  constexpr std::size_t kBlock = 64;
+  std::size_t i = 0;
+  for (; i + kBlock <= n; i += kBlock) {
+    U bits[kBlock];
+    std::memcpy(bits, x + i, sizeof bits);
+    U bad = 0;
+    for (std::size_t j = 0; j < kBlock; ++j) bad |= static_cast<U>((bits[j] & kExponent) == kExponent);
+    if (bad != 0) break;
+  }
+  for (; i < n; ++i) {
+    if (!std::isfinite(x[i])) return i;
+  }
+  return n;
+}
+
 /// Index of the first non-finite scalar among n contiguous ones of kind k, or n.
 std::size_t FirstBad(ValueKind k, const void* p, std::size_t n) {
   if (k == ValueKind::kFloat64) {
-    const auto* d = static_cast<const double*>(p);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!std::isfinite(d[i])) return i;
-    }
-  } else if (k == ValueKind::kFloat32) {
-    const auto* f = static_cast<const float*>(p);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!std::isfinite(f[i])) return i;
-    }
+    return FirstBadOf<double, std::uint64_t, 0x7ff0000000000000ULL>(static_cast<const double*>(p), n);
   }
+  if (k == ValueKind::kFloat32) return FirstBadOf<float, std::uint32_t, 0x7f800000U>(static_cast<const float*>(p), n);
   return n;
 }
 

@@ -246,6 +246,31 @@ TEST(Finite, NamesTheFieldInScalarsVectorsCloudsAndMatrices) {
   c.data = d;
   EXPECT_EQ(FirstNonFinite(c), "PointCloud.data.xyz[17].y is NaN");
 
+  // The scan goes in blocks of 64 values: every position of every block and of the tail, floats
+  // and doubles, each kind of non-finite value, and the first of two.
+  for (const std::size_t points : {1u, 21u, 22u, 43u, 1000u}) {
+    for (std::size_t bad = 0; bad < points * 3; bad += (points < 50 ? 1 : 7)) {
+      auto cloud = std::make_shared<PointCloudData>();
+      cloud->xyz.assign(points, Eigen::Vector3f(0.1f, 0.2f, 0.3f));
+      cloud->xyz[bad / 3][static_cast<int>(bad % 3)] =
+          bad % 2 == 0 ? -std::numeric_limits<float>::infinity() : std::numeric_limits<float>::quiet_NaN();
+      if (bad + 5 < points * 3) cloud->xyz[(bad + 5) / 3][static_cast<int>((bad + 5) % 3)] = kInf;
+      PointCloud pc;
+      pc.data = cloud;
+      const std::string want = "PointCloud.data.xyz[" + std::to_string(bad / 3) + "]." + "xyz"[bad % 3] + " is " +
+                               (bad % 2 == 0 ? "-inf" : "NaN");
+      ASSERT_EQ(FirstNonFinite(pc), want) << points << " points, bad value " << bad;
+    }
+  }
+  for (const std::size_t n : {63u, 64u, 65u, 130u}) {
+    for (std::size_t bad = 0; bad < n; ++bad) {
+      JointState js;
+      js.position.assign(n, 0.5);
+      js.position[bad] = kNaN;
+      ASSERT_EQ(FirstNonFinite(js), "JointState.position[" + std::to_string(bad) + "] is NaN") << n;
+    }
+  }
+
   CameraInfo cam;
   cam.k[4] = kNaN;
   EXPECT_EQ(FirstNonFinite(cam), "CameraInfo.k[4] is NaN");
