@@ -11,7 +11,7 @@ target_link_libraries(rsoi_estimation PUBLIC rsoi::sdk PRIVATE rsoi_build_flags)
 
 if(RSOI_BUILD_TESTS)
   add_executable(rsoi_estimation_test test/rls_test.cpp test/contact_session_test.cpp test/hunt_crossley_rls_test.cpp
-                 test/kelvin_voigt_rls_test.cpp test/multi_estimator_test.cpp
+                 test/hunt_crossley_path_test.cpp test/kelvin_voigt_rls_test.cpp test/multi_estimator_test.cpp
                  test/no_allocation_test.cpp ${PROJECT_SOURCE_DIR}/tests/bench/alloc_counter.cpp)
   target_include_directories(rsoi_estimation_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/bench)
   target_link_libraries(rsoi_estimation_test PRIVATE rsoi_estimation rsoi_build_flags GTest::gtest_main)

@@ -72,6 +72,9 @@ class EstimatorPluginTest : public ::testing::Test {
   }
 
   std::string plugin_;
+  /// Config under which one palpation carries nothing into the next (an estimator that keeps a
+  /// session, as rls_hunt_crossley's n, turns it off here).
+  nlohmann::json independent_palpations_ = nlohmann::json::object();
   rsoi::testing::DeploymentHarness h_{{RSOI_PLUGIN_DIR, RSOI_TEST_PLUGIN_DIR}, rsoi::testing::CurrentTestName()};
 };
 
@@ -98,7 +101,7 @@ class EstimatorPluginTest : public ::testing::Test {
   }                                                                                                               \
   TEST_F(Fixture, ReInitialisesAtRelease) {                                                                       \
     /* Noise-free identical palpations: re-initialised at release, both give the same estimates. */               \
-    const auto e = Run({{"noise_n", 0.0}}, nlohmann::json::object(), 2.6);                                        \
+    const auto e = Run({{"noise_n", 0.0}}, independent_palpations_, 2.6);                                         \
     const auto onsets = Onsets(e);                                                                                \
     ASSERT_EQ(onsets.size(), 2u);                                                                                 \
     bool changed = false;                                                                                         \

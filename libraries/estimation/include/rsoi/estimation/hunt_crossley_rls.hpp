@@ -28,10 +28,16 @@
 /// Warm start (`warm_start`): the x0 fit's slope also gives the effective stiffness over its
 /// window, from which Gamma1 restarts (near the truth, whatever the initial k), see the setting.
 ///
+/// A tissue that changes along the tool's path (a tool sliding over a lump's rim while it
+/// indents) is absorbed by a free a0 and by Gamma2's n; `hold_a0`, `session_n` and
+/// `hold_on_unloading` (all off here, on in rls_hunt_crossley) fit k, lambda at a fixed a0 and at
+/// the session's n, and stop at the start of the unloading. See the settings.
+///
 /// Guards: x + x0 <= 0 skips both updates (nothing indented); Gamma2 is skipped while
 /// x + x0 <= `min_log_depth` or (f - a0) / (k + lambda xdot) <= 0; n is clamped to `n_range`.
 /// Each skip is counted.
 
+#include <array>
 #include <cstdint>
 
 #include "rsoi/estimation/contact_session.hpp"
@@ -63,20 +69,41 @@ struct HuntCrossleySettings {
   /// k = c^n; Gamma1 restarts from that k, lambda = r k (r = the initial lambda / k) and P0.
   /// Off here (the library keeps the dissertation's method); rls_hunt_crossley turns it on by default.
   bool warm_start = false;
+  /// a0 stays at its initial value (a known sensor offset; the contact offset is x0's): Gamma1
+  /// fits k and lambda only. Free, a0 absorbs the change of the tissue along the tool's path (the
+  /// tool slides over a blend rim while indenting: f = k(p) x^n with k falling as x grows reads as
+  /// a0 > 0 and a lower k, and K = k x_c^n leaves a0 out). Off here (the dissertation fits a0).
+  bool hold_a0 = false;
+  /// Session n: k, lambda and K are fitted at the session's n, the median of the n that the
+  /// coupled pair (Gamma1, Gamma2, run as ever) ended the previous palpations with (the last
+  /// kSessionCapacity of them that updated n at least kSessionMinUpdates times; the initial n
+  /// until one has). Within one palpation the pair also absorbs the change of the tissue along
+  /// the tool's path into n (over a lump's rim n read 1.51-1.52 for 1.50, k 8 % high); the exponent
+  /// is taken as the organ's, not the palpation's. Off here: the dissertation's n per palpation.
+  bool session_n = false;
+  /// Hold every estimate once the indentation (x + x0) falls below this fraction of its deepest
+  /// value in the palpation, provided that was deeper than min_log_depth_m: what the unloading
+  /// adds is shallow and, on a slope, measured where the tool slides back to. 0: never (the
+  /// dissertation updates until release).
+  double hold_on_unloading = 0.0;
 };
 
 class HuntCrossleyRls {
  public:
   static constexpr int kParameters = 5;  ///< a0, k, lambda, n, x0
+  static constexpr int kSessionCapacity = 64;
+  static constexpr int kSessionMinUpdates = 50;
   struct Skips {
     std::uint64_t not_indented = 0;  ///< both estimators skipped
     std::uint64_t log_guard = 0;     ///< Gamma2 skipped
     std::uint64_t n_clamped = 0;
     std::uint64_t warm_starts = 0;
+    std::uint64_t unloading_holds = 0;  ///< palpations whose estimate was held while unloading
   };
 
   /// Throws std::invalid_argument naming the bad setting.
   void Configure(const HuntCrossleySettings& s);
+  /// Ends a palpation (and starts the next): with session_n, the palpation's n joins the session.
   void Reset();
   ModelUpdate Update(const Indentation& s);
   /// a0 (N), k (N/m^n), lambda (N s/m^(n+1)), n, x0 (m).
@@ -84,14 +111,31 @@ class HuntCrossleyRls {
   double Stiffness() const;
   double StiffnessIndex(double x_c) const;
   const Skips& skips() const { return skips_; }
+  /// The n k and K are fitted at: the session's (session_n) or the palpation's.
+  double n() const;
+  /// Palpations in the session's median.
+  int session_size() const { return session_count_; }
   void ClearSkips() { skips_ = {}; }
 
  private:
   void UpdateOffset(const Indentation& s);  // x0 in working units
+  void EndPalpation();
+  ModelUpdate Fit(const Indentation& s, double x, const Eigen::Vector3d& published_before, double n_published,
+                  const Eigen::Vector3d& theta1_before, double n_before);
+  // The estimator whose a0, k, lambda are published: Gamma1, or with session_n the fit at it.
+  const Rls<3>& published() const { return s_.session_n ? at_session_n_ : gamma1_; }
 
   HuntCrossleySettings s_;
   Rls<3> gamma1_;
   Rls<1> gamma2_;
+  Rls<3> at_session_n_;  // a0, k, lambda at session_n_ (session_n)
+  double session_n_ = 1.5;
+  std::array<double, kSessionCapacity> session_{};
+  int session_count_ = 0;
+  int session_next_ = 0;
+  int gamma2_updates_ = 0;  // this palpation's
+  double deepest_ = 0.0;    // this palpation's deepest x + x0, working units
+  bool held_ = false;
   double x0_ = 0.0;  // working units
   double offset_sum_ = 0.0;
   int offset_count_ = 0;

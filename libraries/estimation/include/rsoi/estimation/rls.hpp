@@ -59,6 +59,7 @@ class Rls {
     p_ = p0_.asDiagonal();
   }
   const Vector& initial() const { return theta0_; }
+  const Vector& initial_covariance() const { return p0_; }
   /// Overwrites one parameter (the coupled Hunt-Crossley estimators clamp theirs).
   void Set(int i, double value) { theta_[i] = value; }
 
