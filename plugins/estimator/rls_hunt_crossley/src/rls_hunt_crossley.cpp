@@ -41,6 +41,9 @@ class RlsHuntCrossley final : public rsoi::estimation::ModelEstimator<HuntCrossl
     s.compensate_contact_offset = config.Get<bool>("compensate_contact_offset");
     s.offset_samples = config.Get<int>("offset_samples");
     s.warm_start = config.Get<bool>("warm_start");
+    s.hold_a0 = config.Get<bool>("hold_a0");
+    s.session_n = config.Get<std::string>("n_estimate") == "session";
+    s.hold_on_unloading = config.Get<double>("hold_on_unloading");
     if (!(s.n >= s.n_min && s.n <= s.n_max)) {
       config.Fail("initial", "expected n inside n_range [" + std::to_string(s.n_min) + ", " + std::to_string(s.n_max) +
                                  "], got " + std::to_string(s.n));
@@ -55,7 +58,9 @@ class RlsHuntCrossley final : public rsoi::estimation::ModelEstimator<HuntCrossl
     const auto& k = model_.skips();
     return std::to_string(k.not_indented) + " update(s) skipped at x <= 0, " + std::to_string(k.log_guard) +
            " Gamma2 update(s) skipped by the log guard, " + std::to_string(k.n_clamped) + " n clamp(s), " +
-           std::to_string(k.warm_starts) + " warm start(s)";
+           std::to_string(k.warm_starts) + " warm start(s), " + std::to_string(k.unloading_holds) +
+           " palpation(s) held while unloading, session n " + std::to_string(model_.n()) + " over " +
+           std::to_string(model_.session_size()) + " palpation(s)";
   }
 };
 

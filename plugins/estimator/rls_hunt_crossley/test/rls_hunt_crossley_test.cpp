@@ -9,7 +9,9 @@ using nlohmann::json;
 
 class RlsHuntCrossleyTest : public EstimatorPluginTest {
  protected:
-  RlsHuntCrossleyTest() : EstimatorPluginTest("rls_hunt_crossley") {}
+  RlsHuntCrossleyTest() : EstimatorPluginTest("rls_hunt_crossley") {
+    independent_palpations_ = {{"n_estimate", "palpation"}};
+  }
 };
 
 RSOI_ESTIMATOR_PLUGIN_TESTS(RlsHuntCrossleyTest)
@@ -40,6 +42,25 @@ TEST_F(RlsHuntCrossleyTest, ConvergesWithinAFifthOfASecondOnSoftTissueAndTheLump
     for (std::size_t i = onsets[p]; i <= onsets[p] + 700; ++i) converged = converged || e[i].converged;
     EXPECT_TRUE(converged) << "palpation " << p;
   }
+}
+
+TEST_F(RlsHuntCrossleyTest, TheSessionCarriesTheNThePreviousPalpationEndedWithAndNothingElse) {
+  // Two identical noise-free palpations. With n per palpation (the dissertation's) the first ends
+  // with n1; with the session's n (default) the first is fitted at the initial n and the second
+  // at n1, from the same re-initialised state otherwise.
+  const auto own = Run({{"noise_n", 0.0}}, {{"n_estimate", "palpation"}}, 2.6);
+  const auto session = Run({{"noise_n", 0.0}}, json::object(), 2.6);
+  const auto onsets = Onsets(own);
+  ASSERT_EQ(onsets.size(), 2u);
+  ASSERT_EQ(Onsets(session), onsets);
+  std::size_t release = onsets[0];
+  while (own[release + 1].in_contact) ++release;
+  const double n1 = own[release].parameters[3];
+  EXPECT_NE(n1, 1.5);
+  for (std::size_t i = onsets[0]; i < onsets[0] + 300; ++i) EXPECT_EQ(session[i].parameters[3], 1.5) << i;
+  for (std::size_t i = onsets[1]; i < onsets[1] + 300; ++i) EXPECT_EQ(session[i].parameters[3], n1) << i;
+  EXPECT_NEAR(session[onsets[1] + 300].stiffness_index, session[onsets[0] + 300].stiffness_index,
+              0.002 * session[onsets[0] + 300].stiffness_index);
 }
 
 TEST_F(RlsHuntCrossleyTest, AnInitialNOutsideItsRangeIsRefusedAtConfigure) {
