@@ -77,10 +77,13 @@ void PalpationScores::Add(const msg::TissueEstimate& e, const std::optional<Eige
     band(e.stiffness_index, current_->true_index, &index_inside_since_s_);
     band(e.stiffness, current_->true_k, &k_inside_since_s_);
     if (e.converged && std::isfinite(e.stiffness_index)) {
+      // The estimate is made when its value changes; an estimator that holds it (while the tool
+      // unloads) made it where the tool was then, not where the tool is when it is republished.
+      const bool made = !current_->mapped || e.stiffness_index != current_->index || e.stiffness != current_->k;
       current_->mapped = true;
       current_->index = e.stiffness_index;
       current_->k = e.stiffness;
-      if (tool && tool->allFinite()) current_->end_at = (*tool - origin_).head<2>();
+      if (made && tool && tool->allFinite()) current_->end_at = (*tool - origin_).head<2>();
     }
     last_stamp_s_ = now;
   }

@@ -26,8 +26,8 @@ struct PalpationScore {
   double true_k = 0.0;  ///< N/m^n of the phantom
   double true_n = 0.0;
   double true_index = 0.0;  ///< K = k x_c^n, N
-  /// Where the tool was (phantom frame) when the final estimate was made, the contact point when
-  /// the tool's position is unknown, and the truth there: the tissue the estimate measured.
+  /// Where the tool was (phantom frame) when the final estimate was made (its value first published), the contact point
+  /// when the tool's position is unknown, and the truth there: the tissue the estimate measured.
   Eigen::Vector2d end_at = Eigen::Vector2d::Zero();
   double end_k = 0.0;
   double end_index = 0.0;
