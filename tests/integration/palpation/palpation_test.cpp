@@ -69,9 +69,11 @@ TEST(Palpation, FindsTheLumpOnTheDefaultPhantomAndRunsTwiceIdentically) {
   EXPECT_GE(m.at("palpations").get<int>(), 100);
   // Every mapped palpation's final K and k against the phantom's tissue under the tool when that
   // estimate was made (the phantom's law acts at the tip; on the lump's blend rim the tool slides
-  // up to 0.7 mm down the hill's flank, into softer tissue, so the contact point's truth is not
-  // what it felt: there K read 15-17 % "low"). k is within 5 % at every palpation; K is not yet
-  // on the rim (up to 8.5 % low, n read 1.51 instead of 1.50 there).
+  // up to 0.6 mm down the hill's flank, into softer tissue, and back while unloading, so the
+  // contact point's truth is not what it felt: there K reads 13-15 % "low"). Both within 5 % at
+  // every palpation (measured: K max 3.3 % soft, 1.8 % lump; k 3.4 / 1.6 %). With the
+  // dissertation's estimator (a0 and n fitted per palpation, updated until release) K read up to
+  // 8.5 % low on four rim palpations: a0 and n absorbed the tissue's change along the path.
   const json k = m.at("stiffness_index_error");
   const json kk = m.at("stiffness_error");
   const json at_contact = m.at("stiffness_index_error_at_contact");
@@ -91,8 +93,8 @@ TEST(Palpation, FindsTheLumpOnTheDefaultPhantomAndRunsTwiceIdentically) {
       m.at("fixed").at("centroid_error_m").get<double>() * 1000.0);
   EXPECT_LE(k.at("soft_median").get<double>(), 0.02);
   EXPECT_LE(k.at("lump_median").get<double>(), 0.02);
-  EXPECT_LE(k.at("soft_max").get<double>(), 0.10);
-  EXPECT_LE(k.at("lump_max").get<double>(), 0.10);
+  EXPECT_LE(k.at("soft_max").get<double>(), 0.05);
+  EXPECT_LE(k.at("lump_max").get<double>(), 0.05);
   EXPECT_EQ(m.at("palpations").get<int>(), 138) << "3 touches and 135 raster palpations, no chatter";
   // Truth-free: the fixed colour range's middle reads TPR 0.75 here; the map's own half maximum
   // (measured 1.153 N: TPR 0.86, PPV 1.00, 0.27 mm) finds the lump.
@@ -215,9 +217,10 @@ TEST(Palpation, ASeededSweepOfLumpsAnywhereInTheRasterIsFoundAtTheFixedThreshold
   EXPECT_GE(worst_fixed_ppv, 0.85);
   EXPECT_LE(worst_fixed_error, 0.003);
   EXPECT_GE(worst_fixed_tpr, 0.6);
-  // At the map's own half maximum (also truth-free): TPR 0.76-0.95, PPV 0.87-0.99, centroid error
-  // <= 1.3 mm; the two lumps on the left hill (2 and 4) still read TPR 0.76 and 0.78 — their edge
-  // reads low (best thresholds 1.04 and 1.07 N against 1.15 N). Bounds that hold:
+  // At the map's own half maximum (also truth-free): TPR 0.75-0.95, PPV 0.89-0.99, centroid error
+  // <= 1.3 mm; lump 2, on the left hill's top, still reads TPR 0.75 (lump 4 0.81) although every
+  // palpation's K is within 2.4 % of the tissue under the tool: its edge reads low on the map
+  // (best threshold 1.03 N against 1.15 N). Bounds that hold:
   EXPECT_GE(worst_half_ppv, 0.85);
   EXPECT_LE(worst_half_error, 0.003);
   EXPECT_GE(worst_half_tpr, 0.7);
