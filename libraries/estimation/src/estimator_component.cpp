@@ -37,6 +37,10 @@ CallbackReturn EstimatorComponent::OnConfigure(const Config& config) {
   if (!(interval >= 0.0)) config.Fail("log_interval_s", "expected a duration >= 0 s, got " + std::to_string(interval));
   guard_.Configure(FromSeconds(interval));
   msg_.header.frame_id = config.Get<std::string>("frame_id");
+  const std::string location = config.Get<std::string>("location", "contact");
+  if (location != "contact" && location != "measured")
+    config.Fail("location", "expected \"contact\" or \"measured\", got \"" + location + "\"");
+  measured_location_ = location == "measured";
   ConfigureModel(config);
   return CallbackReturn::kSuccess;
 }
@@ -88,9 +92,16 @@ StepResult EstimatorComponent::OnStep() {
       convergence_.Reset();
       msg_.contact_location = session_.location();
     }
+    const double index_before = msg_.stiffness_index;
+    const double k_before = msg_.stiffness;
     const ModelUpdate u = UpdateModel(session_.indentation());
     ++counters_.updates;
     Fill(true);
+    // "measured": the location is where the tool was when the estimate last changed (an
+    // estimator that holds its estimate while unloading measured it there, not at release).
+    if (measured_location_ && (msg_.stiffness_index != index_before || msg_.stiffness != k_before)) {
+      msg_.contact_location = p;
+    }
     bool finite = std::isfinite(u.f_hat) && std::isfinite(msg_.stiffness) && std::isfinite(msg_.stiffness_index);
     for (const double q : msg_.parameters) finite = finite && std::isfinite(q);
     if (finite) {

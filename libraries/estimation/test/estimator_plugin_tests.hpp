@@ -72,9 +72,10 @@ class EstimatorPluginTest : public ::testing::Test {
   }
 
   std::string plugin_;
-  /// Config under which one palpation carries nothing into the next (an estimator that keeps a
-  /// session, as rls_hunt_crossley's n, turns it off here).
-  nlohmann::json independent_palpations_ = nlohmann::json::object();
+  /// Config under which the dissertation's behaviour the shared tests check holds: the palpated
+  /// point fixed at contact, nothing carried from one palpation into the next (rls_hunt_crossley
+  /// turns its session n and its measured location off here).
+  nlohmann::json dissertation_config_ = nlohmann::json::object();
   rsoi::testing::DeploymentHarness h_{{RSOI_PLUGIN_DIR, RSOI_TEST_PLUGIN_DIR}, rsoi::testing::CurrentTestName()};
 };
 
@@ -82,7 +83,7 @@ class EstimatorPluginTest : public ::testing::Test {
 
 #define RSOI_ESTIMATOR_PLUGIN_TESTS(Fixture)                                                                      \
   TEST_F(Fixture, PublishesEveryTickAndHoldsTheLastEstimateAfterRelease) {                                        \
-    const auto e = Run(nlohmann::json::object(), nlohmann::json::object(), 1.3);                                  \
+    const auto e = Run(nlohmann::json::object(), dissertation_config_, 1.3);                                      \
     ASSERT_EQ(e.size(), 1300u);                                                                                   \
     EXPECT_TRUE(AllFinite(e));                                                                                    \
     EXPECT_FALSE(e[0].in_contact);                                                                                \
@@ -101,7 +102,7 @@ class EstimatorPluginTest : public ::testing::Test {
   }                                                                                                               \
   TEST_F(Fixture, ReInitialisesAtRelease) {                                                                       \
     /* Noise-free identical palpations: re-initialised at release, both give the same estimates. */               \
-    const auto e = Run({{"noise_n", 0.0}}, independent_palpations_, 2.6);                                         \
+    const auto e = Run({{"noise_n", 0.0}}, dissertation_config_, 2.6);                                            \
     const auto onsets = Onsets(e);                                                                                \
     ASSERT_EQ(onsets.size(), 2u);                                                                                 \
     bool changed = false;                                                                                         \

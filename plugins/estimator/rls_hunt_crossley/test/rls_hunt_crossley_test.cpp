@@ -10,7 +10,7 @@ using nlohmann::json;
 class RlsHuntCrossleyTest : public EstimatorPluginTest {
  protected:
   RlsHuntCrossleyTest() : EstimatorPluginTest("rls_hunt_crossley") {
-    independent_palpations_ = {{"n_estimate", "palpation"}};
+    dissertation_config_ = {{"n_estimate", "palpation"}};
   }
 };
 
@@ -61,6 +61,28 @@ TEST_F(RlsHuntCrossleyTest, TheSessionCarriesTheNThePreviousPalpationEndedWithAn
   for (std::size_t i = onsets[1]; i < onsets[1] + 300; ++i) EXPECT_EQ(session[i].parameters[3], n1) << i;
   EXPECT_NEAR(session[onsets[1] + 300].stiffness_index, session[onsets[0] + 300].stiffness_index,
               0.002 * session[onsets[0] + 300].stiffness_index);
+}
+
+TEST_F(RlsHuntCrossleyTest, TheLocationIsTheContactPointOrWhereTheEstimateLastChanged) {
+  // "contact" (default, the dissertation's palpated point) stays where contact began; "measured"
+  // starts there, follows the tool while the estimate changes and stays once it is held.
+  const auto contact = Run(json::object(), json::object(), 1.3);
+  const auto measured = Run(json::object(), {{"location", "measured"}}, 1.3);
+  const auto onsets = Onsets(contact);
+  ASSERT_EQ(onsets.size(), 1u);
+  std::size_t end = onsets[0];
+  while (end + 1 < contact.size() && contact[end + 1].in_contact) ++end;
+  EXPECT_EQ(measured[onsets[0]].contact_location, contact[onsets[0]].contact_location);
+  bool moved = false;
+  for (std::size_t i = onsets[0]; i <= end; ++i) {
+    EXPECT_EQ(contact[i].contact_location, contact[onsets[0]].contact_location) << i;
+    const bool changed = measured[i].stiffness_index != measured[i - 1].stiffness_index;
+    if (i > onsets[0] && !changed) {
+      EXPECT_EQ(measured[i].contact_location, measured[i - 1].contact_location) << i;
+    }
+    moved = moved || measured[i].contact_location != contact[i].contact_location;
+  }
+  EXPECT_TRUE(moved) << "the player's tool moves during the palpation";
 }
 
 TEST_F(RlsHuntCrossleyTest, AnInitialNOutsideItsRangeIsRefusedAtConfigure) {

@@ -18,7 +18,7 @@ namespace {
 namespace sm = rsoi::stiffness_map;
 
 struct Palpation {
-  Eigen::Vector3d location = Eigen::Vector3d::Zero();  // robot frame, fixed at contact
+  Eigen::Vector3d location = Eigen::Vector3d::Zero();  // robot frame, as the painted estimate gives it
   double stiffness = 0.0;
   bool painted = false;  // a usable estimate arrived (and, if asked, the estimator converged)
 };
@@ -136,7 +136,8 @@ class StiffnessMapOverlay final : public rsoi::Component {
  private:
   double ValueOf(const rsoi::msg::TissueEstimate& e) const { return use_index_ ? e.stiffness_index : e.stiffness; }
 
-  // Palpated point fixed at contact, released at loss of contact; true when a palpation finished.
+  // Palpated point as the painted estimate gives it (estimators fix it at contact unless asked to
+  // report where they measured), released at loss of contact; true when a palpation finished.
   bool DrainEstimates() {
     bool finished = false;
     while (estimate_.Read() == rsoi::ReadStatus::kNew) {
@@ -148,6 +149,8 @@ class StiffnessMapOverlay final : public rsoi::Component {
         if (std::isfinite(k) && (!wait_converged_ || e.converged)) {
           current_->stiffness = k;
           current_->painted = true;
+          // Where the estimator says it measured: the contact point unless it reports otherwise.
+          if (e.contact_location.allFinite()) current_->location = e.contact_location;
         }
       }
       if (!e.in_contact && current_) {

@@ -181,7 +181,7 @@ TEST_F(StiffnessMapTest, PixelsOutsideEveryCircleStayExactlyTheCameraImage) {
 }
 
 TEST_F(StiffnessMapTest, TheMapTexelsHoldTheBlendedStiffnessAtThePalpatedPoint) {
-  // Palpated point fixed at contact: the script's location is constant; the estimate climbs
+  // The script's location is constant (an estimator fixing it at contact); the estimate climbs
   // to k over 0.1 s and the map keeps the last value before release.
   const Out out = Run(json::array({Palpation({0.02, 0.03, 0.02}, 8000, 0.02, 0.3)}), no_bar_, 0.4);
   ASSERT_FALSE(out.values.empty());
@@ -198,6 +198,20 @@ TEST_F(StiffnessMapTest, TheMapTexelsHoldTheBlendedStiffnessAtThePalpatedPoint) 
   EXPECT_NEAR(m.at<cv::Vec2f>(30, 25)[1], std::exp(-std::log(2.0) * (5.5 * 5.5 + 0.25) / 25.0), 1e-4);
   EXPECT_EQ(m.at<cv::Vec2f>(100, 100)[1], 0.0f);
   EXPECT_EQ(m.at<cv::Vec2f>(100, 100)[0], 0.0f);
+}
+
+TEST_F(StiffnessMapTest, APalpationIsPaintedWhereItsLastPaintedEstimateSaysItWasMeasured) {
+  // An estimator reporting where it measured (rls_hunt_crossley's location "measured") moves the
+  // location during the palpation; the map paints the final estimate there, not at the contact.
+  json p = Palpation({0.02, 0.03, 0.02}, 8000, 0.02, 0.3);
+  p["moved_to"] = {0.03, 0.03, 0.02};
+  const Out out = Run(json::array({p}), no_bar_, 0.4);
+  const msg::Image& v = out.values.back();
+  const cv::Mat m(static_cast<int>(v.height), static_cast<int>(v.width), CV_32FC2,
+                  const_cast<std::uint8_t*>(v.data->data()), v.stride);
+  EXPECT_GT(m.at<cv::Vec2f>(30, 30)[1], 0.95f);  // texel (30, 30) at (0.0305, 0.0305)
+  EXPECT_NEAR(m.at<cv::Vec2f>(30, 30)[0], 8000.0f, 1.0f);
+  EXPECT_LT(m.at<cv::Vec2f>(30, 20)[1], 0.3f);  // 10 mm away: the contact point is not painted
 }
 
 TEST_F(StiffnessMapTest, WaitingForConvergenceDropsAPalpationThatNeverConverged) {

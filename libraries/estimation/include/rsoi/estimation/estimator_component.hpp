@@ -86,6 +86,7 @@ class EstimatorComponent : public Component {
   NonFiniteGuard guard_;
   Counters counters_;
   double x_c_ = 0.003;
+  bool measured_location_ = false;  // contact_location follows the tool while the estimate changes
   std::uint64_t seq_ = 0;
   msg::TissueEstimate msg_;
   char log_line_[160] = {};

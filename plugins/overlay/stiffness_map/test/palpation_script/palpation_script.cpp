@@ -13,6 +13,7 @@ struct Step {
   double from_s;
   double to_s;
   double converged_after_s;
+  Eigen::Vector3d moved_to;  // location from half-way through (an estimator reporting where it measured)
 };
 
 class PalpationScript final : public rsoi::Component {
@@ -29,7 +30,8 @@ class PalpationScript final : public rsoi::Component {
     steps_.clear();
     for (const rsoi::Config& s : config.Get<std::vector<rsoi::Config>>("palpations")) {
       steps_.push_back({s.Get<Eigen::Vector3d>("at"), s.Get<double>("k"), s.Get<double>("from_s"),
-                        s.Get<double>("to_s"), s.Get<double>("converged_after_s", 0.0)});
+                        s.Get<double>("to_s"), s.Get<double>("converged_after_s", 0.0),
+                        s.Get<Eigen::Vector3d>("moved_to", s.Get<Eigen::Vector3d>("at"))});
     }
     cam_.header.frame_id = "robot";
     cam_.child_frame_id = "camera_left";
@@ -53,7 +55,7 @@ class PalpationScript final : public rsoi::Component {
     for (const Step& s : steps_) {
       if (t >= s.from_s && t < s.to_s) {
         e.in_contact = true;
-        e.contact_location = s.at;
+        e.contact_location = t < 0.5 * (s.from_s + s.to_s) ? s.at : s.moved_to;
         // The estimate climbs to k over the first 0.1 s, as an estimator settles.
         e.stiffness = s.k * std::min(1.0, (t - s.from_s + 0.001) / 0.1);
         e.stiffness_index = e.stiffness;
