@@ -96,8 +96,8 @@ TEST(Palpation, FindsTheLumpOnTheDefaultPhantomAndRunsTwiceIdentically) {
   EXPECT_LE(k.at("soft_max").get<double>(), 0.05);
   EXPECT_LE(k.at("lump_max").get<double>(), 0.05);
   EXPECT_EQ(m.at("palpations").get<int>(), 138) << "3 touches and 135 raster palpations, no chatter";
-  // Truth-free: the fixed colour range's middle reads TPR 0.75 here; the map's own half maximum
-  // (measured 1.153 N: TPR 0.86, PPV 1.00, 0.27 mm) finds the lump.
+  // Truth-free: the fixed colour range's middle (measured TPR 0.86, PPV 1.00, 0.41 mm) and the
+  // map's own half maximum (1.162 N: TPR 0.94, PPV 0.99, 0.41 mm) find the lump.
   const json half = m.at("half_maximum");
   EXPECT_GE(half.at("tpr").get<double>(), 0.8);
   EXPECT_GE(half.at("ppv").get<double>(), 0.8);
@@ -164,6 +164,7 @@ TEST(Palpation, ASeededSweepOfLumpsAnywhereInTheRasterIsFoundAtTheFixedThreshold
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   double worst_fixed_tpr = 1.0, worst_fixed_ppv = 1.0, worst_fixed_error = 0.0;
   double worst_half_tpr = 1.0, worst_half_ppv = 1.0, worst_half_error = 0.0;
+  double worst_best_tpr = 1.0, worst_best_ppv = 1.0;
   for (int i = 0; i < 5; ++i) {
     const double r = 0.006 + 0.002 * unit(rng);
     // The rastered area in the phantom frame: x 0.020..0.118, y 0.032..0.088; the lump inside it.
@@ -208,22 +209,33 @@ TEST(Palpation, ASeededSweepOfLumpsAnywhereInTheRasterIsFoundAtTheFixedThreshold
     worst_fixed_error = std::max(worst_fixed_error, fixed.at("centroid_error_m").get<double>());
     EXPECT_LE(metrics.at("stiffness_index_error").at("soft_median").get<double>(), 0.02) << i;
     EXPECT_LE(metrics.at("stiffness_index_error").at("lump_median").get<double>(), 0.05) << i;
+    // Every palpation's K and k against the tissue under the tool (measured: within 4.0 %).
+    for (const char* f : {"stiffness_index_error", "stiffness_error"}) {
+      EXPECT_LE(metrics.at(f).at("soft_max").get<double>(), 0.05) << i << " " << f;
+      EXPECT_LE(metrics.at(f).at("lump_max").get<double>(), 0.05) << i << " " << f;
+    }
+    worst_best_tpr = std::min(worst_best_tpr, best.at("tpr").get<double>());
+    worst_best_ppv = std::min(worst_best_ppv, best.at("ppv").get<double>());
   }
-  // Measured: at the fixed threshold PPV 0.94-1.00 and centroid error <= 1.3 mm for every lump,
-  // but TPR 0.64-0.90 (three of five >= 0.8): the map blends each palpation's hue with its
-  // neighbours' over the 10 mm disc, so at the lump's edge, where the truth is half lump, the map
-  // reads below the middle of the range; worst on the hill tops. The TPR >= 0.8 at a
-  // truth-free threshold is not met yet; these bounds keep what holds.
-  EXPECT_GE(worst_fixed_ppv, 0.85);
+  // With the truth (the sweep's best threshold): TPR 0.89-0.96, PPV 0.84-0.97.
+  EXPECT_GE(worst_best_tpr, 0.8);
+  EXPECT_GE(worst_best_ppv, 0.8);
+  // Measured (the demo paints each palpation where it was measured): at the fixed threshold PPV
+  // 0.98-0.99 and centroid error <= 1.5 mm for every lump, but TPR 0.71-0.86 (three of five >=
+  // 0.8): the map blends each palpation's hue with its neighbours' over the 10 mm disc, so at the
+  // lump's edge, where the truth is half lump, the map reads below the middle of the range.
+  EXPECT_GE(worst_fixed_ppv, 0.9);
   EXPECT_LE(worst_fixed_error, 0.003);
-  EXPECT_GE(worst_fixed_tpr, 0.6);
-  // At the map's own half maximum (also truth-free): TPR 0.75-0.95, PPV 0.89-0.99, centroid error
-  // <= 1.3 mm; lump 2, on the left hill's top, still reads TPR 0.75 (lump 4 0.81) although every
-  // palpation's K is within 2.4 % of the tissue under the tool: its edge reads low on the map
-  // (best threshold 1.03 N against 1.15 N). Bounds that hold:
-  EXPECT_GE(worst_half_ppv, 0.85);
+  EXPECT_GE(worst_fixed_tpr, 0.65);
+  // At the map's own half maximum (also truth-free): TPR 0.79-0.95, PPV 0.92-0.96, centroid error
+  // <= 1.5 mm. Lump 2, on the left hill's top between four palpations (none within 3.8 mm of its
+  // centre), reads TPR 0.79 although every palpation's K is within 2.4 % of the tissue under the
+  // tool: the map's blur shrinks it (a replica of the map with the phantom's true K at every
+  // contact point reads 0.79 too); 0.75 when painted at the contact points. The
+  // issue's TPR >= 0.8 at a truth-free threshold holds for four of five. Bounds that hold:
+  EXPECT_GE(worst_half_ppv, 0.9);
   EXPECT_LE(worst_half_error, 0.003);
-  EXPECT_GE(worst_half_tpr, 0.7);
+  EXPECT_GE(worst_half_tpr, 0.75);
 }
 
 }  // namespace
