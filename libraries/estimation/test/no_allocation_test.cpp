@@ -46,6 +46,15 @@ TEST(NoAllocation, NoModelUpdateAllocates) {
   EXPECT_EQ(AllocationsIn(kv), 0u);
   EXPECT_EQ(AllocationsIn(ai), 0u);
   EXPECT_EQ(AllocationsIn(me), 0u);
+  // With a0 held, the session's n (a median sorted at every release) and the unloading hold.
+  HuntCrossleySettings s;
+  s.warm_start = true;
+  s.hold_a0 = true;
+  s.session_n = true;
+  s.hold_on_unloading = 0.9;
+  HuntCrossleyRls session;
+  session.Configure(s);
+  EXPECT_EQ(AllocationsIn(session), 0u);
 }
 
 TEST(NoAllocation, TheCounterCounts) {
