@@ -84,6 +84,7 @@ Deployment::~Deployment() {
   live_.reset();
   recording_.recorder.reset();
   executor_.reset();
+  peers_.reset();  // its writer and reader are the wiring's transport's (its publisher thread)
   wiring_.reset();
 }
 

@@ -1,5 +1,6 @@
 #include "loader/library.hpp"
 
+#include <dlfcn.h>
 #include <fmt/ranges.h>
 #include <boost/dll/shared_library.hpp>
 
@@ -32,6 +33,13 @@ std::shared_ptr<PluginLibrary> PluginLibrary::LoadFile(const fs::path& library) 
   self->impl_->lib.load(boost::dll::fs::path(library.string()),
                         boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local, ec);
   if (ec) throw LoadError(where + ": cannot be loaded: " + ec.message());
+#if defined(__SANITIZE_ADDRESS__)
+  // Under AddressSanitizer the library (and so what it links) stays loaded to the end: LeakSanitizer
+  // scans memory at exit, and a third-party library's one-time allocations (libgomp's, libpixman's,
+  // libgcrypt's, pulled in through OpenCV) would otherwise look leaked once it is unloaded, with
+  // stacks in modules no longer there. RTLD_NOLOAD: the same handle, only marked NODELETE.
+  (void)dlopen(library.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NOLOAD | RTLD_NODELETE);
+#endif
   auto& lib = self->impl_->lib;
   if (!lib.has("rsoi_plugin_abi_version") || !lib.has("rsoi_plugin_descriptor")) {
     throw LoadError(where +

@@ -29,7 +29,9 @@ class BridgeTest : public ::testing::Test {
   // Runs `d` on a thread of its own (activation blocks until the peers are there).
   void Start(framework::Deployment& d) {
     runner_ = std::thread([&d, this] { exit_ = d.Run(); });
-    ASSERT_TRUE(igtl_test::WaitListening(port_, 20.0)) << "the bridge never listened on " << port_;
+    // A hang guard, not a timing check: under the sanitizers and a loaded machine, loading and
+    // configuring the palpation demo before the bridge listens has taken more than 20 s.
+    ASSERT_TRUE(igtl_test::WaitListening(port_, 120.0)) << "the bridge never listened on " << port_;
   }
   framework::ExitCode Join() {
     if (runner_.joinable()) runner_.join();
