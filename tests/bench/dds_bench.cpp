@@ -16,7 +16,10 @@
 //                           (/N/0: through the publisher thread, /N/1: written inline)
 //   DdsCloudOneWaySecured/N the same between secured participants
 //   DdsStereoOneWay         the same with a 1280x768 rgb8 stereo pair (5.9 MB)
-// The peer processes are this program re-executed with --pong / --cloud-echo.
+// The peer processes are this program re-executed with --pong / --cloud-echo, behind the command
+// words of $RSOI_BENCH_PEER_PREFIX when set (dds_vs_ddsperf.sh --netns: "ip netns exec NS env
+// CYCLONEDDS_URI=...", the peer in another network namespace). The one-way figures compare
+// steady-clock stamps of two processes: the same clock on one host, network namespaces included.
 #include <benchmark/benchmark.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -24,11 +27,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "exec/histogram.hpp"
 #include "rsoi/msg/all.hpp"
@@ -64,17 +70,44 @@ std::optional<ParticipantSecurity> BenchSecurity(const std::string& process) {
 }
 constexpr const char* kSecuredPartition = "bench.secured";
 
-/// A child process running this binary in a peer role; killed on destruction.
+/// The words of $RSOI_BENCH_PEER_PREFIX (split at spaces): the command that starts a peer
+/// elsewhere, e.g. "ip netns exec NS env CYCLONEDDS_URI=..." (dds_vs_ddsperf.sh --netns); empty
+/// when unset (the peer runs beside the bench).
+std::vector<std::string> PeerPrefix() {
+  std::vector<std::string> words;
+  const char* env = std::getenv("RSOI_BENCH_PEER_PREFIX");
+  std::istringstream in(env != nullptr ? env : "");
+  for (std::string w; in >> w;) words.push_back(w);
+  return words;
+}
+
+/// A child process running this binary in a peer role (behind $RSOI_BENCH_PEER_PREFIX when set);
+/// killed on destruction (the prefix's programs exec the peer, so the pid is the peer's).
 class Peer {
  public:
   Peer(const char* role, const std::string& partition, Handoff handoff = Handoff::kThread, bool secured = false) {
+    char self[4096];
+    const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0) {
+      perror("rsoi_dds_bench: readlink /proc/self/exe");
+      std::exit(2);
+    }
+    self[n] = '\0';
+    std::vector<std::string> args = PeerPrefix();
+    for (const std::string& a : {std::string(self), std::string(role), partition,
+                                 std::string(secured                       ? "secured"
+                                             : handoff == Handoff::kThread ? "thread"
+                                                                           : "inline")}) {
+      args.push_back(a);
+    }
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const std::string failed = "rsoi_dds_bench: cannot start the peer " + args.front();  // no allocation after fork
     pid_ = fork();
     if (pid_ == 0) {
-      execl("/proc/self/exe", "rsoi_dds_bench", role, partition.c_str(),
-            secured                       ? "secured"
-            : handoff == Handoff::kThread ? "thread"
-                                          : "inline",
-            static_cast<char*>(nullptr));
+      execvp(argv[0], argv.data());
+      perror(failed.c_str());
       _exit(127);
     }
   }
