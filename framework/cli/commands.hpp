@@ -70,6 +70,8 @@ struct TopicArgs {
   std::uint64_t limit = 0;       ///< echo: messages; hz: reports (0: no limit)
   std::size_t window = 10000;    ///< hz: inter-arrival times kept
   bool json = false;             ///< list
+  std::string security;          ///< a security directory (DDS Security): join with one of its identities
+  std::string process;           ///< that identity, DIR/PROCESS/ (default: the only one in DIR)
 };
 int TopicList(const TopicArgs& a, std::ostream& out, std::ostream& err);
 int TopicEcho(const TopicArgs& a, std::ostream& out, std::ostream& err);

@@ -111,6 +111,13 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0, 232));
     c->add_option("--wait", topic.wait_s, "Seconds of discovery before answering (default 1)")
         ->check(CLI::PositiveNumber);
+    auto* security = c->add_option(
+        "--security", topic.security,
+        "Join a secured deployment (DDS Security) with an identity of this directory (rsoi security init)");
+    c->add_option("--process", topic.process,
+                  "With --security: the identity DIR/PROCESS/, a process's as rsoi run --process uses it (default: "
+                  "the only one in DIR)")
+        ->needs(security);
   };
   auto* topic_list_cmd = topic_cmd->add_subcommand("list", "Topics with their types (demangled) and endpoint counts");
   topic_list_cmd->add_flag("--json", topic.json, "As JSON");

@@ -14,6 +14,7 @@
 #include "rsoi/msg/inspect.hpp"
 #include "rsoi/msg/text.hpp"
 #include "rsoi/ros2/mapping.hpp"
+#include "security/security.hpp"
 #include "transport/dds/dds_transport.hpp"
 #include "transport/ros2/topic_tools.hpp"
 
@@ -27,9 +28,18 @@ int Domain(std::optional<int> given) {
   return 0;
 }
 
+/// The identity of --security DIR [--process P], checked before Cyclone sees it (none without
+/// --security). Throws security::PkiError naming the file.
+std::optional<ParticipantSecurity> Identity(const TopicArgs& a) {
+  if (a.security.empty()) return std::nullopt;
+  return security::ResolveDirectory(a.security, a.process, Domain(a.domain_id));
+}
+
+const ParticipantSecurity* Ptr(const std::optional<ParticipantSecurity>& s) { return s ? &*s : nullptr; }
+
 /// The topic named on the command line, by ROS name or DDS name, waiting for discovery.
-std::optional<DiscoveredTopic> Find(const TopicArgs& a, std::ostream& err) {
-  const auto topics = DiscoverTopics(Domain(a.domain_id), a.wait_s);
+std::optional<DiscoveredTopic> Find(const TopicArgs& a, const ParticipantSecurity* security, std::ostream& err) {
+  const auto topics = DiscoverTopics(Domain(a.domain_id), a.wait_s, security);
   std::vector<std::string> names;
   for (const auto& t : topics) {
     if (t.name == a.topic || t.dds_topic == a.topic) return t;
@@ -39,6 +49,8 @@ std::optional<DiscoveredTopic> Find(const TopicArgs& a, std::ostream& err) {
       << fmt::format("{:g}", a.wait_s) << " s of discovery)" << DidYouMean(a.topic, names)
       << (names.empty() ? "; no topics seen (is the publisher running, on this domain and CYCLONEDDS_URI?)"
                         : "; topics: " + QuotedList(names))
+      << (security == nullptr ? " (the topics of a secured deployment (DDS Security) are seen only with --security DIR)"
+                              : "")
       << "\n";
   return std::nullopt;
 }
@@ -47,7 +59,8 @@ std::optional<DiscoveredTopic> Find(const TopicArgs& a, std::ostream& err) {
 
 int TopicList(const TopicArgs& a, std::ostream& out, std::ostream& err) {
   try {
-    const auto topics = DiscoverTopics(Domain(a.domain_id), a.wait_s);
+    const auto identity = Identity(a);
+    const auto topics = DiscoverTopics(Domain(a.domain_id), a.wait_s, Ptr(identity));
     if (a.json) {
       nlohmann::json list = nlohmann::json::array();
       for (const auto& t : topics) {
@@ -77,7 +90,8 @@ int TopicList(const TopicArgs& a, std::ostream& out, std::ostream& err) {
 
 int TopicEcho(const TopicArgs& a, std::ostream& out, std::ostream& err) {
   try {
-    const auto t = Find(a, err);
+    const auto identity = Identity(a);
+    const auto t = Find(a, Ptr(identity), err);
     if (!t) return static_cast<int>(ExitCode::kUsage);
     const int domain = Domain(a.domain_id);
     std::string line;
@@ -92,7 +106,7 @@ int TopicEcho(const TopicArgs& a, std::ostream& out, std::ostream& err) {
         return static_cast<int>(ExitCode::kSetup);
       }
       std::unique_ptr<void, void (*)(void*)> value(type->create(), type->destroy);
-      auto reader = CreateRawTopicReader(domain, *t);
+      auto reader = CreateRawTopicReader(domain, *t, 100, Ptr(identity));
       std::vector<std::uint8_t> bytes;
       for (std::uint64_t n = 0; (a.limit == 0 || n < a.limit) && reader->Next(bytes, a.timeout_s);) {
         try {
@@ -116,7 +130,8 @@ int TopicEcho(const TopicArgs& a, std::ostream& out, std::ostream& err) {
       err << "error: " << t->name << " is " << t->dds_type << ", which RSOI cannot print (rsoi topic hz counts it)\n";
       return static_cast<int>(ExitCode::kSetup);
     }
-    auto transport = CreateDdsTransport(domain, t->partitions.empty() ? std::string() : t->partitions.front());
+    auto transport = CreateDdsTransport(domain, t->partitions.empty() ? std::string() : t->partitions.front(),
+                                        Handoff::kThread, Ptr(identity));
     QosDecl qos;
     qos.history = 100;
     auto reader =
@@ -148,9 +163,10 @@ int TopicEcho(const TopicArgs& a, std::ostream& out, std::ostream& err) {
 
 int TopicHz(const TopicArgs& a, std::ostream& out, std::ostream& err) {
   try {
-    const auto t = Find(a, err);
+    const auto identity = Identity(a);
+    const auto t = Find(a, Ptr(identity), err);
     if (!t) return static_cast<int>(ExitCode::kUsage);
-    auto reader = CreateRawTopicReader(Domain(a.domain_id), *t, 1000);
+    auto reader = CreateRawTopicReader(Domain(a.domain_id), *t, 1000, Ptr(identity));
     using Clock = std::chrono::steady_clock;
     std::vector<double> gaps;  // the last `window` inter-arrival times
     std::vector<std::uint8_t> bytes;

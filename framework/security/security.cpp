@@ -383,4 +383,65 @@ ParticipantSecurity Resolve(const Manifest& m, const std::string& process, const
   return out;
 }
 
+ParticipantSecurity ResolveDirectory(const std::string& dir, const std::string& process, int domain_id) {
+  const std::string where = "--security " + dir + ": ";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw PkiError(where + "no such directory (expected the directory `rsoi security init MANIFEST --out DIR` writes)");
+  // The identities: the subdirectories holding a certificate (ca/ holds the CA's key only).
+  std::vector<std::string> ids;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.is_directory(ec) && fs::is_regular_file(e.path() / "cert.pem", ec)) ids.push_back(e.path().filename());
+  }
+  std::sort(ids.begin(), ids.end());
+  std::string id = process;
+  if (id.empty()) {
+    if (ids.empty())
+      throw PkiError(where +
+                     "no identity in it (expected PROCESS/cert.pem, key.pem and permissions.p7s, as "
+                     "`rsoi security init MANIFEST --out DIR` writes them)");
+    if (ids.size() > 1)
+      throw PkiError(where + "it holds the identities " + QuotedList(ids) + ": choose one with --process");
+    id = ids.front();
+  }
+  const fs::path d = fs::absolute(dir, ec).lexically_normal();
+  ParticipantSecurity out;
+  const std::string of = " of process " + Quote(id);
+  struct File {
+    std::string* into;
+    fs::path path;
+    std::string what;
+  };
+  const File files[] = {
+      {&out.identity_ca, d / kIdentityCa, "the identity CA's certificate"},
+      {&out.certificate, d / id / "cert.pem", "the identity certificate" + of},
+      {&out.private_key, d / id / "key.pem", "the private key" + of},
+      {&out.permissions_ca, d / kPermissionsCa, "the permissions CA's certificate"},
+      {&out.governance, d / kGovernance, "the signed governance"},
+      {&out.permissions, d / id / "permissions.p7s", "the signed permissions" + of},
+  };
+  for (const auto& f : files) {
+    if (!fs::is_regular_file(f.path, ec)) {
+      std::string more;
+      if (f.into == &out.certificate && !ids.empty()) more = " (the identities here: " + QuotedList(ids) + ")";
+      throw PkiError(where + f.what + ": no such file: " + f.path.string() + more);
+    }
+    *f.into = f.path.string();
+  }
+  const std::string hint = " (the --domain-id given; `rsoi security init --domain-id` writes documents for one)";
+  try {
+    CheckIssued(out.identity_ca, out.certificate);
+    CheckKey(out.certificate, out.private_key);
+    if (!GrantsDomain(CheckSigned(out.permissions_ca, out.governance), domain_id))
+      throw PkiError("the signed governance " + out.governance + " has no rule for domain " +
+                     std::to_string(domain_id) + hint);
+    if (!GrantsDomain(CheckSigned(out.permissions_ca, out.permissions), domain_id))
+      throw PkiError("the signed permissions " + out.permissions + " grant nothing on domain " +
+                     std::to_string(domain_id) + hint);
+  } catch (const PkiError& e) {
+    throw PkiError(where + e.what());
+  }
+  return out;
+}
+
 }  // namespace rsoi::framework::security

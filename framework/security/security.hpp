@@ -70,4 +70,12 @@ void Sign(const std::filesystem::path& dir, std::ostream& log);
 ParticipantSecurity Resolve(const Manifest& m, const std::string& process, const std::string& dir, int domain_id,
                             const std::string& partition);
 
+/// The identity `process` of the security directory `dir` (the layout above: DIR/PROCESS/, the
+/// files `rsoi run --process PROCESS --security DIR` uses), for a participant that is no process
+/// of a manifest (`rsoi topic --security DIR`): `process` "" is the only identity in `dir`. The
+/// files are checked as Resolve checks them, on `domain_id` (no partition: such a participant
+/// joins the partitions of the topics it finds). Throws PkiError, each message starting with
+/// "--security DIR: " and naming the file and what was expected.
+ParticipantSecurity ResolveDirectory(const std::string& dir, const std::string& process, int domain_id);
+
 }  // namespace rsoi::framework::security

@@ -20,11 +20,10 @@ using dds::Reason;
 
 class Participant {
  public:
-  explicit Participant(int domain)
-      : pp_(dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr)) {
+  Participant(int domain, const ParticipantSecurity* security) : pp_(dds::CreateParticipant(domain, security)) {
     if (pp_ < 0) {
       throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain) + ": " +
-                               Reason(pp_) + " (check CYCLONEDDS_URI)");
+                               Reason(pp_) + dds::ParticipantHint(security));
     }
   }
   ~Participant() { dds_delete(pp_); }
@@ -84,9 +83,13 @@ void Collect(dds_entity_t reader, bool publication, std::map<std::string, Discov
 
 class RawReaderImpl final : public RawTopicReader {
  public:
-  RawReaderImpl(int domain, const DiscoveredTopic& t, std::size_t depth) : pp_(domain) {
+  RawReaderImpl(int domain, const DiscoveredTopic& t, std::size_t depth, const ParticipantSecurity* security)
+      : pp_(domain, security) {
+    // Under DDS Security a topic or reader the permissions do not grant is refused here.
+    const std::string granted =
+        security == nullptr ? "" : " (" + security->permissions + " must grant its subscription)";
     const dds_entity_t topic = ros2dds::CreateRawTopic(pp_.get(), t.dds_topic, t.dds_type, /*xcdr2=*/true);
-    if (topic < 0) throw std::runtime_error("cannot subscribe to '" + t.dds_topic + "': " + Reason(topic));
+    if (topic < 0) throw std::runtime_error("cannot subscribe to '" + t.dds_topic + "': " + Reason(topic) + granted);
     dds_qos_t* q = dds_create_qos();
     if (!t.partitions.empty()) {
       std::vector<const char*> names;
@@ -103,7 +106,8 @@ class RawReaderImpl final : public RawTopicReader {
     dds_qset_data_representation(q, 2, reps);
     reader_ = dds_create_reader(sub, topic, q, nullptr);
     dds_delete_qos(q);
-    if (reader_ < 0) throw std::runtime_error("cannot subscribe to '" + t.dds_topic + "': " + Reason(reader_));
+    if (reader_ < 0)
+      throw std::runtime_error("cannot subscribe to '" + t.dds_topic + "': " + Reason(reader_) + granted);
     waitset_ = dds_create_waitset(pp_.get());
     const dds_entity_t cond = dds_create_readcondition(reader_, DDS_ANY_STATE);
     dds_waitset_attach(waitset_, cond, 0);
@@ -158,8 +162,8 @@ std::string DemangleType(const std::string& dds_type) {
   return dds_type;
 }
 
-std::vector<DiscoveredTopic> DiscoverTopics(int domain_id, double wait_s) {
-  Participant pp(domain_id);
+std::vector<DiscoveredTopic> DiscoverTopics(int domain_id, double wait_s, const ParticipantSecurity* security) {
+  Participant pp(domain_id, security);
   const dds_entity_t pubs = dds_create_reader(pp.get(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
   const dds_entity_t subs = dds_create_reader(pp.get(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr);
   if (pubs < 0 || subs < 0)
@@ -175,8 +179,9 @@ std::vector<DiscoveredTopic> DiscoverTopics(int domain_id, double wait_s) {
   return list;
 }
 
-std::unique_ptr<RawTopicReader> CreateRawTopicReader(int domain_id, const DiscoveredTopic& topic, std::size_t depth) {
-  return std::make_unique<RawReaderImpl>(domain_id, topic, depth);
+std::unique_ptr<RawTopicReader> CreateRawTopicReader(int domain_id, const DiscoveredTopic& topic, std::size_t depth,
+                                                     const ParticipantSecurity* security) {
+  return std::make_unique<RawReaderImpl>(domain_id, topic, depth, security);
 }
 
 }  // namespace rsoi::framework

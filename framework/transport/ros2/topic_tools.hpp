@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "transport/dds/security.hpp"
+
 namespace rsoi::framework {
 
 struct DiscoveredTopic {
@@ -32,11 +34,15 @@ std::string DemangleRos2Topic(const std::string& dds_topic);
 std::string DemangleType(const std::string& dds_type);
 
 /// Every topic with a writer or reader on the domain, heard for `wait_s` seconds (discovery takes
-/// a moment), sorted by name; the builtin and RSOI runtime topics are left out.
-std::vector<DiscoveredTopic> DiscoverTopics(int domain_id, double wait_s);
+/// a moment), sorted by name; the builtin and RSOI runtime topics are left out. `security`: the
+/// participant joins with this identity (DDS Security), and then sees the endpoints of the
+/// deployment's authenticated participants (and, unsecured, none of theirs).
+std::vector<DiscoveredTopic> DiscoverTopics(int domain_id, double wait_s,
+                                            const ParticipantSecurity* security = nullptr);
 
 /// A reader of any topic that keeps each sample's bytes (encapsulation header included): XCDR1
-/// and XCDR2, reliable, in the topic's partitions, keep-last `depth`.
+/// and XCDR2, reliable, in the topic's partitions, keep-last `depth`; secured with `security` when
+/// set (its permissions must grant the subscription).
 class RawTopicReader {
  public:
   virtual ~RawTopicReader() = default;
@@ -46,6 +52,7 @@ class RawTopicReader {
   virtual int matched() const = 0;
 };
 std::unique_ptr<RawTopicReader> CreateRawTopicReader(int domain_id, const DiscoveredTopic& topic,
-                                                     std::size_t depth = 100);
+                                                     std::size_t depth = 100,
+                                                     const ParticipantSecurity* security = nullptr);
 
 }  // namespace rsoi::framework

@@ -4,6 +4,7 @@
 // them. Each test has its own DDS domain and partition; behaviour is checked from the summaries
 // (counts), never from wall-clock times. Every refusal has its control: the same participant
 // against an unsecured robot gets through.
+#include <signal.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -380,6 +381,88 @@ TEST(Security, ExpiredForeignAndMissingFilesAreRefusedByRsoiNamingTheFile) {
                " (--security " + sec.string() + ") (the default; `rsoi security init MANIFEST --out DIR` writes it)"),
       std::string::npos)
       << log;
+}
+
+/// `rsoi topic ARGS...` with its output in `log` (the topic commands take no --plugin-path).
+int Topic(std::vector<std::string> args, const fs::path& log) {
+  args.insert(args.begin(), {RSOI_BINARY, "topic"});
+  return rsoi::testing::ChildProcess(std::move(args), log).Wait();
+}
+
+TEST(Security, TopicHzAndListSeeASecuredDeploymentOnlyWithAnIdentityOfIt) {
+  const fs::path dir = Temp("topic");
+  const std::string part = Partition("topic");
+  Init(dir / "sec", 78, part, dir / "init.log");
+  const std::string sec = fs::absolute(dir / "sec").string();
+  // The robot, secured, writes its position on rsoi/robot/measured_cp at 500 Hz meanwhile.
+  Rsoi robot(RunArgs("robot", dir / "robot", 78, part, 30.0, sec), dir / "robot.log");
+  const std::vector<std::string> hz = {"hz", "rsoi/robot/measured_cp", "--domain-id", "78", "--wait", "3", "-n", "2"};
+  auto with = [&](std::vector<std::string> a, std::vector<std::string> more) {
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
+
+  // The monitor's identity (granted the subscription of the position) sees the topic and its rate.
+  ASSERT_EQ(Topic(with(hz, {"--security", sec, "--process", "monitor"}), dir / "hz.txt"), 0) << Slurp(dir / "hz.txt");
+  const std::string rate = Slurp(dir / "hz.txt");
+  const auto at = rate.rfind("average rate: ");
+  ASSERT_NE(at, std::string::npos) << rate;
+  EXPECT_GT(std::stod(rate.substr(at + 14)), 50.0) << "a 500 Hz writer, however loaded the machine";
+  ASSERT_EQ(
+      Topic({"list", "--domain-id", "78", "--wait", "3", "--security", sec, "--process", "monitor"}, dir / "list.txt"),
+      0)
+      << Slurp(dir / "list.txt");
+  EXPECT_NE(Slurp(dir / "list.txt").find("rsoi/robot/measured_cp [rsoi.msg.Vector3/1] (DDS, partition " + part + ")"),
+            std::string::npos)
+      << Slurp(dir / "list.txt");
+
+  // Without --security nothing of it is seen (while the robot still runs: the same command again
+  // with the identity sees it afterwards), and the message says what is missing.
+  EXPECT_EQ(Topic(hz, dir / "plain.txt"), 2);
+  const std::string unseen = Slurp(dir / "plain.txt");
+  EXPECT_NE(unseen.find("error: no topic \"rsoi/robot/measured_cp\" on domain 78 (after 3 s of discovery); no topics "
+                        "seen (is the publisher running, on this domain and CYCLONEDDS_URI?) (the topics of a secured "
+                        "deployment (DDS Security) are seen only with --security DIR)\n"),
+            std::string::npos)
+      << unseen;
+  EXPECT_EQ(Topic(with(hz, {"--security", sec, "--process", "monitor"}), dir / "again.txt"), 0)
+      << Slurp(dir / "again.txt");
+
+  // An identity of the deployment whose permissions grant no subscription of the topic (the
+  // robot's: it publishes the position) is refused by Cyclone, and the message names the file.
+  EXPECT_EQ(Topic(with(hz, {"--security", sec, "--process", "robot"}), dir / "robot.txt"), 1);
+  // (Cyclone may log a line of its own before it.)
+  const std::string refused = Slurp(dir / "robot.txt");
+  EXPECT_NE(refused.find("error: cannot subscribe to 'rsoi/robot/measured_cp': Not Allowed By Security (" + sec +
+                         "/robot/permissions.p7s must grant its subscription)\n"),
+            std::string::npos)
+      << refused;
+
+  // The choice of identity: none given in a directory of three, one that is not there.
+  EXPECT_EQ(Topic(with(hz, {"--security", sec}), dir / "which.txt"), 1);
+  EXPECT_EQ(Slurp(dir / "which.txt"), "error: --security " + sec +
+                                          ": it holds the identities \"monitor\", \"robot\", \"vision\": choose one "
+                                          "with --process\n");
+  EXPECT_EQ(Topic(with(hz, {"--security", sec, "--process", "surgeon"}), dir / "surgeon.txt"), 1);
+  EXPECT_EQ(Slurp(dir / "surgeon.txt"), "error: --security " + sec +
+                                            ": the identity certificate of process \"surgeon\": no such file: " + sec +
+                                            "/surgeon/cert.pem (the identities here: \"monitor\", \"robot\", "
+                                            "\"vision\")\n");
+  // Documents for another domain.
+  EXPECT_EQ(Topic({"hz", "rsoi/robot/measured_cp", "--domain-id", "79", "--security", sec, "--process", "monitor"},
+                  dir / "domain.txt"),
+            1);
+  EXPECT_EQ(Slurp(dir / "domain.txt"), "error: --security " + sec + ": the signed governance " + sec +
+                                           "/governance.p7s has no rule for domain 79 (the --domain-id given; `rsoi "
+                                           "security init --domain-id` writes documents for one)\n");
+  // A missing file of the chosen identity.
+  fs::remove(dir / "sec" / "monitor" / "key.pem");
+  EXPECT_EQ(Topic(with(hz, {"--security", sec, "--process", "monitor"}), dir / "key.txt"), 1);
+  EXPECT_EQ(Slurp(dir / "key.txt"), "error: --security " + sec +
+                                        ": the private key of process \"monitor\": no such file: " + sec +
+                                        "/monitor/key.pem\n");
+  robot.Signal(SIGINT);
+  EXPECT_EQ(robot.Wait(), 130) << Slurp(dir / "robot.log");
 }
 
 }  // namespace
