@@ -8,6 +8,8 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -82,6 +84,41 @@ fs::path WithEstimateLog(const fs::path& dir) {
   return p;
 }
 
+/// How far the tool slid from the contact point to each mapped palpation's final estimate
+/// (palpations.csv's slide_m): 0 when the evaluation had no tool pose (lump_evaluation scores at
+/// the contact point then).
+std::vector<double> MappedSlides(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  auto split = [](const std::string& l) {
+    std::vector<std::string> cells;
+    std::stringstream s(l);
+    for (std::string c; std::getline(s, c, ',');) cells.push_back(c);
+    return cells;
+  };
+  const std::vector<std::string> header = split(line);
+  const auto column = [&](const std::string& name) {
+    const auto at = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(at, header.end()) << csv << " has no column " << name;
+    return static_cast<std::size_t>(at - header.begin());
+  };
+  const std::size_t mapped = column("mapped");
+  const std::size_t slide = column("slide_m");
+  std::vector<double> out;
+  while (std::getline(in, line)) {
+    const auto cells = split(line);
+    if (cells.size() > std::max(mapped, slide) && cells[mapped] == "1") out.push_back(std::stod(cells[slide]));
+  }
+  return out;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
 std::vector<std::string> Args(const fs::path& manifest, const std::string& process, const fs::path& out, int domain,
                               const std::string& partition) {
   return {manifest.string(),      "--process",   process,   "--out", (out / process).string(), "--domain-id",
@@ -101,7 +138,7 @@ void ExpectTheSystemWorked(const fs::path& out, const json& reference = json()) 
     EXPECT_TRUE((*s)["mode_changes"][0]["success"].get<bool>()) << (*s)["process"];
     EXPECT_EQ((*s)["peers"]["missing"], json::array()) << (*s)["process"];
   }
-  for (const char* to : {"registration.contact", "overlay.estimate", "evaluation.estimate"}) {
+  for (const char* to : {"registration.contact", "overlay.estimate", "evaluation.estimate", "evaluation.tool_pose"}) {
     const int written = Connection(r, to)["samples"].get<int>();
     const int read = Connection(v, to)["read"].get<int>();
     EXPECT_GT(written, 10000) << to;
@@ -114,6 +151,13 @@ void ExpectTheSystemWorked(const fs::path& out, const json& reference = json()) 
     EXPECT_GE(read, written * 19 / 20) << to;
   }
   EXPECT_EQ(Connection(r, "frvf.cloud")["read"], 1) << "send point cloud: the forbidden region reached the robot";
+  // The evaluation scored every mapped palpation under the tool (the robot's tool pose crossed to
+  // the vision side): the tool had slid from the contact point by the final estimate.
+  const std::vector<double> slides = MappedSlides(out / "vision" / "palpations.csv");
+  EXPECT_GE(slides.size(), 10u);
+  for (std::size_t i = 0; i < slides.size(); ++i) {
+    EXPECT_GT(slides[i], 0.0) << "mapped palpation " << i << " scored at its contact point: no tool pose";
+  }
 
   // The figures below are physics under the real clock: they hold when the robot's 1 kHz loop
   // held. On a machine too loaded for it (a share of missed deadlines beyond 2 %: the simulated
@@ -149,6 +193,11 @@ void ExpectTheSystemWorked(const fs::path& out, const json& reference = json()) 
     EXPECT_NEAR(lump["ppv"].get<double>(), one["ppv"].get<double>(), 0.05);
     EXPECT_NEAR(lump["centroid_error_m"].get<double>(), one["centroid_error_m"].get<double>(), 0.001);
     EXPECT_EQ(lump["palpations"], one["palpations"]);
+    // The tool's slide during a palpation (0.44 mm at the median in the one-process demo): the
+    // same physics on both sides, so the same truth under the tool.
+    const double one_slide = Median(MappedSlides(reference["dir"].get<std::string>() + "/palpations.csv"));
+    EXPECT_GT(one_slide, 0.0) << "the one-process run scored under the tool";
+    EXPECT_NEAR(Median(slides), one_slide, 0.00025);
     const json& f1 = reference["fixture"];
     EXPECT_NEAR(fixture["penetration_max_m"].get<double>(), f1["penetration_max_m"].get<double>(), 0.0015);
     EXPECT_NEAR(fixture["cloud_points"].get<double>(), f1["cloud_points"].get<double>(), 20);
@@ -160,7 +209,8 @@ TEST(TwoComputers, TheSplitSystemMatchesItsOneProcessRun) {
   RsoiProcess one({OneProcess(out).string(), "--out", (out / "one").string(), "-q"}, out / "one.log");
   ASSERT_EQ(one.Wait(), 0) << Slurp(out / "one.log");
   const json reference = {{"lump", ReadJson(out / "one" / "metrics.json")},
-                          {"fixture", ReadJson(out / "one" / "fixture_metrics.json")}};
+                          {"fixture", ReadJson(out / "one" / "fixture_metrics.json")},
+                          {"dir", (out / "one").string()}};
   ASSERT_GE(reference["lump"]["tpr"].get<double>(), 0.9) << "the one-process run itself";
 
   const std::string part = Partition("two_computers");
