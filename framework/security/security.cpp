@@ -422,9 +422,10 @@ ParticipantSecurity ResolveDirectory(const std::string& dir, const std::string& 
   };
   for (const auto& f : files) {
     if (!fs::is_regular_file(f.path, ec)) {
-      std::string more;
-      if (f.into == &out.certificate && !ids.empty()) more = " (the identities here: " + QuotedList(ids) + ")";
-      throw PkiError(where + f.what + ": no such file: " + f.path.string() + more);
+      std::string message = where;
+      message += f.what + ": no such file: " + f.path.string();
+      if (f.into == &out.certificate && !ids.empty()) message += " (the identities here: " + QuotedList(ids) + ")";
+      throw PkiError(message);
     }
     *f.into = f.path.string();
   }
