@@ -416,6 +416,21 @@ TEST(Security, TopicHzAndListSeeASecuredDeploymentOnlyWithAnIdentityOfIt) {
             std::string::npos)
       << Slurp(dir / "list.txt");
 
+  // And echo prints its samples (RSOI's own topic: read through the secured DDS transport).
+  ASSERT_EQ(Topic({"echo", "rsoi/robot/measured_cp", "-n", "2", "--domain-id", "78", "--wait", "3", "--security", sec,
+                   "--process", "monitor"},
+                  dir / "echo.txt"),
+            0)
+      << Slurp(dir / "echo.txt");
+  std::istringstream echoed(Slurp(dir / "echo.txt"));
+  int samples = 0;
+  for (std::string line; std::getline(echoed, line);) {
+    if (line.empty() || line[0] != '{') continue;  // Cyclone's own log lines
+    EXPECT_TRUE(json::parse(line).contains("value")) << line;
+    ++samples;
+  }
+  EXPECT_EQ(samples, 2) << Slurp(dir / "echo.txt");
+
   // Without --security nothing of it is seen (while the robot still runs: the same command again
   // with the identity sees it afterwards), and the message says what is missing.
   EXPECT_EQ(Topic(hz, dir / "plain.txt"), 2);
