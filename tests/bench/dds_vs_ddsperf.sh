@@ -165,13 +165,14 @@ fi
 small=80
 cloud=3500000   # 100 000 points x 35 bytes (xyz, normals, rgb, row, col)
 stereo=5898240  # two 1280 x 768 rgb8 images
+# The namespaces first, so that --both without root fails before it measures anything.
+case $sites in *netns*) make_namespaces ;; esac
 for site in $sites; do
   mkdir -p "$tmp/$site"
   out=$tmp/$site
   peer_prefix=
   filter=.
   if [ "$site" = netns ]; then
-    make_namespaces
     peer_prefix="ip netns exec $ns_pong env CYCLONEDDS_URI=file://$tmp/pong_veth.xml"
     filter='^Dds(WrenchRoundTrip|CloudOneWay)'  # no ROS 2 peer, intra-process or stereo pair here
   fi
