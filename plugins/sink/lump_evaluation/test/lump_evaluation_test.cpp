@@ -152,7 +152,6 @@ TEST(PalpationScores, AFinalEstimateIsScoredAgainstTheTissueUnderTheToolWhenItWa
   const double depth = phantom.lump_depth();
   const Eigen::Vector2d at(0.05 + 0.01 + 0.0015, 0.05);  // half-way through the 3 mm blend
   const Eigen::Vector2d end = at + Eigen::Vector2d(0.002, 0.0);
-  const auto soft = phantom.TissueAt(end.x(), end.y(), depth);
   ASSERT_GT(phantom.LumpFraction(at.x(), at.y(), depth), 0.2);
   ASSERT_EQ(phantom.LumpFraction(end.x(), end.y(), depth), 0.0);
   for (const bool with_tool : {true, false}) {
@@ -166,8 +165,11 @@ TEST(PalpationScores, AFinalEstimateIsScoredAgainstTheTissueUnderTheToolWhenItWa
       const Eigen::Vector2d tool = at + s * (end - at);
       e.header.stamp_ns = 1'000'000'000 + i * 1'000'000;
       e.converged = i >= 50;
-      e.stiffness = soft.k;
-      e.stiffness_index = soft.k * std::pow(0.003, soft.n);
+      // What the estimator feels: the tissue under the tool, so the final value is first reported
+      // at the end of the slide (an estimate is made when its value last changes).
+      const auto felt = phantom.TissueAt(tool.x(), tool.y(), depth);
+      e.stiffness = felt.k;
+      e.stiffness_index = felt.k * std::pow(0.003, felt.n);
       scores.Add(e,
                  with_tool ? std::optional<Eigen::Vector3d>(Eigen::Vector3d(tool.x(), tool.y(), 0.0)) : std::nullopt);
     }
@@ -178,7 +180,9 @@ TEST(PalpationScores, AFinalEstimateIsScoredAgainstTheTissueUnderTheToolWhenItWa
     const lump_evaluation::PalpationScore& p = scores.scores()[0];
     const bool lump = p.lump;
     if (with_tool) {
-      EXPECT_NEAR(p.slide_m, 0.002, 1e-12);
+      // The felt value last changed where the tool left the blend (1.5 mm into the slide): the
+      // estimate was made there, over soft tissue.
+      EXPECT_NEAR(p.slide_m, 0.0015, 1e-9);
       EXPECT_LT(scores.IndexError(lump).max, 1e-12);
       EXPECT_LT(scores.StiffnessError(lump).max, 1e-12);
     } else {
