@@ -298,6 +298,7 @@ ExitCode Deployment::Run() {
     }
   }
   if (live_) live_->Stop();
+  wiring_->FlushRemoteWriters(1'000'000'000);  // the last ticks' samples are written before they are counted
   outcome_.wall_s = static_cast<double>(WallNs() - start_wall_ns_) * 1e-9;
   if (recording_.recorder) {
     recording_.recorder->Finish(Summary());

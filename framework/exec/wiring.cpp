@@ -215,6 +215,12 @@ void Wiring::WireRos2(const NetworkOptions& network) {
                std::count_if(ros2_readers_.begin(), ros2_readers_.end(), [](const auto& r) { return r != nullptr; }));
 }
 
+void Wiring::FlushRemoteWriters(TimeNs timeout_ns) {
+  for (RemoteWriter* w : remote_writer_of_) {
+    if (w != nullptr) w->Flush(timeout_ns);
+  }
+}
+
 nlohmann::json Wiring::ConnectionsSummary() const {
   const Manifest& m = v_.manifest;
   nlohmann::json connections = nlohmann::json::array();

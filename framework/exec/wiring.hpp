@@ -65,6 +65,9 @@ class Wiring {
   int ros2_domain() const { return ros2_domain_; }
 
   /// The report's "connections" (those with an end here) and ROS 2 "endpoints".
+  /// At the end of a run: what the ticks queued for the publisher threads is written first, so
+  /// that the summary's `samples` of a remote writer counts it (at most `timeout_ns` each).
+  void FlushRemoteWriters(TimeNs timeout_ns);
   nlohmann::json ConnectionsSummary() const;
   nlohmann::json Ros2Summary() const;
 

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <mutex>
@@ -113,6 +114,15 @@ class Drainable {
   /// True when nothing is queued.
   virtual bool Idle() const = 0;
 };
+
+/// Waits (polling each millisecond, at most `timeout_ns`) until the publisher thread has written
+/// what `ring` held: a slot is released only after its sample is written. For the end of a run,
+/// before the summary counts what was written; never on a tick.
+inline void WaitDrained(const SampleRing& ring, TimeNs timeout_ns) {
+  for (TimeNs waited = 0; !ring.Empty() && waited < timeout_ns; waited += 1'000'000) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
 
 /// One thread that writes what the ticks queued, for every writer of one transport. It runs
 /// from the first Add to Stop (or destruction), which drains every ring a last time.

@@ -42,6 +42,9 @@ struct RemoteStats {
 class RemoteWriter : public rsoi::detail::ChannelWriter {
  public:
   virtual RemoteStats stats() const = 0;
+  /// At the end of a run, before the summary: waits (at most `timeout_ns`) until what the tick
+  /// queued for the publisher thread is written, so that `written` counts it. Never on a tick.
+  virtual void Flush(TimeNs /*timeout_ns*/) {}
 };
 
 /// The reading end of a connection whose writer is elsewhere. Received samples are stamped with

@@ -93,6 +93,9 @@ class DdsWriter final : public RemoteWriter, public Drainable {
     return n;
   }
   bool Idle() const override { return ring_->Empty(); }
+  void Flush(TimeNs timeout_ns) override {
+    if (ring_ != nullptr) WaitDrained(*ring_, timeout_ns);
+  }
 
   RemoteStats stats() const override {
     RemoteStats s;
