@@ -1,6 +1,10 @@
 #include "loader/library.hpp"
 
 #include <dlfcn.h>
+
+#include <cstdlib>
+#include <string_view>
+
 #include <fmt/ranges.h>
 #include <boost/dll/shared_library.hpp>
 
@@ -18,6 +22,14 @@ struct PluginLibrary::Impl {
   std::string version;
 };
 
+bool PluginLibrariesStayLoaded() {
+  static const bool keep = [] {
+    const char* v = std::getenv("RSOI_KEEP_PLUGINS_LOADED");
+    return v != nullptr && *v != '\0' && std::string_view(v) != "0";
+  }();
+  return keep;
+}
+
 PluginLibrary::PluginLibrary(fs::path path) : path_(std::move(path)), impl_(std::make_unique<Impl>()) {}
 PluginLibrary::~PluginLibrary() = default;
 
@@ -33,13 +45,11 @@ std::shared_ptr<PluginLibrary> PluginLibrary::LoadFile(const fs::path& library) 
   self->impl_->lib.load(boost::dll::fs::path(library.string()),
                         boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local, ec);
   if (ec) throw LoadError(where + ": cannot be loaded: " + ec.message());
-#if defined(__SANITIZE_ADDRESS__)
-  // Under AddressSanitizer the library (and so what it links) stays loaded to the end: LeakSanitizer
-  // scans memory at exit, and a third-party library's one-time allocations (libgomp's, libpixman's,
-  // libgcrypt's, pulled in through OpenCV) would otherwise look leaked once it is unloaded, with
-  // stacks in modules no longer there. RTLD_NOLOAD: the same handle, only marked NODELETE.
-  (void)dlopen(library.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NOLOAD | RTLD_NODELETE);
-#endif
+  // For leak checkers (scripts/check's ASan run): the library, and so what it links, stays loaded
+  // to the end, so that LeakSanitizer's scan at exit still reaches the one-time allocations of the
+  // third-party libraries a plugin pulls in (libgomp, libpixman, libgcrypt through OpenCV) instead
+  // of reporting them as leaks in modules no longer there. RTLD_NOLOAD: the same handle, marked.
+  if (PluginLibrariesStayLoaded()) (void)dlopen(library.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NOLOAD | RTLD_NODELETE);
   auto& lib = self->impl_->lib;
   if (!lib.has("rsoi_plugin_abi_version") || !lib.has("rsoi_plugin_descriptor")) {
     throw LoadError(where +

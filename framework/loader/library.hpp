@@ -18,6 +18,10 @@ class LoadError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Whether plugin libraries stay loaded once released (RSOI_KEEP_PLUGINS_LOADED set and not "0"):
+/// for leak checkers, which scan memory at exit (scripts/check's ASan run sets it).
+bool PluginLibrariesStayLoaded();
+
 /// A loaded plugin library. Components it creates hold a reference to it, so it is unloaded only
 /// after the last of them is destroyed.
 class PluginLibrary : public std::enable_shared_from_this<PluginLibrary> {

@@ -464,6 +464,10 @@ void CheckInstances(Context& ctx) {
 void CheckUnloads(Context& ctx) {
   const std::string path = ctx.report.library;
   ctx.library.reset();
+  if (framework::PluginLibrariesStayLoaded()) {
+    ctx.Skip(kCheckUnloads, "RSOI_KEEP_PLUGINS_LOADED is set: libraries stay loaded for a leak checker");
+    return;
+  }
   void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_NOLOAD);
   if (handle == nullptr) {
     ctx.Add(kCheckUnloads, Outcome::kPass, "unloaded once its last instance and handle were released");
