@@ -10,6 +10,10 @@
 //   WireCheck/Wrench, WireCheck/Cloud  the received-CDR check every DDS reader makes (XCDR2)
 //                                      vs  Normalize/Wrench, Normalize/Cloud (Cyclone's own
 //                                      dds_stream_normalize of the same bytes, done on receipt)
+//   ReadPrepared/Cloud   a DDS reader's deserialisation of a received 100k-point cloud: the check
+//                        with its counts, then Cyclone's read straight into a fresh payload
+//                        vs  ReadThroughStruct/Cloud (Cyclone's read into the reader's warm
+//                        generated struct, then FromWire into a fresh payload: one more copy)
 // Run: build/tests/bench/rsoi_describe_bench [--benchmark_filter=Wire]
 #include <benchmark/benchmark.h>
 #include <dds/dds.h>
@@ -332,6 +336,51 @@ void BM_NormalizeCloud(benchmark::State& state) {
   Normalize(state, "rsoi.msg.PointCloud", Xcdr2("rsoi.msg.PointCloud", MakeCloud(kCloud)));
 }
 BENCHMARK(BM_NormalizeCloud)->Name("Normalize/Cloud");
+
+void BM_ReadThroughStructCloud(benchmark::State& state) {
+  const auto* t = FindWireType("rsoi.msg.PointCloud", 1);
+  const std::vector<unsigned char> bytes = Xcdr2("rsoi.msg.PointCloud", MakeCloud(kCloud));
+  const auto size = static_cast<std::uint32_t>(bytes.size());
+  rsoi_dds_PointCloud wire{};
+  msg::PointCloud back;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(framework::dds::WireSampleProblem(t->descriptor->m_ops, bytes.data(), size, 2));
+    back.data.reset();  // the reader's previous sample gone (warm pages for the new)
+    dds_istream_t is;
+    dds_istream_init(&is, size, bytes.data(), 2);
+    dds_stream_read(&is, reinterpret_cast<char*>(&wire), t->descriptor->m_ops);
+    dds_istream_fini(&is);
+    t->FromWire(&wire, &back);
+    benchmark::DoNotOptimize(back.data.get());
+  }
+  dds_stream_free_sample(&wire, t->descriptor->m_ops);
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * bytes.size()));
+}
+BENCHMARK(BM_ReadThroughStructCloud)->Name("ReadThroughStruct/Cloud");
+
+void BM_ReadPreparedCloud(benchmark::State& state) {
+  const auto* t = FindWireType("rsoi.msg.PointCloud", 1);
+  const std::vector<unsigned char> bytes = Xcdr2("rsoi.msg.PointCloud", MakeCloud(kCloud));
+  const auto size = static_cast<std::uint32_t>(bytes.size());
+  rsoi_dds_PointCloud wire{};
+  framework::dds::SequenceCounts counts;
+  msg::PointCloud back;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(framework::dds::WireSampleProblem(t->descriptor->m_ops, bytes.data(), size, 2, &counts));
+    back.data.reset();
+    t->PrepareRead(&wire, &back, counts);
+    dds_istream_t is;
+    dds_istream_init(&is, size, bytes.data(), 2);
+    dds_stream_read(&is, reinterpret_cast<char*>(&wire), t->descriptor->m_ops);
+    dds_istream_fini(&is);
+    t->FromPreparedWire(&wire, &back);
+    t->FinishRead(&wire);
+    benchmark::DoNotOptimize(back.data.get());
+  }
+  dds_stream_free_sample(&wire, t->descriptor->m_ops);
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * bytes.size()));
+}
+BENCHMARK(BM_ReadPreparedCloud)->Name("ReadPrepared/Cloud");
 
 }  // namespace
 

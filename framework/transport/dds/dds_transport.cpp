@@ -198,10 +198,11 @@ class DdsReader final : public RemoteReader {
   /// Moves the next valid sample (the newest, for `latest`) into pending_; skips the
   /// instance-state notifications DDS delivers when a writer goes away. Takes the serialized
   /// sample (dds_takecdr) and checks it with WireSampleProblem before Cyclone deserialises it
-  /// (Debian's Cyclone would read past a hostile XCDR2 sample's end: wire_check.hpp). Then into
-  /// wire_, not a loan: Cyclone frees a loan's strings and sequences when it is returned, and so
-  /// allocated them afresh on every take; into our own struct it reuses them (no allocation once
-  /// warm).
+  /// (Debian's Cyclone would read past a hostile XCDR2 sample's end: wire_check.hpp). Then
+  /// Cyclone deserialises it once, its flat sequences (a cloud's points, an image's pixels)
+  /// straight into pending_'s storage and the rest into wire_, not a loan: Cyclone frees a loan's
+  /// strings and sequences when it is returned, and so allocated them afresh on every take; into
+  /// our own struct it reuses them (no allocation once warm).
   bool Fetch() {
     PollLiveliness();
     while (!has_pending_ || latest_) {
@@ -209,12 +210,16 @@ class DdsReader final : public RemoteReader {
       dds_sample_info_t si;
       const dds_return_t n = dds_takecdr(reader_, &sd, 1, &si, DDS_ANY_STATE);
       if (n <= 0) break;
-      const bool valid = si.valid_data && Deserialise(sd);
+      if (!si.valid_data || !Checked(sd)) {
+        ddsi_serdata_unref(sd);
+        continue;
+      }
+      if (has_pending_) lost_.fetch_add(1, std::memory_order_relaxed);  // latest: replaced unread
+      const bool read = Deserialise(sd);
       ddsi_serdata_unref(sd);
-      if (valid) {
+      has_pending_ = false;  // pending_ holds the new sample, or part of it
+      if (read) {
         CountGap(si.publication_handle, type_.WriterSeq(wire_.get()));
-        if (has_pending_) lost_.fetch_add(1, std::memory_order_relaxed);  // latest: replaced unread
-        type_.FromWire(wire_.get(), pending_);
         // Within the received-sample limits (an image whose pixels fit its size, a cloud within
         // kMaxCloudPoints with consistent per-point arrays), or dropped and counted.
         if (std::string why = ReceivedSampleProblem(*type_.ops, pending_); !why.empty()) {
@@ -229,19 +234,28 @@ class DdsReader final : public RemoteReader {
     return has_pending_;
   }
 
-  /// Into wire_ when its CDR stays within what arrived; otherwise dropped and counted.
-  bool Deserialise(ddsi_serdata* sd) {
+  /// Whether the sample's CDR stays within what arrived (counts_ then says where its sequences
+  /// are and how long); otherwise dropped and counted.
+  bool Checked(ddsi_serdata* sd) {
     const std::uint32_t size = ddsi_serdata_size(sd);
     ddsrt_iovec_t ref{};
     ddsi_serdata* held = ddsi_serdata_to_ser_ref(sd, 0, size, &ref);
-    const char* why =
-        dds::SerializedSampleProblem(type_.descriptor->m_ops, static_cast<const unsigned char*>(ref.iov_base), size);
+    const char* why = dds::SerializedSampleProblem(type_.descriptor->m_ops,
+                                                   static_cast<const unsigned char*>(ref.iov_base), size, &counts_);
     ddsi_serdata_to_ser_unref(held, &ref);
-    if (why != nullptr) {
-      if (rejected_.fetch_add(1) == 0) spdlog::warn("dds topic '{}': a sample was dropped: {}", topic_, why);
-      return false;
-    }
-    return ddsi_serdata_to_sample(sd, wire_.get(), nullptr, nullptr);
+    if (why == nullptr) return true;
+    if (rejected_.fetch_add(1) == 0) spdlog::warn("dds topic '{}': a sample was dropped: {}", topic_, why);
+    return false;
+  }
+
+  /// A checked sample into pending_: its sequences straight into pending_'s own storage, sized
+  /// from the check's counts (WireType::PrepareRead), the rest through wire_.
+  bool Deserialise(ddsi_serdata* sd) {
+    type_.PrepareRead(wire_.get(), pending_, counts_);
+    const bool read = ddsi_serdata_to_sample(sd, wire_.get(), nullptr, nullptr);
+    if (read) type_.FromPreparedWire(wire_.get(), pending_);
+    type_.FinishRead(wire_.get());
+    return read;
   }
 
   /// Counts the samples a writer numbered between its last one taken here and this one. A
@@ -273,7 +287,8 @@ class DdsReader final : public RemoteReader {
 
   dds_entity_t reader_;
   const WireType& type_;
-  WireSample wire_;  // zeroed; Cyclone grows its strings and sequences as samples need
+  WireSample wire_;             // zeroed; Cyclone grows its strings (and sequences not prepared) as samples need
+  dds::SequenceCounts counts_;  // of the sample being read
   std::string topic_;
   const bool latest_;
   void* pending_;

@@ -44,7 +44,8 @@ std::uint32_t PrimitiveSize(std::uint32_t subtype) {
 // libddsc the thread sanitizer cannot see (the same hand-over dds_take makes inside it).
 class Walk {
  public:
-  Walk(const unsigned char* data, std::uint32_t size, bool xcdr2) : data_(data), size_(size), xcdr2_(xcdr2) {}
+  Walk(const unsigned char* data, std::uint32_t size, bool xcdr2, SequenceCounts* counts)
+      : data_(data), size_(size), xcdr2_(xcdr2), counts_(counts) {}
 
   const char* problem() const { return problem_; }
 
@@ -157,6 +158,10 @@ class Walk {
         } else if (n > 0 && !Primitives(subtype, n)) {
           return nullptr;
         }
+        if (counts_ != nullptr && subtype != DDS_OP_VAL_BLN && IsPrimitive(subtype) &&
+            counts_->size < SequenceCounts::kCapacity) {
+          counts_->entries[counts_->size++] = {static_cast<std::uint32_t>(base_ + ops[1]), n, PrimitiveSize(subtype)};
+        }
         break;
       case DDS_OP_VAL_ARR:  // primitive elements: no DHEADER, the count is the type's
         if (!Primitives(subtype, ops[2])) return nullptr;
@@ -164,7 +169,11 @@ class Walk {
       case DDS_OP_VAL_EXT: {
         const std::uint32_t* sub = ops + DDS_OP_ADR_JSR(ops[2]);
         if ((insn & DDS_OP_FLAG_BASE) != 0 && sub[0] == DDS_OP_DLC) ++sub;
-        if (Struct(sub) == nullptr) return nullptr;
+        const std::uint64_t outer = base_;  // the nested struct's members are placed from its start
+        base_ += ops[1];
+        const bool ok = Struct(sub) != nullptr;
+        base_ = outer;
+        if (!ok) return nullptr;
         break;
       }
       default:  // BLN, 1BY, 2BY, 4BY, 8BY
@@ -223,27 +232,31 @@ class Walk {
   std::uint64_t size_;
   std::uint64_t pos_ = 0;  // 64 bits: a position past the end is compared, never wrapped
   bool xcdr2_;
+  SequenceCounts* counts_;
+  std::uint64_t base_ = 0;  // the offset in the generated struct of the struct being read
   const char* problem_ = nullptr;
 };
 
 }  // namespace
 
 const char* WireSampleProblem(const std::uint32_t* ops, const unsigned char* data, std::uint32_t size,
-                              std::uint32_t xcdr_version) noexcept {
-  Walk walk(data, size, xcdr_version == 2);
+                              std::uint32_t xcdr_version, SequenceCounts* counts) noexcept {
+  if (counts != nullptr) counts->size = 0;
+  Walk walk(data, size, xcdr_version == 2, counts);
   if (walk.Struct(ops) == nullptr) return walk.problem() != nullptr ? walk.problem() : kPastTheEnd;
   return nullptr;
 }
 
 __attribute__((no_sanitize("thread"))) const char* SerializedSampleProblem(const std::uint32_t* ops,
                                                                            const unsigned char* sample,
-                                                                           std::uint32_t size) noexcept {
+                                                                           std::uint32_t size,
+                                                                           SequenceCounts* counts) noexcept {
   if (size < 4) return "it is shorter than its encapsulation header";
   std::uint16_t id = 0;  // the encapsulation identifier, in this machine's order (as Cyclone keeps it)
   std::memcpy(&id, sample, sizeof id);
   const std::uint32_t version = ddsi_sertype_enc_id_xcdr_version(id);
   if (version != 1 && version != 2) return "its encapsulation is neither XCDR1 nor XCDR2";
-  return WireSampleProblem(ops, sample + 4, size - 4, version);
+  return WireSampleProblem(ops, sample + 4, size - 4, version, counts);
 }
 
 }  // namespace rsoi::framework::dds

@@ -225,7 +225,7 @@ void Write(const std::vector<WireStep>& steps, const char* sdk, std::byte* wire,
   }
 }
 
-void Read(const std::vector<WireStep>& steps, char* sdk, const std::byte* wire) {
+void Read(const std::vector<WireStep>& steps, char* sdk, const std::byte* wire, bool prepared) {
   for (const WireStep& st : steps) {
     char* to = sdk + st.sdk;
     const std::byte* from = wire + st.wire;
@@ -255,8 +255,9 @@ void Read(const std::vector<WireStep>& steps, char* sdk, const std::byte* wire) 
         // A flat run of scalars; a trailing partial element (a malformed peer) is dropped.
         const Desc& e = *st.desc->element;
         const std::size_t n = seq.length / e.flat_count;
-        st.desc->resize(to, n);
-        if (n > 0) std::memcpy(st.desc->element_at(to, 0), seq.buffer, n * e.size);
+        st.desc->resize(to, n);  // prepared: the size Cyclone filled or less, never a reallocation
+        void* elements = n > 0 ? st.desc->element_at(to, 0) : nullptr;
+        if (n > 0 && elements != seq.buffer) std::memcpy(elements, seq.buffer, n * e.size);
         break;
       }
       case WireStep::kStringSequence: {
@@ -270,9 +271,44 @@ void Read(const std::vector<WireStep>& steps, char* sdk, const std::byte* wire) 
         break;
       }
       case WireStep::kPayload:
-        Read(st.steps, static_cast<char*>(st.desc->reset(to)), wire);
+        // Prepared: PrepareRead made the payload fresh and it is this reader's alone.
+        Read(st.steps, static_cast<char*>(prepared ? Mut(st.desc->pointee(to)) : st.desc->reset(to)), wire, prepared);
         break;
     }
+  }
+}
+
+void Prepare(const std::vector<WireStep>& steps, char* sdk, std::byte* wire, const SequenceCounts& counts) {
+  for (const WireStep& st : steps) {
+    char* to = sdk + st.sdk;
+    if (st.code == WireStep::kPayload) {
+      Prepare(st.steps, static_cast<char*>(st.desc->reset(to)), wire, counts);
+      continue;
+    }
+    if (st.code != WireStep::kSequence) continue;
+    const SequenceCounts::Entry* c = counts.Find(st.wire);
+    const Desc& e = *st.desc->element;
+    if (c == nullptr || c->element_size * e.flat_count != e.size || c->count % e.flat_count != 0) continue;
+    Sequence seq;
+    std::memcpy(&seq, wire + st.wire, sizeof seq);
+    if (seq.release && seq.buffer != nullptr) dds_free(seq.buffer);  // Cyclone's from an earlier sample
+    const std::size_t n = c->count / e.flat_count;
+    st.desc->resize(to, n);
+    // maximum = the count: Cyclone fills the buffer as it is, and never frees or grows it.
+    seq = Sequence{c->count, 0, n > 0 ? st.desc->element_at(to, 0) : nullptr, false};
+    std::memcpy(wire + st.wire, &seq, sizeof seq);
+  }
+}
+
+void Unhook(const std::vector<WireStep>& steps, std::byte* wire) {
+  for (const WireStep& st : steps) {
+    if (st.code == WireStep::kPayload) Unhook(st.steps, wire);
+    if (st.code != WireStep::kSequence) continue;
+    Sequence seq;
+    std::memcpy(&seq, wire + st.wire, sizeof seq);
+    if (seq.release) continue;  // Cyclone's own buffer: kept for the next sample
+    seq = Sequence{0, 0, nullptr, false};
+    std::memcpy(wire + st.wire, &seq, sizeof seq);
   }
 }
 
@@ -324,8 +360,18 @@ void WireType::ToWire(const void* sdk, void* wire, WriteScratch& scratch) const 
 }
 
 void WireType::FromWire(const void* wire, void* sdk) const {
-  Read(steps, static_cast<char*>(sdk), static_cast<const std::byte*>(wire));
+  Read(steps, static_cast<char*>(sdk), static_cast<const std::byte*>(wire), false);
 }
+
+void WireType::PrepareRead(void* wire, void* sdk, const SequenceCounts& counts) const {
+  Prepare(steps, static_cast<char*>(sdk), static_cast<std::byte*>(wire), counts);
+}
+
+void WireType::FromPreparedWire(const void* wire, void* sdk) const {
+  Read(steps, static_cast<char*>(sdk), static_cast<const std::byte*>(wire), true);
+}
+
+void WireType::FinishRead(void* wire) const { Unhook(steps, static_cast<std::byte*>(wire)); }
 
 void WireType::SetWriterSeq(void* wire, std::uint64_t seq) const {
   if (writer_seq_at != kNoWriterSeq) std::memcpy(static_cast<std::byte*>(wire) + writer_seq_at, &seq, sizeof seq);

@@ -22,6 +22,7 @@
 #include <dds/dds.h>
 
 #include "rsoi/type.hpp"
+#include "transport/dds/wire_check.hpp"
 
 namespace rsoi::framework::dds {
 
@@ -61,6 +62,20 @@ struct WireType {
   void ToWire(const void* sdk, void* wire, WriteScratch& scratch) const;
   /// Copies a received struct into an SDK value (shared payloads are fresh afterwards).
   void FromWire(const void* wire, void* sdk) const;
+
+  /// Reading a received sample without the copy between the generated struct and the SDK
+  /// value, in three steps around Cyclone's deserialisation (ddsi_serdata_to_sample):
+  /// PrepareRead makes `sdk`'s shared payloads fresh, sizes each of its flat sequences that
+  /// `counts` (the wire check of the same sample) found to the count received, and points the
+  /// generated struct's sequence at that storage (not Cyclone's to free), so that Cyclone's
+  /// deserialiser writes the elements straight into the SDK value; FromPreparedWire then copies
+  /// the rest (scalars, strings, and any sequence not prepared); FinishRead unhooks the borrowed
+  /// storage from the generated struct. A sequence whose count is not a whole number of elements
+  /// (a malformed peer) is not prepared: it is read into Cyclone's buffer and its trailing partial
+  /// element dropped, as FromWire does.
+  void PrepareRead(void* wire, void* sdk, const SequenceCounts& counts) const;
+  void FromPreparedWire(const void* wire, void* sdk) const;
+  void FinishRead(void* wire) const;
   /// Sets / reads the writer's sample number (no-ops / 0 without a top-level header).
   void SetWriterSeq(void* wire, std::uint64_t seq) const;
   std::uint64_t WriterSeq(const void* wire) const;
