@@ -2,10 +2,11 @@
 // Cyclone's own CDR normalisation (dds_stream_normalize_data: lengths, sequence counts against
 // the payload, byte order, XCDR1/XCDR2 headers), RSOI's check of the reads Cyclone will make
 // (WireSampleProblem: Debian's Cyclone 0.10.2 reads past some XCDR2 samples its normaliser
-// accepts, and aborts on others; transport/dds/wire_check.hpp), Cyclone's deserialisation into
-// the idlc-generated struct (dds_stream_read), then WireType::FromWire into the SDK value and the
-// received-sample limits (image dimensions and stride, cloud points and per-point arrays). The
-// first byte picks the wire type; bit 0 of the second byte the byte order, bit 1 XCDR2; the rest
+// accepts, and aborts on others; transport/dds/wire_check.hpp), the reader's prepared read
+// (WireType::PrepareRead: the SDK value's arrays sized from the check's counts and lent to the
+// generated struct), Cyclone's deserialisation (dds_stream_read), WireType::FromPreparedWire and
+// FinishRead into the SDK value, then the received-sample limits (image dimensions and stride, cloud points and
+// per-point arrays). The first byte picks the wire type; bit 0 of the second byte the byte order, bit 1 XCDR2; the rest
 // is the sample's CDR body. A sample Cyclone or the check refuses never reaches the read, as on a
 // live reader; one that reaches it must be read within its bytes (checked, not only by ASan).
 #include <cstdlib>
@@ -37,18 +38,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       nullptr) {
     return 0;
   }
+  rsoi::framework::dds::SequenceCounts counts;
   if (rsoi::framework::dds::WireSampleProblem(t.descriptor->m_ops, reinterpret_cast<const unsigned char*>(bytes),
-                                              static_cast<std::uint32_t>(n), xcdr) != nullptr) {
+                                              static_cast<std::uint32_t>(n), xcdr, &counts) != nullptr) {
     return 0;
   }
   void* wire = std::calloc(1, t.descriptor->m_size);
+  const std::unique_ptr<void, void (*)(void*) noexcept> value(t.ops->create(), t.ops->destroy);
+  t.PrepareRead(wire, value.get(), counts);
   dds_istream_t is;
   dds_istream_init(&is, static_cast<std::uint32_t>(n), bytes, xcdr);
   dds_stream_read(&is, static_cast<char*>(wire), t.descriptor->m_ops);
   if (is.m_index > n) std::abort();  // read past the sample: the check let through what it must not
   dds_istream_fini(&is);
-  const std::unique_ptr<void, void (*)(void*) noexcept> value(t.ops->create(), t.ops->destroy);
-  t.FromWire(wire, value.get());
+  t.FromPreparedWire(wire, value.get());
+  t.FinishRead(wire);
   dds_stream_free_sample(wire, t.descriptor->m_ops);
   std::free(wire);
   (void)rsoi::framework::ReceivedSampleProblem(*t.ops, value.get());
