@@ -17,6 +17,9 @@
 #              (CAP_NET_ADMIN). One-way times still compare steady-clock stamps of two processes:
 #              network namespaces share the host's clock;
 #   --both     loopback, then the namespaces, in the same run, and their ratio.
+# After the full bench each site also runs $RSOI_CLOUD_ROUNDS (5) rounds that alternate ddsperf
+# and the bench's cloud one way, and prints each round's ratio and their median: the cloud figure
+# to quote on a loaded machine.
 # Both sides run under the same Cyclone configuration: RSOI's defaults
 # (framework/transport/dds/cyclonedds_rsoi.xml, which the transport applies itself) followed by
 # the site's configuration. On loopback ddsperf is also run under CYCLONEDDS_URI alone (Cyclone's
@@ -32,6 +35,8 @@ case ${1:-} in
   -*) echo "usage: $0 [--netns | --both] [BUILD_DIR]" >&2; exit 2 ;;
 esac
 build=${1:-build}
+# Alternating cloud rounds per site (below): RSOI_CLOUD_ROUNDS (default 5).
+rounds=${RSOI_CLOUD_ROUNDS:-5}
 bench="$build/tests/bench/rsoi_dds_bench"
 [ -x "$bench" ] || { echo "build rsoi_dds_bench first (cmake --build $build --target rsoi_dds_bench)" >&2; exit 2; }
 bench=$(cd "$(dirname "$bench")" && pwd)/rsoi_dds_bench
@@ -93,9 +98,10 @@ on() {  # SIDE EXTRA COMMAND...
   fi
 }
 
-# ddsperf ping/pong (waitset at both ends) of SIZE bytes for 10 s on DOMAIN, under PREFIX (RSOI's
+# ddsperf ping/pong (waitset at both ends) of SIZE bytes for $ping_secs s (10) on DOMAIN, under PREFIX (RSOI's
 # defaults or nothing) + the site's configuration + the side's security configuration SEC
 # ("" or a file name with %s for the side): OUT gets the ping's output.
+ping_secs=10
 ddsperf_pingpong() {  # PREFIX SIZE DOMAIN SEC OUT
   sec_ping= sec_pong=
   if [ -n "$4" ]; then
@@ -106,17 +112,19 @@ ddsperf_pingpong() {  # PREFIX SIZE DOMAIN SEC OUT
   prefix_uri() { if [ -n "$1" ]; then printf '%s,' "$1"; fi; }
   if [ "$site" = netns ]; then
     ip netns exec "$ns_pong" env CYCLONEDDS_URI="$(prefix_uri "$1")file://$tmp/pong_veth.xml$sec_pong" \
-      ddsperf -D 12 -i "$3" pong waitset >"$tmp/pong.txt" 2>&1 &
+      ddsperf -D $((ping_secs + 2)) -i "$3" pong waitset >"$tmp/pong.txt" 2>&1 &
   else
-    env CYCLONEDDS_URI="$(prefix_uri "$1")$loopback_uri$sec_pong" ddsperf -D 12 -i "$3" pong waitset >"$tmp/pong.txt" 2>&1 &
+    env CYCLONEDDS_URI="$(prefix_uri "$1")$loopback_uri$sec_pong" ddsperf -D $((ping_secs + 2)) -i "$3" pong waitset \
+      >"$tmp/pong.txt" 2>&1 &
   fi
   pong=$!
   sleep 0.5
   if [ "$site" = netns ]; then
     ip netns exec "$ns_ping" env CYCLONEDDS_URI="$(prefix_uri "$1")file://$tmp/ping_veth.xml$sec_ping" \
-      ddsperf -D 10 -i "$3" ping size "$2" waitset >"$5" 2>&1 || true
+      ddsperf -D "$ping_secs" -i "$3" ping size "$2" waitset >"$5" 2>&1 || true
   else
-    env CYCLONEDDS_URI="$(prefix_uri "$1")$loopback_uri$sec_ping" ddsperf -D 10 -i "$3" ping size "$2" waitset >"$5" 2>&1 || true
+    env CYCLONEDDS_URI="$(prefix_uri "$1")$loopback_uri$sec_ping" ddsperf -D "$ping_secs" -i "$3" ping size "$2" waitset \
+      >"$5" 2>&1 || true
   fi
   kill $pong 2>/dev/null || true
   wait $pong 2>/dev/null || true
@@ -193,6 +201,19 @@ for site in $sites; do
     echo "$0: rsoi_dds_bench failed ($site)" >&2
     exit 1
   fi
+  # The cloud once more, in rounds that alternate ddsperf (4 s) and the bench's two cloud one ways
+  # (200 clouds each): the load of a shared machine moves within a minute, so the ratio of each
+  # round (neighbours in time) is the figure, and the median over the rounds the one to quote.
+  ping_secs=4
+  i=1
+  while [ $i -le "$rounds" ]; do
+    ddsperf_pingpong "$rsoi_xml" $cloud 98 "" "$out/round_$i.txt"
+    on ping "" env RSOI_BENCH_PEER_PREFIX="$peer_prefix" "$bench" --benchmark_filter='^DdsCloudOneWay/100000/' \
+      --benchmark_format=json --benchmark_out="$out/round_$i.json" --benchmark_out_format=json >"$out/round.log" 2>&1 ||
+      { cat "$out/round.log" >&2; exit 1; }
+    i=$((i + 1))
+  done
+  ping_secs=10
 done
 cat /proc/loadavg >"$tmp/load_end"
 
@@ -315,6 +336,26 @@ for site in sites:
     if b:
         print(f"  8 000-point cloud (280 kB), rsoi one way: {b[0] / 1e3:.2f} / {b[1] / 1e3:.2f} ms" +
               (f", secured {s[0] / 1e3:.2f} / {s[1] / 1e3:.2f} ms" if s else ""))
+    # The alternating rounds: each round's ddsperf half round trip and our two one ways, p50.
+    per = []
+    i = 1
+    while os.path.exists(f"{tmp}/{site}/round_{i}.json"):
+        d = ddsperf(site, f"round_{i}.txt")
+        r = {b["name"]: b["p50_us"] for b in json.load(open(f"{tmp}/{site}/round_{i}.json"))["benchmarks"]
+             if "p50_us" in b}
+        th = r.get("DdsCloudOneWay/100000/0/iterations:200/manual_time")
+        il = r.get("DdsCloudOneWay/100000/1/iterations:200/manual_time")
+        if d and th and il:
+            per.append((d[0] / 2e3, th / 1e3, il / 1e3))
+        i += 1
+    if per:
+        print(f"  100 000-point cloud in {len(per)} alternating rounds, p50 (ms): ddsperf round trip / 2,"
+              f" rsoi publisher thread, rsoi inline, and their ratios")
+        for n, (d, th, il) in enumerate(per, 1):
+            print(f"    round {n}: {d:6.2f} {th:6.2f} {il:6.2f}    {th / d:5.2f} {il / d:5.2f}")
+        med = lambda xs: sorted(xs)[len(xs) // 2]
+        print(f"    median of the rounds' ratios: publisher thread {med([t / d for d, t, _ in per]):.2f},"
+              f" inline {med([i / d for d, _, i in per]):.2f}")
 if len(sites) == 2:
     print()
     print("== across the namespaces / on loopback, p50 p99 (the same run) ==")
