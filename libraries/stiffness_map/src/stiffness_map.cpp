@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <utility>
 
 #include <opencv2/imgproc.hpp>
 
@@ -172,6 +174,82 @@ cv::Mat RenderMap(const Accumulator& acc, const Style& style, int scale, const s
   cv::rectangle(canvas, cv::Rect(margin - 1, margin - 1, big.cols + 2, big.rows + 2), cv::Scalar(120, 120, 120), 1);
   DrawColourBar(canvas, cv::Rect(big.cols + 2 * margin, margin, bar_w, big.rows), style, units);
   return canvas;
+}
+
+}  // namespace rsoi::stiffness_map
+
+namespace rsoi::stiffness_map {
+
+cv::Mat InterpolateLinear(const std::vector<Sample>& samples, int width, int height) {
+  cv::Mat out(std::max(height, 0), std::max(width, 0), CV_32FC2, cv::Scalar(0.0f, 0.0f));
+  // Distinct points (closer than 1e-3 cells: one point, the mean of their values).
+  std::vector<Sample> points;
+  std::vector<int> counts;
+  for (const Sample& s : samples) {
+    if (!std::isfinite(s.x) || !std::isfinite(s.y) || !std::isfinite(s.stiffness)) continue;
+    auto same = std::find_if(points.begin(), points.end(),
+                             [&](const Sample& p) { return std::hypot(p.x - s.x, p.y - s.y) < 1e-3; });
+    if (same == points.end()) {
+      points.push_back(s);
+      counts.push_back(1);
+    } else {
+      const auto i = static_cast<std::size_t>(same - points.begin());
+      same->stiffness = (same->stiffness * counts[i] + s.stiffness) / (counts[i] + 1);
+      ++counts[i];
+    }
+  }
+  if (points.size() < 3 || out.empty()) return out;
+  double x0 = points[0].x, x1 = x0, y0 = points[0].y, y1 = y0;
+  for (const Sample& p : points) {
+    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  }
+  // Subdiv2D works in float, in a rectangle that must hold every point: the samples' bounding
+  // box with a margin, in coordinates relative to its corner.
+  const double ox = x0 - 1.0;
+  const double oy = y0 - 1.0;
+  cv::Subdiv2D subdiv(
+      cv::Rect(0, 0, static_cast<int>(std::ceil(x1 - ox)) + 2, static_cast<int>(std::ceil(y1 - oy)) + 2));
+  std::map<std::pair<float, float>, double> value_of;  // Subdiv2D keeps the inserted points exactly
+  for (const Sample& p : points) {
+    const cv::Point2f q(static_cast<float>(p.x - ox), static_cast<float>(p.y - oy));
+    subdiv.insert(q);
+    value_of[{q.x, q.y}] = p.stiffness;
+  }
+  // The triangles between samples (getTriangleList leaves out those with an outer, virtual vertex).
+  std::vector<cv::Vec6f> triangles;
+  subdiv.getTriangleList(triangles);
+  for (const cv::Vec6f& t : triangles) {
+    cv::Point2d v[3];
+    double k[3];
+    bool known = true;
+    for (int i = 0; i < 3; ++i) {
+      const auto it = value_of.find({t[2 * i], t[2 * i + 1]});
+      known = known && it != value_of.end();
+      if (!known) break;
+      v[i] = cv::Point2d(t[2 * i] + ox, t[2 * i + 1] + oy);
+      k[i] = it->second;
+    }
+    if (!known) continue;
+    const double area = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[2].x - v[0].x) * (v[1].y - v[0].y);
+    if (!(std::abs(area) > 1e-9)) continue;
+    const int cx0 = std::max(0, static_cast<int>(std::ceil(std::min({v[0].x, v[1].x, v[2].x}) - 1e-9)));
+    const int cx1 = std::min(out.cols - 1, static_cast<int>(std::floor(std::max({v[0].x, v[1].x, v[2].x}) + 1e-9)));
+    const int cy0 = std::max(0, static_cast<int>(std::ceil(std::min({v[0].y, v[1].y, v[2].y}) - 1e-9)));
+    const int cy1 = std::min(out.rows - 1, static_cast<int>(std::floor(std::max({v[0].y, v[1].y, v[2].y}) + 1e-9)));
+    for (int y = cy0; y <= cy1; ++y) {
+      auto* row = out.ptr<cv::Vec2f>(y);
+      for (int x = cx0; x <= cx1; ++x) {
+        if (row[x][1] > 0.0f) continue;  // on an edge already filled by its neighbour: the same value
+        const double l1 = ((v[2].x - v[0].x) * (y - v[0].y) - (x - v[0].x) * (v[2].y - v[0].y)) / -area;
+        const double l2 = ((v[1].x - v[0].x) * (y - v[0].y) - (x - v[0].x) * (v[1].y - v[0].y)) / area;
+        const double l0 = 1.0 - l1 - l2;
+        const double eps = -1e-9;
+        if (l0 < eps || l1 < eps || l2 < eps) continue;
+        row[x] = cv::Vec2f(static_cast<float>(l0 * k[0] + l1 * k[1] + l2 * k[2]), 1.0f);
+      }
+    }
+  }
+  return out;
 }
 
 }  // namespace rsoi::stiffness_map

@@ -71,7 +71,11 @@ class StiffnessMapOverlay final : public rsoi::Component {
         map_values_(DeclareOutput<rsoi::msg::Image>("map_values",
                                                     {.units = "N/m^n, 1",
                                                      .doc = "Per texel of the region of interest: blended stiffness "
-                                                            "and summed saturation, 32FC2, row 0 = smallest y."})) {}
+                                                            "and summed saturation, 32FC2, row 0 = smallest y."})),
+        map_interpolated_(DeclareOutput<rsoi::msg::Image>(
+            "map_interpolated", {.units = "N/m^n, 1",
+                                 .doc = "Per texel as map_values: the palpations' piecewise-linear interpolant "
+                                        "over their Delaunay triangulation and 1 inside it, 32FC2."})) {}
 
  protected:
   rsoi::CallbackReturn OnConfigure(const rsoi::Config& config) override {
@@ -327,6 +331,21 @@ class StiffnessMapOverlay final : public rsoi::Component {
       }
     }
     map_values_.Write(values);
+    if (map_interpolated_.connected()) {
+      // The same palpations, interpolated so that each reads its own value at its point and the
+      // map varies linearly between them (the display's blend mixes every palpation with its
+      // neighbours over the disc, which flattens a lump no palpation hits centrally).
+      std::vector<sm::Sample> samples;
+      samples.reserve(finished_.size());
+      for (const Palpation& p : finished_) {
+        const sm::Splat s = MapSplat(p);
+        samples.push_back({s.x, s.y, s.stiffness});
+      }
+      const cv::Mat linear = sm::InterpolateLinear(samples, map_acc_->width(), map_acc_->height());
+      rsoi::msg::Image interpolated = NewImage(header, linear.cols, linear.rows, "32FC2", 8, &view);
+      linear.copyTo(view);
+      map_interpolated_.Write(interpolated);
+    }
   }
 
   rsoi::InputPort<rsoi::msg::TissueEstimate>& estimate_;
@@ -338,6 +357,7 @@ class StiffnessMapOverlay final : public rsoi::Component {
   rsoi::OutputPort<rsoi::msg::Image>& overlay_right_;
   rsoi::OutputPort<rsoi::msg::Image>& map_;
   rsoi::OutputPort<rsoi::msg::Image>& map_values_;
+  rsoi::OutputPort<rsoi::msg::Image>& map_interpolated_;
 
   sm::Style style_;
   bool adaptive_ = false;

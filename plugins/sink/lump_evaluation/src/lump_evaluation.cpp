@@ -29,6 +29,15 @@ struct Row {
   std::size_t detected = 0;
 };
 
+// One map segmented over the threshold sweep, at its best threshold (with the truth), at the
+// fixed threshold and at the map's own half maximum (both without).
+struct Segmentation {
+  std::vector<Row> rows;
+  std::size_t best = 0;
+  std::optional<Row> fixed;
+  std::optional<Row> half_maximum;
+};
+
 std::string Num(const std::optional<double>& v) {
   if (!v) return "null";
   char b[40];
@@ -42,6 +51,10 @@ class LumpEvaluation final : public rsoi::Component {
       : map_values_(DeclareInput<rsoi::msg::Image>(
             "map_values",
             {.units = "N/m^n, 1", .doc = "The stiffness map's texels (stiffness_map.map_values, 32FC2)."})),
+        map_interpolated_(DeclareInput<rsoi::msg::Image>(
+            "map_interpolated", {.units = "N/m^n, 1",
+                                 .doc = "The palpations interpolated linearly (stiffness_map.map_interpolated, 32FC2).",
+                                 .required = false})),
         local_to_robot_(DeclareInput<rsoi::msg::Transform>(
             "local_to_robot",
             {.units = "m", .doc = "Pose of the map's local frame in the robot frame.", .required = false})),
@@ -64,6 +77,13 @@ class LumpEvaluation final : public rsoi::Component {
     sample_depth_ = config.Get<double>("sample_depth_m", phantom_->lump_depth());
     level_ = config.Get<double>("lump_fraction_level");
     coverage_ = config.Get<double>("min_coverage");
+    const std::string segmentation = config.Get<std::string>("segmentation");
+    if (segmentation == "interpolated" && !map_interpolated_.connected()) {
+      config.Fail("segmentation",
+                  "\"interpolated\" segments the map_interpolated input, which is not connected (connect "
+                  "stiffness_map.map_interpolated, or choose \"blend\")");
+    }
+    interpolated_ = segmentation == "interpolated" || (segmentation == "auto" && map_interpolated_.connected());
     const std::vector<double> roi = config.Get<std::vector<double>>("roi_m");
     if (roi.size() != 4 || !(roi[2] > roi[0]) || !(roi[3] > roi[1])) {
       config.Fail("roi_m", "expected [x_min, y_min, x_max, y_max] with x_max > x_min and y_max > y_min");
@@ -93,6 +113,7 @@ class LumpEvaluation final : public rsoi::Component {
 
   rsoi::CallbackReturn OnActivate() override {
     last_.reset();
+    last_interpolated_.reset();
     palpations_ = 0;
     in_contact_ = false;
     scores_.Reset();
@@ -104,6 +125,9 @@ class LumpEvaluation final : public rsoi::Component {
 
   rsoi::StepResult OnStep() override {
     if (map_values_.Read() == rsoi::ReadStatus::kNew) last_ = map_values_.value();
+    if (map_interpolated_.connected() && map_interpolated_.Read() == rsoi::ReadStatus::kNew) {
+      last_interpolated_ = map_interpolated_.value();
+    }
     if (local_to_robot_.connected() && IsFresh(local_to_robot_.Read())) {
       const auto& t = local_to_robot_.value();
       if (t.translation.allFinite() && t.rotation.coeffs().allFinite() && t.rotation.norm() > 0.5) {
@@ -133,16 +157,16 @@ class LumpEvaluation final : public rsoi::Component {
       Log(rsoi::LogLevel::kWarn, "no stiffness map received: nothing evaluated");
       return rsoi::CallbackReturn::kSuccess;
     }
-    const rsoi::msg::Image& m = *last_;
-    if (m.encoding != "32FC2" || static_cast<int>(m.width) != cols_ || static_cast<int>(m.height) != rows_ ||
-        m.stride < 8 * m.width || m.data->size() < static_cast<std::size_t>(m.stride) * m.height) {
-      // Said loudly, but not thrown: deactivation must complete for the rest of the deployment.
-      Log(rsoi::LogLevel::kError, "map_values is " + std::to_string(m.width) + "x" + std::to_string(m.height) + " " +
-                                      m.encoding + ", expected " + std::to_string(cols_) + "x" + std::to_string(rows_) +
-                                      " 32FC2 (roi_m and texel_m must match the stiffness map's): nothing evaluated");
-      return rsoi::CallbackReturn::kSuccess;
+    // Said loudly, but not thrown: deactivation must complete for the rest of the deployment.
+    if (!Fits(*last_, "map_values")) return rsoi::CallbackReturn::kSuccess;
+    const rsoi::msg::Image* interpolated = nullptr;
+    if (last_interpolated_ && !last_interpolated_->empty()) {
+      if (!Fits(*last_interpolated_, "map_interpolated")) return rsoi::CallbackReturn::kSuccess;
+      interpolated = &*last_interpolated_;
+    } else if (interpolated_) {
+      Log(rsoi::LogLevel::kWarn, "no map_interpolated received: the blended map is segmented");
     }
-    Evaluate(m);
+    Evaluate(*last_, interpolated);
     return rsoi::CallbackReturn::kSuccess;
   }
 
@@ -157,71 +181,107 @@ class LumpEvaluation final : public rsoi::Component {
     return tool_.front().second;
   }
 
+  bool Fits(const rsoi::msg::Image& m, const std::string& port) {
+    if (m.encoding == "32FC2" && static_cast<int>(m.width) == cols_ && static_cast<int>(m.height) == rows_ &&
+        m.stride >= 8 * m.width && m.data->size() >= static_cast<std::size_t>(m.stride) * m.height) {
+      return true;
+    }
+    Log(rsoi::LogLevel::kError, port + " is " + std::to_string(m.width) + "x" + std::to_string(m.height) + " " +
+                                    m.encoding + ", expected " + std::to_string(cols_) + "x" + std::to_string(rows_) +
+                                    " 32FC2 (roi_m and texel_m must match the stiffness map's): nothing evaluated");
+    return false;
+  }
+
   // Phantom-frame (x, y) of texel (c, r): its centre in the local x-y plane, through the robot frame.
   Eigen::Vector2d TexelInPhantom(int c, int r) const {
     const Eigen::Vector3d local(roi_.x() + (c + 0.5) * texel_, roi_.y() + (r + 0.5) * texel_, 0.0);
     return (local_ * local - origin_).head<2>();
   }
 
-  void Evaluate(const rsoi::msg::Image& m) {
+  // Each texel's value where it can be detected, -inf where not: the blend where its summed
+  // saturation reaches min_coverage (it was palpated), the interpolant inside its triangulation.
+  std::vector<float> Detectable(const rsoi::msg::Image& m, bool interpolated) const {
     const cv::Mat values(rows_, cols_, CV_32FC2, const_cast<std::uint8_t*>(m.data->data()), m.stride);
+    std::vector<float> out;
+    out.reserve(static_cast<std::size_t>(rows_) * static_cast<std::size_t>(cols_));
+    for (int r = 0; r < rows_; ++r) {
+      for (int c = 0; c < cols_; ++c) {
+        const cv::Vec2f v = values.at<cv::Vec2f>(r, c);
+        const bool covered = interpolated ? v[1] > 0.0f : v[1] >= coverage_;
+        out.push_back(covered ? v[0] : -INFINITY);
+      }
+    }
+    return out;
+  }
+
+  void Evaluate(const rsoi::msg::Image& blend_map, const rsoi::msg::Image* interpolated_map) {
     std::vector<Eigen::Vector2d> where;
-    std::vector<float> stiffness;
     std::vector<char> lump;
     std::size_t lump_count = 0;
     for (int r = 0; r < rows_; ++r) {
       for (int c = 0; c < cols_; ++c) {
         const Eigen::Vector2d p = TexelInPhantom(c, r);
-        const cv::Vec2f v = values.at<cv::Vec2f>(r, c);
         const bool is_lump = phantom_->LumpFraction(p.x(), p.y(), sample_depth_) >= level_;
         lump_count += is_lump ? 1 : 0;
         where.push_back(p);
-        stiffness.push_back(v[1] >= coverage_ ? v[0] : -INFINITY);  // uncovered texels detect nothing
         lump.push_back(is_lump ? 1 : 0);
       }
     }
     const Eigen::Vector2d centre = phantom_->lump_center();
-    auto row_at = [&](double threshold) {
-      Row row;
-      row.threshold = threshold;
-      std::size_t a = 0;
-      Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-      for (std::size_t t = 0; t < stiffness.size(); ++t) {
-        if (!(stiffness[t] >= row.threshold)) continue;
-        ++row.detected;
-        a += static_cast<std::size_t>(lump[t]);
-        sum += where[t];
+    auto segment = [&](const std::vector<float>& stiffness) {
+      auto row_at = [&](double threshold) {
+        Row row;
+        row.threshold = threshold;
+        std::size_t a = 0;
+        Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+        for (std::size_t t = 0; t < stiffness.size(); ++t) {
+          if (!(stiffness[t] >= row.threshold)) continue;
+          ++row.detected;
+          a += static_cast<std::size_t>(lump[t]);
+          sum += where[t];
+        }
+        row.tpr = lump_count > 0 ? static_cast<double>(a) / static_cast<double>(lump_count) : 0.0;
+        row.ppv = row.detected > 0 ? static_cast<double>(a) / static_cast<double>(row.detected) : 0.0;
+        if (row.detected > 0) {
+          row.centroid = sum / static_cast<double>(row.detected);
+          row.centroid_error = (*row.centroid - centre).norm();
+        }
+        return row;
+      };
+      Segmentation s;
+      const int n = static_cast<int>(sweep_[2]);
+      for (int i = 0; i < n; ++i) s.rows.push_back(row_at(sweep_[0] + (sweep_[1] - sweep_[0]) * i / (n - 1)));
+      for (std::size_t i = 1; i < s.rows.size(); ++i) {
+        if (s.rows[i].tpr + s.rows[i].ppv > s.rows[s.best].tpr + s.rows[s.best].ppv) s.best = i;
       }
-      row.tpr = lump_count > 0 ? static_cast<double>(a) / static_cast<double>(lump_count) : 0.0;
-      row.ppv = row.detected > 0 ? static_cast<double>(a) / static_cast<double>(row.detected) : 0.0;
-      if (row.detected > 0) {
-        row.centroid = sum / static_cast<double>(row.detected);
-        row.centroid_error = (*row.centroid - centre).norm();
-      }
-      return row;
+      if (fixed_threshold_) s.fixed = row_at(*fixed_threshold_);
+      if (const std::optional<double> half = HalfMaximum(stiffness)) s.half_maximum = row_at(*half);
+      return s;
     };
-    std::vector<Row> rows;
-    const int n = static_cast<int>(sweep_[2]);
-    for (int i = 0; i < n; ++i) rows.push_back(row_at(sweep_[0] + (sweep_[1] - sweep_[0]) * i / (n - 1)));
-    std::size_t best = 0;
-    for (std::size_t i = 1; i < rows.size(); ++i) {
-      if (rows[i].tpr + rows[i].ppv > rows[best].tpr + rows[best].ppv) best = i;
-    }
-    const std::optional<Row> fixed = fixed_threshold_ ? std::optional<Row>(row_at(*fixed_threshold_)) : std::nullopt;
-    const std::optional<double> half = HalfMaximum(stiffness);
-    half_maximum_ = half ? std::optional<Row>(row_at(*half)) : std::nullopt;
-    WriteCsv(rows);
-    WritePlot(rows, best);
+    const Segmentation blend = segment(Detectable(blend_map, false));
+    const std::optional<Segmentation> interpolated =
+        interpolated_map ? std::optional<Segmentation>(segment(Detectable(*interpolated_map, true))) : std::nullopt;
+    const bool use_interpolated = interpolated_ && interpolated;
+    const Segmentation& chosen = use_interpolated ? *interpolated : blend;
+    const Row& best = chosen.rows[chosen.best];
+    WriteCsv(chosen.rows);
+    WritePlot(chosen.rows, chosen.best);
     scores_.WriteCsv(OutputPath(palpations_file_));
     scores_.WritePlot(OutputPath(convergence_plot_file_));
-    WriteMetrics(rows[best], fixed, lump_count, centre);
-    Log(rsoi::LogLevel::kInfo, "best threshold " + Num(rows[best].threshold) + ": TPR " + Num(rows[best].tpr) +
-                                   ", PPV " + Num(rows[best].ppv) + ", centroid error " +
-                                   Num(rows[best].centroid_error) + " m over " + std::to_string(palpations_) +
-                                   " palpations");
-    if (fixed) {
-      Log(rsoi::LogLevel::kInfo, "fixed threshold " + Num(fixed->threshold) + ": TPR " + Num(fixed->tpr) + ", PPV " +
-                                     Num(fixed->ppv) + ", centroid error " + Num(fixed->centroid_error) + " m");
+    WriteMetrics(use_interpolated ? "interpolated" : "blend", chosen, blend, interpolated, lump_count, centre);
+    const std::string what = use_interpolated ? "interpolated map" : "blended map";
+    Log(rsoi::LogLevel::kInfo, what + ": best threshold " + Num(best.threshold) + ": TPR " + Num(best.tpr) + ", PPV " +
+                                   Num(best.ppv) + ", centroid error " + Num(best.centroid_error) + " m over " +
+                                   std::to_string(palpations_) + " palpations");
+    if (chosen.half_maximum) {
+      const Row& h = *chosen.half_maximum;
+      Log(rsoi::LogLevel::kInfo, what + ": half maximum " + Num(h.threshold) + ": TPR " + Num(h.tpr) + ", PPV " +
+                                     Num(h.ppv) + ", centroid error " + Num(h.centroid_error) + " m");
+    }
+    if (chosen.fixed) {
+      const Row& f = *chosen.fixed;
+      Log(rsoi::LogLevel::kInfo, what + ": fixed threshold " + Num(f.threshold) + ": TPR " + Num(f.tpr) + ", PPV " +
+                                     Num(f.ppv) + ", centroid error " + Num(f.centroid_error) + " m");
     }
   }
 
@@ -295,8 +355,17 @@ class LumpEvaluation final : public rsoi::Component {
            ", \"lump_unsettled\": " + std::to_string(lump_unsettled) + "}";
   }
 
-  void WriteMetrics(const Row& best, const std::optional<Row>& fixed, std::size_t lump_texels,
+  static std::string RowJson(const std::optional<Row>& r) { return r ? RowJson(*r) : "null"; }
+
+  static std::string SegmentationJson(const Segmentation& s) {
+    return "{\"best\": " + RowJson(s.rows[s.best]) + ", \"fixed\": " + RowJson(s.fixed) +
+           ", \"half_maximum\": " + RowJson(s.half_maximum) + "}";
+  }
+
+  void WriteMetrics(const char* name, const Segmentation& chosen, const Segmentation& blend,
+                    const std::optional<Segmentation>& interpolated, std::size_t lump_texels,
                     const Eigen::Vector2d& centre) const {
+    const Row& best = chosen.rows[chosen.best];
     std::string path;
     std::FILE* f = Open(metrics_file_, &path);
     std::fprintf(
@@ -304,12 +373,14 @@ class LumpEvaluation final : public rsoi::Component {
         "{\n  \"tpr\": %.9g,\n  \"ppv\": %.9g,\n  \"centroid_error_m\": %s,\n  \"threshold\": %.9g,\n"
         "  \"palpations\": %llu,\n  \"lump_texels\": %zu,\n  \"detected_texels\": %zu,\n"
         "  \"texel_m\": %.9g,\n  \"lump_center_m\": [%.9g, %.9g],\n  \"detected_centroid_m\": %s,\n"
-        "  \"best\": %s,\n  \"fixed\": %s,\n  \"half_maximum\": %s,\n%s\n}\n",
+        "  \"segmentation\": \"%s\",\n  \"best\": %s,\n  \"fixed\": %s,\n  \"half_maximum\": %s,\n"
+        "  \"blend\": %s,\n  \"interpolated\": %s,\n%s\n}\n",
         best.tpr, best.ppv, Num(best.centroid_error).c_str(), best.threshold,
         static_cast<unsigned long long>(palpations_), lump_texels, best.detected, texel_, centre.x(), centre.y(),
-        best.centroid ? ("[" + Num(best.centroid->x()) + ", " + Num(best.centroid->y()) + "]").c_str() : "null",
-        RowJson(best).c_str(), fixed ? RowJson(*fixed).c_str() : "null",
-        half_maximum_ ? RowJson(*half_maximum_).c_str() : "null", PalpationJson().c_str());
+        best.centroid ? ("[" + Num(best.centroid->x()) + ", " + Num(best.centroid->y()) + "]").c_str() : "null", name,
+        RowJson(best).c_str(), RowJson(chosen.fixed).c_str(), RowJson(chosen.half_maximum).c_str(),
+        SegmentationJson(blend).c_str(), interpolated ? SegmentationJson(*interpolated).c_str() : "null",
+        PalpationJson().c_str());
     std::fclose(f);
   }
 
@@ -373,6 +444,7 @@ class LumpEvaluation final : public rsoi::Component {
   }
 
   rsoi::InputPort<rsoi::msg::Image>& map_values_;
+  rsoi::InputPort<rsoi::msg::Image>& map_interpolated_;
   rsoi::InputPort<rsoi::msg::Transform>& local_to_robot_;
   rsoi::InputPort<rsoi::msg::TissueEstimate>& estimate_;
   rsoi::InputPort<rsoi::msg::Pose>& tool_pose_;
@@ -392,12 +464,13 @@ class LumpEvaluation final : public rsoi::Component {
   std::string metrics_file_;
   std::string units_;
   std::optional<double> fixed_threshold_;
-  std::optional<Row> half_maximum_;
+  bool interpolated_ = false;  // segment map_interpolated (when one arrived) rather than the blend
   std::string palpations_file_;
   std::string convergence_plot_file_;
   rsoi::lump_evaluation::PalpationScores scores_;
 
   std::optional<rsoi::msg::Image> last_;
+  std::optional<rsoi::msg::Image> last_interpolated_;
   std::vector<std::pair<rsoi::TimeNs, Eigen::Vector3d>> tool_;
   Eigen::Isometry3d local_ = Eigen::Isometry3d::Identity();
   std::uint64_t palpations_ = 0;

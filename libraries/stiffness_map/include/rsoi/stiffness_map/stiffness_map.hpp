@@ -72,6 +72,22 @@ class Accumulator {
   cv::Rect touched_;
 };
 
+/// One palpated point in grid cells (as a Splat's x, y) and its stiffness.
+struct Sample {
+  double x = 0.0;
+  double y = 0.0;
+  double stiffness = 0.0;
+};
+
+/// The piecewise-linear interpolant of the samples over their Delaunay triangulation
+/// (cv::Subdiv2D), evaluated at the cell centres of a width x height grid: CV_32FC2, channel 0
+/// the interpolated stiffness, channel 1 1 inside the triangulation (the samples' convex hull),
+/// 0 (and stiffness 0) outside. Unlike the display's blend it honours the samples: at a palpated
+/// point it is that palpation's value, and between palpations it varies linearly, so a lump
+/// between palpations is not flattened by their neighbours. Samples closer than 1e-3 cells are
+/// merged (their mean); fewer than three distinct, or all collinear: nothing is inside.
+cv::Mat InterpolateLinear(const std::vector<Sample>& samples, int width, int height);
+
 struct Style {
   double k_min = 5000.0;
   double k_max = 9500.0;
