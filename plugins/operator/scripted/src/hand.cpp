@@ -22,6 +22,7 @@ void ScriptRunner::Start(const Eigen::Vector3d& handle) {
 }
 
 void ScriptRunner::Enter(std::size_t i) {
+  while (i < script_->segments.size() && script_->segments[i].disabled) ++i;  // a refine's unused slots
   i_ = i;
   ticks_ = 0;
   start_ = x_;
@@ -129,6 +130,9 @@ HandEvents ScriptRunner::Advance(const Eigen::Vector3d& handle, double felt_up_n
     case SegmentKind::kFree:
       x_ = start_ + FreeOffset(s, t);
       if (t >= duration_) Next();
+      break;
+    case SegmentKind::kRefine:
+      Next();  // its slots were planned (enabled) before this tick, or stay disabled
       break;
   }
   ev.script_done = done();

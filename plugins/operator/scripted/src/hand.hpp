@@ -38,6 +38,8 @@ class ScriptRunner {
   const Eigen::Vector3d& contact_location() const { return contact_at_; }
   /// Index of the current touch (palpation or trace), -1 before the first.
   int touch() const { return touch_; }
+  /// The current segment's index (segments().size() when done).
+  std::size_t segment() const { return i_; }
 
  private:
   void Enter(std::size_t i);

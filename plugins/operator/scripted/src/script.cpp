@@ -85,6 +85,40 @@ void Palpate(Script& out, const Eigen::Vector3d& above, const Touch& t) {
   Lift(out, descend, above, t);
 }
 
+// Reserves max_points palpation slots, disabled until the step is planned (ScriptRunner skips them).
+void RefineStep(Script& out, const Config& step, const Touch& t) {
+  Refine r;
+  r.corner = step.Get<Eigen::Vector3d>("corner");
+  r.spacing_m = Positive(step, "spacing_m", 0.0035);
+  r.margin_m = step.Get<double>("margin_m", r.spacing_m);
+  if (!(r.margin_m >= 0.0)) step.Fail("margin_m", "expected a number >= 0");
+  r.level = step.Get<double>("level", 0.5);
+  if (!(r.level > 0.0 && r.level < 1.0)) step.Fail("level", "expected a number in (0, 1)");
+  r.min_coverage = step.Get<double>("min_coverage", 0.5);
+  const auto roi = step.Get<std::vector<double>>("roi_m", {0.0, 0.0, 0.1, 0.1});
+  if (roi.size() != 4 || !(roi[2] > roi[0]) || !(roi[3] > roi[1])) {
+    step.Fail("roi_m", "expected [x_min, y_min, x_max, y_max] with x_max > x_min and y_max > y_min");
+  }
+  std::copy(roi.begin(), roi.end(), r.roi_m.begin());
+  r.texel_m = Positive(step, "texel_m", 0.0005);
+  const int max_points = step.Get<int>("max_points", 64);
+  if (max_points < 1) step.Fail("max_points", "expected an integer >= 1");
+  for (std::size_t k = 1; k < out.segments.size(); ++k) {  // every touch so far starts above its point
+    if (out.segments[k].kind == SegmentKind::kDescend && out.segments[k - 1].kind == SegmentKind::kMove) {
+      r.earlier.push_back(out.segments[k - 1].target.head<2>());
+    }
+  }
+  Segment marker;
+  marker.kind = SegmentKind::kRefine;
+  marker.refine_index = out.refines.size();
+  out.segments.push_back(marker);
+  r.first_slot = out.segments.size();
+  r.slots = static_cast<std::size_t>(max_points);
+  for (int k = 0; k < max_points; ++k) Palpate(out, r.corner, t);
+  for (std::size_t k = r.first_slot; k < out.segments.size(); ++k) out.segments[k].disabled = true;
+  out.refines.push_back(std::move(r));
+}
+
 void Raster(Script& out, const Config& step, const Touch& t) {
   const Eigen::Vector3d corner = step.Get<Eigen::Vector3d>("corner");
   const Eigen::Vector2d size = Vec2(step, "size_m");
@@ -167,8 +201,10 @@ Script ParseScript(const Config& config, std::uint64_t seed) {
       Trace(out, step, TouchOf(step));
     } else if (action == "free") {
       Free(out, step, rng);
+    } else if (action == "refine") {
+      RefineStep(out, step, TouchOf(step));
     } else {
-      step.Fail("action", "expected one of move, hold, palpate, raster, trace, free; got \"" + action + "\"");
+      step.Fail("action", "expected one of move, hold, palpate, raster, trace, free, refine; got \"" + action + "\"");
     }
   }
   return out;

@@ -18,7 +18,7 @@
 
 namespace rsoi::scripted_operator {
 
-enum class SegmentKind { kMove, kHold, kDescend, kIndent, kTrace, kFree };
+enum class SegmentKind { kMove, kHold, kDescend, kIndent, kTrace, kFree, kRefine };
 
 struct Segment {
   static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
@@ -36,6 +36,25 @@ struct Segment {
   double ramp_s = 0.0;                ///< descend: time to reach speed_mps from rest
   bool closed_loop = false;           ///< indent: the handle, not the hand, goes depth_m down
   int touch = -1;                     ///< palpation / trace number (descend)
+  std::size_t refine_index = 0;       ///< refine: its step in Script::refines
+  bool disabled = false;              ///< a refine's unused palpation slot: skipped
+};
+
+/// A refine step: palpations on a finer lattice around the region the stiffness map shows as
+/// hard, planned when the step is reached (from the map as it then is) into palpation slots
+/// reserved at configure (each kSlotSegments segments: move above, descend, indent, hold, lift).
+struct Refine {
+  static constexpr std::size_t kSlotSegments = 5;
+  Eigen::Vector3d corner = Eigen::Vector3d::Zero();  ///< a lattice point; z: the height palpations start from
+  double spacing_m = 0.0035;
+  double margin_m = 0.0035;
+  double level = 0.5;         ///< of the map's contrast, from its median to its peak
+  double min_coverage = 0.5;  ///< texels with less summed saturation were not palpated
+  std::array<double, 4> roi_m{};
+  double texel_m = 0.0005;
+  std::size_t first_slot = 0;  ///< segment index of the first slot's first segment
+  std::size_t slots = 0;
+  std::vector<Eigen::Vector2d> earlier;  ///< (x, y) of the palpations scripted before it: not palpated again
 };
 
 /// One axis of a free movement: three seeded sinusoids.
@@ -49,6 +68,7 @@ struct Script {
   std::vector<Segment> segments;
   std::vector<Eigen::Vector2d> path;
   std::vector<FreeWaves> waves;
+  std::vector<Refine> refines;
   int touches = 0;
 };
 
