@@ -1,6 +1,8 @@
 #include "rsoi/stiffness_map/stiffness_map.hpp"
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -113,6 +115,51 @@ TEST(Map, RendersWithAColourBar) {
   EXPECT_LT(top[1], 12);
   EXPECT_EQ(bottom[1], 255);
   EXPECT_LT(bottom[0], 12);
+}
+
+// A grid of samples, as a raster: the interpolant is each sample's value at its cell, linear
+// between (a plane is reproduced exactly), and nothing outside the samples' hull.
+TEST(InterpolateLinear, HonoursTheSamplesAndIsLinearBetweenThem) {
+  std::vector<Sample> samples;
+  for (int j = 0; j < 4; ++j) {
+    for (int i = 0; i < 5; ++i) {
+      const double x = 4.0 + 7.0 * i;
+      const double y = 3.0 + 7.0 * j;
+      samples.push_back({x, y, 1.0 + 0.02 * x - 0.01 * y});
+    }
+  }
+  samples[7].stiffness = 5.0;  // one hard palpation at (18, 10)
+  const cv::Mat m = InterpolateLinear(samples, 40, 30);
+  ASSERT_EQ(m.type(), CV_32FC2);
+  ASSERT_EQ(m.size(), cv::Size(40, 30));
+  auto at = [&](int x, int y) { return m.at<cv::Vec2f>(y, x); };
+  EXPECT_FLOAT_EQ(at(18, 10)[0], 5.0f);  // its own value, not a blend with its neighbours
+  EXPECT_EQ(at(18, 10)[1], 1.0f);
+  // Away from it, the plane the other samples lie on.
+  for (const auto& [x, y] : {std::pair{32, 24}, std::pair{5, 22}, std::pair{30, 4}, std::pair{4, 3}}) {
+    EXPECT_NEAR(at(x, y)[0], 1.0 + 0.02 * x - 0.01 * y, 1e-5) << x << ", " << y;
+    EXPECT_EQ(at(x, y)[1], 1.0f);
+  }
+  // Along the edge to its right-hand neighbour (25, 10): linear, 3/7 of the way at x = 21.
+  const double right = 1.0 + 0.02 * 25 - 0.01 * 10;
+  EXPECT_NEAR(at(25, 10)[0], right, 1e-5);
+  EXPECT_NEAR(at(21, 10)[0], 5.0 + (right - 5.0) * 3.0 / 7.0, 1e-5);
+  // Outside the hull (x < 4, y < 3, x > 32, y > 24): nothing.
+  for (const auto& [x, y] : {std::pair{2, 10}, std::pair{10, 1}, std::pair{35, 10}, std::pair{10, 27}}) {
+    EXPECT_EQ(at(x, y)[1], 0.0f) << x << ", " << y;
+    EXPECT_EQ(at(x, y)[0], 0.0f);
+  }
+}
+
+TEST(InterpolateLinear, MergesCoincidentSamplesAndNeedsThreeDistinctOnes) {
+  EXPECT_EQ(cv::countNonZero(InterpolateLinear({{1, 1, 2.0}, {8, 1, 2.0}}, 10, 10).reshape(1)), 0);
+  EXPECT_EQ(cv::countNonZero(InterpolateLinear({{1, 1, 2.0}, {5, 5, 2.0}, {9, 9, 2.0}}, 10, 10).reshape(1)), 0)
+      << "collinear";
+  const cv::Mat m = InterpolateLinear({{1, 1, 2.0}, {1, 1, 4.0}, {8, 1, 3.0}, {1, 8, 3.0}}, 10, 10);
+  EXPECT_FLOAT_EQ(m.at<cv::Vec2f>(1, 1)[0], 3.0f);  // the mean of the two at (1, 1)
+  EXPECT_FLOAT_EQ(m.at<cv::Vec2f>(4, 4)[0], 3.0f);
+  EXPECT_EQ(m.at<cv::Vec2f>(8, 8)[1], 0.0f);
+  EXPECT_EQ(InterpolateLinear({}, 0, 0).total(), 0u);
 }
 
 }  // namespace

@@ -40,7 +40,8 @@ std::vector<msg::ContactEvent> Touches(const std::vector<msg::ContactEvent>& eve
 
 class ScriptedTest : public ::testing::Test {
  protected:
-  testing::DeploymentHarness h_{{RSOI_PLUGIN_DIR, RSOI_TEST_PLUGIN_DIR}, testing::CurrentTestName()};
+  testing::DeploymentHarness h_{{RSOI_PLUGIN_DIR, RSOI_TEST_PLUGIN_DIR, RSOI_SCRIPT_PLUGIN_DIR},
+                                testing::CurrentTestName()};
 };
 
 TEST_F(ScriptedTest, PalpatesDescendIndentHoldLift) {
@@ -118,6 +119,81 @@ TEST_F(ScriptedTest, RasterPalpatesAGridInSerpentineOrder) {
   for (std::size_t k = 0; k < 4; ++k) {
     EXPECT_LT((touches[k].location.head<2>() - expected[k] * (800.0 / 1300.0)).norm(), 5e-4) << k;
   }
+}
+
+// A refine step, with a stiffness map of nine scripted palpations 10 mm apart, the centre one hard
+// (as stiffness_map paints them; no camera needed for the texture): the hand palpates the lattice
+// points (5 mm apart) of the region above the map's half maximum, widened by the margin — the
+// 3 x 3 around the hard one — in serpentine rows.
+TEST_F(ScriptedTest, RefinePalpatesTheLatticeAroundWhatTheMapShowsAsHard) {
+  json palpations = json::array();
+  int n = 0;
+  for (int j = -1; j <= 1; ++j) {
+    for (int i = -1; i <= 1; ++i) {
+      palpations.push_back({{"at", {0.01 * i, 0.01 * j, 0.0}},
+                            {"k", i == 0 && j == 0 ? 9500.0 : 5000.0},
+                            {"from_s", 0.01 + 0.12 * n},
+                            {"to_s", 0.12 + 0.12 * n}});
+      ++n;
+    }
+  }
+  const json script = {{{"action", "hold"}, {"duration_s", 1.5}},
+                       {{"action", "refine"},
+                        {"corner", {0.0, 0.0, 0.01}},
+                        {"spacing_m", 0.005},
+                        {"margin_m", 0.0025},
+                        {"max_points", 16},
+                        {"descend_speed_mps", 0.02},
+                        {"depth_m", 0.002},
+                        {"indent_time_s", 0.2},
+                        {"hold_s", 0.05},
+                        {"lift_time_s", 0.2}}};
+  json m = SurfaceRig(20.0, script);
+  m["instances"].push_back({{"id", "script"},
+                            {"plugin", "test_palpation_script"},
+                            {"config",
+                             {{"palpations", palpations},
+                              {"camera_translation", {0, 0, 0}},
+                              {"camera_rotation_xyzw", {0, 0, 0, 1}},
+                              {"local_translation", {-0.05, -0.05, 0.0}}}}});
+  m["instances"].push_back({{"id", "map"}, {"plugin", "stiffness_map"}, {"trigger", {{"rate_hz", 30}}}});
+  m["instances"].push_back({{"id", "camera"},
+                            {"plugin", "stereo_camera_sim"},
+                            {"trigger", {{"rate_hz", 10}}},
+                            {"config", {{"width", 16}, {"height", 12}, {"supersample", 1}}}});
+  for (const json& c :
+       json::array({{{"from", "script.estimate"}, {"to", "map.estimate"}, {"policy", "queue"}, {"depth", 64}},
+                    {{"from", "script.camera_to_robot"}, {"to", "map.camera_to_robot"}},
+                    {{"from", "script.local_to_robot"}, {"to", "map.local_to_robot"}},
+                    {{"from", "camera.stereo"}, {"to", "map.stereo"}},
+                    {{"from", "camera.camera_info"}, {"to", "map.camera_info"}},
+                    {{"from", "map.map_values"}, {"to", "op.map_values"}, {"delay", 1}},
+                    {{"from", "script.local_to_robot"}, {"to", "op.local_to_robot"}}})) {
+    m["connections"].push_back(c);
+  }
+  auto& d = h_.Create(m);
+  auto& touch = h_.Tap(d, "op", "palpation");
+  ASSERT_EQ(d.Run(), framework::ExitCode::kOk);
+  const auto touches = Touches(testing::Drain<msg::ContactEvent>(touch));
+  ASSERT_EQ(touches.size(), 9u);
+  for (std::size_t k = 0; k < touches.size(); ++k) {
+    const int row = static_cast<int>(k) / 3;
+    const int j = row - 1;
+    const int i = (row % 2 == 0 ? static_cast<int>(k) % 3 : 2 - static_cast<int>(k) % 3) - 1;  // serpentine
+    const Eigen::Vector2d expected(0.005 * i, 0.005 * j);
+    // The anchor's PD also pulls sideways, so the handle sits at 800 / (800 + 500) of the hand's offset.
+    EXPECT_LT((touches[k].location.head<2>() - expected * (800.0 / 1300.0)).norm(), 5e-4) << k;
+  }
+}
+
+TEST_F(ScriptedTest, ARefineStepWithoutTheMapIsRefusedAtConfigure) {
+  auto& d = h_.Create(SurfaceRig(1.0, {{{"action", "refine"}, {"corner", {0.0, 0.0, 0.01}}}}));
+  EXPECT_EQ(d.Run(), framework::ExitCode::kSetup);
+  const std::string e = d.FindInstance("op")->stats().last_error;
+  EXPECT_NE(e.find("/instances/0/config/script: a refine step palpates around what the stiffness map shows: connect "
+                   "map_values (stiffness_map.map_values)"),
+            std::string::npos)
+      << e;
 }
 
 TEST_F(ScriptedTest, TracesAPathAtTheRequestedForce) {

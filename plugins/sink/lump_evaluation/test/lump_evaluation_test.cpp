@@ -20,9 +20,10 @@ using nlohmann::json;
 // at the point (as a perfect estimator would report), mapped by stiffness_map and scored.
 class LumpEvaluationTest : public ::testing::Test {
  protected:
-  /// `as_index`: each palpation reports the true stiffness index K = k x_c^n (x_c = 3 mm) rather than k.
-  json RunGrid(const std::string& phantom_file, const Eigen::Vector3d& origin, double spacing,
-               const json& eval_extra = json::object(), bool as_index = false) {
+  /// `as_index`: each palpation reports the true stiffness index K = k x_c^n (x_c = 3 mm) rather than k;
+  /// `interpolated`: the map's map_interpolated is connected to the evaluation too.
+  json GridManifest(const std::string& phantom_file, const Eigen::Vector3d& origin, double spacing,
+                    const json& eval_extra = json::object(), bool as_index = false, bool interpolated = false) {
     const auto phantom = phantom::Phantom::Load(std::string(RSOI_PHANTOM_DIR) + "/" + phantom_file);
     json p = json::array();
     int i = 0;
@@ -70,11 +71,17 @@ class LumpEvaluationTest : public ::testing::Test {
                         {{"from", "camera.stereo"}, {"to", "map.stereo"}},
                         {{"from", "camera.camera_info"}, {"to", "map.camera_info"}},
                         {{"from", "map.map_values"}, {"to", "eval.map_values"}}};
-    auto& d = h_.Create(m);
+    if (interpolated) m["connections"].push_back({{"from", "map.map_interpolated"}, {"to", "eval.map_interpolated"}});
+    palpations_ = i;
+    return m;
+  }
+
+  json RunGrid(const std::string& phantom_file, const Eigen::Vector3d& origin, double spacing,
+               const json& eval_extra = json::object(), bool as_index = false, bool interpolated = false) {
+    auto& d = h_.Create(GridManifest(phantom_file, origin, spacing, eval_extra, as_index, interpolated));
     EXPECT_EQ(d.Run(), framework::ExitCode::kOk);
     std::ifstream f(h_.output_dir() + "/metrics.json");
     EXPECT_TRUE(f.good());
-    palpations_ = i;
     return f.good() ? json::parse(f) : json();
   }
   int palpations_ = 0;
@@ -91,6 +98,10 @@ TEST_F(LumpEvaluationTest, AMapOfTheTrueStiffnessFindsTheLump) {
   EXPECT_GE(m.at("ppv").get<double>(), 0.8);
   EXPECT_LT(m.at("centroid_error_m").get<double>(), 0.002);
   EXPECT_NEAR(m.at("lump_center_m")[0].get<double>(), 0.05, 1e-12);
+  // Without map_interpolated the blend is segmented (segmentation "auto"), and only it is reported.
+  EXPECT_EQ(m.at("segmentation").get<std::string>(), "blend");
+  EXPECT_EQ(m.at("best"), m.at("blend").at("best"));
+  EXPECT_TRUE(m.at("interpolated").is_null());
   // roc.csv: one row per threshold of the default sweep, TPR falling as the threshold rises.
   std::ifstream roc(h_.output_dir() + "/roc.csv");
   std::string line;
@@ -141,6 +152,40 @@ TEST_F(LumpEvaluationTest, EveryPalpationIsScoredAgainstTheTruthAtItsPoint) {
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, palpations_);
   EXPECT_TRUE(std::ifstream(h_.output_dir() + "/convergence.png").good());
+}
+
+TEST_F(LumpEvaluationTest, WithMapInterpolatedConnectedItIsSegmentedAndTheBlendIsReportedBeside) {
+  const Eigen::Vector3d origin(-0.05, -0.05, -0.03);
+  const json m = RunGrid("slab.json", origin, 0.005, {{"fixed_threshold", 7250.0}}, false, true);
+  ASSERT_TRUE(m.is_object());
+  EXPECT_EQ(m.at("segmentation").get<std::string>(), "interpolated");
+  for (const char* key : {"best", "fixed", "half_maximum"}) {
+    EXPECT_EQ(m.at(key), m.at("interpolated").at(key)) << key;
+    EXPECT_TRUE(m.at("blend").at(key).is_object()) << key;
+  }
+  EXPECT_GE(m.at("tpr").get<double>(), 0.8);
+  EXPECT_GE(m.at("ppv").get<double>(), 0.8);
+  EXPECT_LT(m.at("centroid_error_m").get<double>(), 0.002);
+  // Each palpation's own value at its point: the interpolant's peak is the lump's true k, where the
+  // blend's is lower (mixed with its neighbours'), so its half maximum is half-way to the true k.
+  const double half = m.at("half_maximum").at("threshold").get<double>();
+  EXPECT_GT(half, m.at("blend").at("half_maximum").at("threshold").get<double>());
+  EXPECT_NEAR(half, 0.5 * (5000.0 + 9500.0), 1.0);
+  // blend asked for: the blend segmented although the interpolant is connected (and reported).
+  const json b = RunGrid("slab.json", origin, 0.005, {{"segmentation", "blend"}}, false, true);
+  EXPECT_EQ(b.at("segmentation").get<std::string>(), "blend");
+  EXPECT_EQ(b.at("best"), b.at("blend").at("best"));
+  EXPECT_TRUE(b.at("interpolated").is_object());
+}
+
+TEST_F(LumpEvaluationTest, SegmentingTheInterpolatedMapUnconnectedIsRefusedAtConfigure) {
+  auto& d = h_.Create(GridManifest("slab.json", Eigen::Vector3d(0, 0, 0), 0.02, {{"segmentation", "interpolated"}}));
+  EXPECT_EQ(d.Run(), framework::ExitCode::kSetup);
+  const std::string e = d.FindInstance("eval")->stats().last_error;
+  EXPECT_NE(e.find("/instances/2/config/segmentation: \"interpolated\" segments the map_interpolated input, which "
+                   "is not connected (connect stiffness_map.map_interpolated, or choose \"blend\")"),
+            std::string::npos)
+      << e;
 }
 
 // A palpation that touches the slab's lump at its blend rim and slides 2 mm outwards, onto soft
