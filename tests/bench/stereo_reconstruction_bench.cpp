@@ -11,8 +11,11 @@
 //   build/tests/bench/rsoi_stereo_bench --benchmark_filter=PipelineVsRaw --benchmark_format=json
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <filesystem>
+#include <functional>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -154,6 +157,77 @@ void BM_PipelineVsRawBM(benchmark::State& state) {
   state.counters["threads"] = cv::getNumThreads();
 }
 BENCHMARK(BM_PipelineVsRawBM)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+
+// Where the time goes: single-threaded CPU time per stage (cv::setNumThreads(0), the calling
+// thread's CPU clock, best of 5 per stage, so nearly independent of the load), each stage the
+// difference between two runs of the public API that differ by that stage only. Counters in ms.
+double ThreadCpuMs(const std::function<void()>& f) {
+  double best = 1e30;
+  for (int i = 0; i < 5; ++i) {
+    timespec t0{}, t1{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
+    f();
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
+    best = std::min(
+        best, static_cast<double>(t1.tv_sec - t0.tv_sec) * 1e3 + static_cast<double>(t1.tv_nsec - t0.tv_nsec) * 1e-6);
+  }
+  return best;
+}
+
+void BM_StageCpuTimes(benchmark::State& state) {
+  const Pair& p = Images();
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(0);
+  auto raw_bm = cv::StereoBM::create(NumDisparities(1, 200), 13);
+  raw_bm->setMinDisparity(1);
+  cv::Mat raw, d, blurred_left, blurred_right;
+  cv::GaussianBlur(p.gray_left, blurred_left, {0, 0}, 1.0);
+  cv::GaussianBlur(p.gray_right, blurred_right, {0, 0}, 1.0);
+  // The matcher on the low-passed images, from bare BM to the pipeline's options.
+  const auto matcher_ms = [&](int lr, int speckle, bool full_width) {
+    MatcherOptions o;
+    o.lowpass_sigma = 0.0;
+    o.disp12_max_diff = lr;
+    o.speckle_window = speckle;
+    o.full_width = full_width;
+    DisparityMatcher m(o);
+    return ThreadCpuMs([&] { m.Compute(blurred_left, blurred_right, d); });
+  };
+  DisparityMatcher full{MatcherOptions{}};
+  full.Compute(p.gray_left, p.gray_right, raw);
+  HoleInterpolator interp(20);
+  const cv::Mat mask(kSize, CV_8UC1, cv::Scalar(255));
+  Reconstruction rec{ReconstructionOptions{}};
+  const RectifiedCamera cam = Camera();
+  msg::PointCloudData cloud;
+  for (auto _ : state) {
+    const double raw_ms = ThreadCpuMs([&] { raw_bm->compute(p.gray_left, p.gray_right, d); });
+    const double bm_no_margin = matcher_ms(-1, 0, false);
+    const double bm = matcher_ms(-1, 0, true);
+    const double bm_lr = matcher_ms(1, 0, true);
+    const double bm_lr_speckle = matcher_ms(1, 100, true);
+    const double matcher = ThreadCpuMs([&] { full.Compute(p.gray_left, p.gray_right, d); });
+    const double fill = ThreadCpuMs([&] {
+      raw.copyTo(d);
+      interp.Fill(d, mask);
+    });
+    const double copy = ThreadCpuMs([&] { raw.copyTo(d); });
+    const double whole = ThreadCpuMs([&] { rec.Process(p.left, p.right, cam, d, cloud); });
+    state.counters["raw_bm_ms"] = raw_ms;
+    state.counters["bm_without_margin_ms"] = bm_no_margin;
+    state.counters["bm_ms"] = bm;
+    state.counters["margin_ms"] = bm - bm_no_margin;
+    state.counters["lr_check_ms"] = bm_lr - bm;
+    state.counters["speckle_ms"] = bm_lr_speckle - bm_lr;
+    state.counters["lowpass_ms"] = matcher - bm_lr_speckle;
+    state.counters["interpolation_ms"] = fill - copy;
+    state.counters["grey_cloud_rest_ms"] = whole - matcher - (fill - copy);
+    state.counters["pipeline_ms"] = whole;
+    state.counters["pipeline_over_raw_bm"] = whole / raw_ms;
+  }
+  cv::setNumThreads(threads);
+}
+BENCHMARK(BM_StageCpuTimes)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_HoleInterpolation(benchmark::State& state) {
   const Pair& p = Images();
