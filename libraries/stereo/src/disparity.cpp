@@ -72,8 +72,13 @@ void DisparityMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Ma
   if (left.type() != CV_8UC1 || right.type() != CV_8UC1 || left.size() != right.size()) {
     throw std::invalid_argument("DisparityMatcher: expected two CV_8UC1 images of one size");
   }
-  const int pad =
-      options_.full_width ? options_.min_disparity + NumDisparities(options_.min_disparity, options_.max_disparity) : 0;
+  // BM matches the left margin at half resolution (no padding); SGBM, or BM without the
+  // half-resolution margin, pads both images so that the margin is matched at full resolution.
+  const bool half_margin =
+      options_.full_width && options_.half_resolution_margin && options_.kind == MatcherKind::kBlockMatching;
+  const int pad = options_.full_width && !half_margin
+                      ? options_.min_disparity + NumDisparities(options_.min_disparity, options_.max_disparity)
+                      : 0;
   // Low-pass (and pad) both images on two threads; with padding the blur writes straight into the
   // padded images, whose black border is written once.
   const cv::Mat* inputs[2] = {&left, &right};
@@ -109,7 +114,9 @@ void DisparityMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Ma
   fixed_point_.create(l.size(), CV_16SC1);
   disparity.create(left.size(), CV_32FC1);
   if (options_.kind == MatcherKind::kBlockMatching) {
-    MatchBands(l, r, pad, disparity);
+    const int margin = half_margin ? MarginColumns(left.cols) : 0;
+    if (margin > 0) MatchMargin(l, r, margin);
+    MatchBands(l, r, pad, margin, disparity);
   } else {
     matcher_->compute(l, r, fixed_point_);
     ToPixels(pad, 0, left.rows, disparity);
@@ -133,7 +140,99 @@ void DisparityMatcher::ToPixels(int pad, int y0, int y1, cv::Mat& disparity) con
   }
 }
 
-void DisparityMatcher::MatchBands(const cv::Mat& l, const cv::Mat& r, int pad, cv::Mat& disparity) {
+int DisparityMatcher::MarginColumns(int cols) const {
+  // The first column a whole-image StereoBM matches (OpenCV's getValidDisparityROI): the full
+  // range and half a window must fit left of it.
+  const int ndisp = NumDisparities(options_.min_disparity, options_.max_disparity);
+  return std::min(cols, options_.min_disparity + ndisp - 1 + options_.block_size / 2);
+}
+
+void DisparityMatcher::MatchMargin(const cv::Mat& l, const cv::Mat& r, int margin) {
+  // Columns x < margin_full_resolution_columns search only d <= x: cheap at full resolution,
+  // where the half-resolution match is worst on Aloe (see the README).
+  const int full = std::clamp(options_.margin_full_resolution_columns, 0, margin);
+  margin_parts_[0].scale = 1;
+  margin_parts_[0].x0 = 0;
+  margin_parts_[0].x1 = full;
+  margin_parts_[1].scale = 2;
+  margin_parts_[1].x0 = full;
+  margin_parts_[1].x1 = margin;
+  for (MarginPart& p : margin_parts_) {
+    if (p.x1 > p.x0) MatchMarginPart(p, l, r);
+  }
+}
+
+void DisparityMatcher::MatchMarginPart(MarginPart& p, const cv::Mat& l, const cv::Mat& r) {
+  // Columns [0, need) at this scale give the part; a disparity there is at most its column, so
+  // the search covers [min / scale, need - 1] at most (the range's upper end scaled).
+  const int s = p.scale;
+  const int rows = l.rows / s;
+  const int need = (p.x1 + s - 1) / s;
+  const int block = s == 1 ? options_.block_size : std::max(5, (options_.block_size / s) | 1);
+  const int min = options_.min_disparity / s;
+  const int max = std::max(min, std::min((options_.max_disparity + s - 1) / s, need - 1));
+  const int ndisp = NumDisparities(min, max);
+  const int cw = std::min(l.cols / s, need + block / 2 + 2);  // the window's right half, the pre-filter
+  p.pad = min + ndisp;
+  if (rows <= block || cw <= block) {
+    p.fixed_point.release();  // too small to match: the part stays empty
+    return;
+  }
+  if (p.matcher.empty() || p.matcher->getNumDisparities() != ndisp || p.matcher->getBlockSize() != block) {
+    MatcherOptions o = options_;
+    o.block_size = block;
+    p.matcher = CreateBlockMatcher(o);
+    p.matcher->setMinDisparity(min);
+    p.matcher->setNumDisparities(ndisp);
+  }
+  const cv::Size size(p.pad + cw, rows);
+  for (cv::Mat* m : {&p.left, &p.right}) {
+    if (m->size() != size) {
+      m->create(size, CV_8UC1);
+      m->setTo(0);  // the black left border, written once
+    }
+  }
+  const cv::Rect src(0, 0, s * cw, s * rows), dst(p.pad, 0, cw, rows);
+  cv::Mat pl = p.left(dst), pr = p.right(dst);
+  if (s == 1) {
+    l(src).copyTo(pl);
+    r(src).copyTo(pr);
+  } else {
+    // INTER_AREA at exactly 1/2: the mean of each 2 x 2 block.
+    cv::resize(l(src), pl, dst.size(), 0, 0, cv::INTER_AREA);
+    cv::resize(r(src), pr, dst.size(), 0, 0, cv::INTER_AREA);
+  }
+  p.matcher->compute(p.left, p.right, p.fixed_point);
+}
+
+void DisparityMatcher::UpsampleMargin(int y0, int y1) {
+  // Each part's disparities, times its scale, into its pixels (at half resolution a 2 x 2
+  // block each); an invalid one becomes the full-resolution matcher's invalid value (the speckle
+  // filter's "none").
+  const int filtered = (options_.min_disparity - 1) * cv::StereoMatcher::DISP_SCALE;
+  for (const MarginPart& p : margin_parts_) {
+    if (p.x1 <= p.x0) continue;
+    if (p.fixed_point.empty()) {
+      for (int y = y0; y < y1; ++y)
+        std::fill(fixed_point_.ptr<std::int16_t>(y) + p.x0, fixed_point_.ptr<std::int16_t>(y) + p.x1, filtered);
+      continue;
+    }
+    const int s = p.scale;
+    const int part_filtered = (p.matcher->getMinDisparity() - 1) * cv::StereoMatcher::DISP_SCALE;
+    const int rows = p.fixed_point.rows;
+    const int last = p.fixed_point.cols - p.pad - 1;
+    for (int y = y0; y < y1; ++y) {
+      const std::int16_t* __restrict in = p.fixed_point.ptr<std::int16_t>(std::min(y / s, rows - 1)) + p.pad;
+      std::int16_t* __restrict out = fixed_point_.ptr<std::int16_t>(y);
+      for (int x = p.x0; x < p.x1; ++x) {
+        const int v = in[std::min(x / s, last)];
+        out[x] = static_cast<std::int16_t>(v <= part_filtered ? filtered : s * v);
+      }
+    }
+  }
+}
+
+void DisparityMatcher::MatchBands(const cv::Mat& l, const cv::Mat& r, int pad, int margin, cv::Mat& disparity) {
   // OpenCV's StereoBM cuts the image into stripes of ~120 rows, each matched with 7 rows of
   // context above and below, and runs them on its threads: 7 stripes of 768 rows on 2 threads
   // take 4 stripes' time. Here the image is cut into as many row bands as OpenCV has threads
@@ -179,6 +278,7 @@ void DisparityMatcher::MatchBands(const cv::Mat& l, const cv::Mat& r, int pad, c
         band_matchers_[k]->compute(l.rowRange(c0, c1), r.rowRange(c0, c1), out);
         out.rowRange(s0 - c0, s1 - c0).copyTo(fixed_point_.rowRange(s0, s1));
       }
+      if (margin > 0) UpsampleMargin(y0, y1);
       if (options_.speckle_window > 0) {
         cv::Mat band = fixed_point_(cv::Rect(pad, y0, disparity.cols, y1 - y0));
         cv::filterSpeckles(band, (options_.min_disparity - 1) * cv::StereoMatcher::DISP_SCALE, options_.speckle_window,

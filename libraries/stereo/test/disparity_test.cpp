@@ -117,8 +117,11 @@ INSTANTIATE_TEST_SUITE_P(BothMatchers, MatcherTest,
 
 // The block matcher runs in row bands of its own (one StereoBM per sub-band, each one stripe
 // of OpenCV's, with its context rows): every disparity must be the one a single StereoBM gives
-// on the whole padded image, on either parity of the row count, with and without the left-right
-// check, and with the speckle filter on one thread (one band) as cv::filterSpeckles on the whole.
+// on the whole image, on either parity of the row count, with and without the left-right check,
+// and with the speckle filter on one thread (one band) as cv::filterSpeckles on the whole. With
+// the whole margin at full resolution that is StereoBM on the padded images everywhere; with the
+// margin matched on its own (the default), StereoBM on the images as they are right of the
+// margin (the margin's own test follows).
 TEST(DisparityMatcher, TheBandedBlockMatcherGivesWholeImageStereoBMsDisparities) {
   for (const int rows : {501, 500}) {
     // Disparity growing down the image (10 .. 45 px) and a flat, textureless patch.
@@ -131,48 +134,103 @@ TEST(DisparityMatcher, TheBandedBlockMatcherGivesWholeImageStereoBMsDisparities)
     left = left(cv::Rect(cv::Point(), size)).clone();
     right = right(cv::Rect(cv::Point(), size)).clone();
     left(cv::Rect(200, 100, 60, 60)).setTo(128);
-    for (const int lr : {1, -1}) {
-      for (const int speckle : {0, 50}) {
-        MatcherOptions o;
-        o.min_disparity = 1;
-        o.max_disparity = 60;
-        o.lowpass_sigma = 0.0;
-        o.disp12_max_diff = lr;
-        o.speckle_window = speckle;
-        const int threads = cv::getNumThreads();
-        if (speckle > 0) cv::setNumThreads(1);
-        DisparityMatcher m(o);
-        cv::Mat banded;
-        m.Compute(left, right, banded);
-        cv::setNumThreads(threads);
+    for (const bool own_margin : {false, true}) {
+      for (const int lr : {1, -1}) {
+        for (const int speckle : {0, 50}) {
+          // A speckle region may cross the margin's edge: compared where the margin is padded only.
+          if (own_margin && speckle > 0) continue;
+          MatcherOptions o;
+          o.min_disparity = 1;
+          o.max_disparity = 60;
+          o.lowpass_sigma = 0.0;
+          o.disp12_max_diff = lr;
+          o.speckle_window = speckle;
+          o.half_resolution_margin = own_margin;
+          const int threads = cv::getNumThreads();
+          if (speckle > 0) cv::setNumThreads(1);
+          DisparityMatcher m(o);
+          cv::Mat banded;
+          m.Compute(left, right, banded);
+          cv::setNumThreads(threads);
 
-        const int n = NumDisparities(o.min_disparity, o.max_disparity);
-        const int pad = o.min_disparity + n;
-        auto bm = cv::StereoBM::create(n, o.block_size);
-        bm->setMinDisparity(o.min_disparity);
-        bm->setUniquenessRatio(o.uniqueness_ratio);
-        bm->setDisp12MaxDiff(lr);
-        cv::Mat pl, pr, fp;
-        cv::copyMakeBorder(left, pl, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
-        cv::copyMakeBorder(right, pr, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
-        bm->compute(pl, pr, fp);
-        if (speckle > 0) cv::filterSpeckles(fp, 0, speckle, o.speckle_range * 16);
-        int valid = 0, differing = 0;
-        for (int y = 0; y < rows; ++y) {
-          for (int x = 0; x < size.width; ++x) {
-            const int v = fp.at<std::int16_t>(y, x + pad);
-            const float want = (v < 16 * o.min_disparity || v > 16 * o.max_disparity || v > 16 * x)
-                                   ? 0.0f
-                                   : static_cast<float>(v) / 16.0f;
-            differing += banded.at<float>(y, x) != want ? 1 : 0;
-            valid += want > 0.0f ? 1 : 0;
+          const int n = NumDisparities(o.min_disparity, o.max_disparity);
+          const int pad = own_margin ? 0 : o.min_disparity + n;
+          const int first = own_margin ? o.min_disparity + n - 1 + o.block_size / 2 : 0;  // the margin's end
+          auto bm = cv::StereoBM::create(n, o.block_size);
+          bm->setMinDisparity(o.min_disparity);
+          bm->setUniquenessRatio(o.uniqueness_ratio);
+          bm->setDisp12MaxDiff(lr);
+          cv::Mat pl, pr, fp;
+          cv::copyMakeBorder(left, pl, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
+          cv::copyMakeBorder(right, pr, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
+          bm->compute(pl, pr, fp);
+          if (speckle > 0) cv::filterSpeckles(fp, 0, speckle, o.speckle_range * 16);
+          int valid = 0, differing = 0;
+          for (int y = 0; y < rows; ++y) {
+            for (int x = first; x < size.width; ++x) {
+              const int v = fp.at<std::int16_t>(y, x + pad);
+              const float want = (v < 16 * o.min_disparity || v > 16 * o.max_disparity || v > 16 * x)
+                                     ? 0.0f
+                                     : static_cast<float>(v) / 16.0f;
+              differing += banded.at<float>(y, x) != want ? 1 : 0;
+              valid += want > 0.0f ? 1 : 0;
+            }
           }
+          EXPECT_EQ(differing, 0) << rows << " rows, lr " << lr << ", speckle " << speckle << ", own margin "
+                                  << own_margin;
+          EXPECT_GT(valid, rows * (size.width - first) / 2) << "most pixels are matched";
         }
-        EXPECT_EQ(differing, 0) << rows << " rows, lr " << lr << ", speckle " << speckle;
-        EXPECT_GT(valid, rows * size.width / 2) << "most pixels are matched";
       }
     }
   }
+}
+
+// The margin matched on its own: columns below margin_full_resolution_columns at full
+// resolution, the rest at half resolution, whose disparities come in 2 x 2 blocks, doubled.
+TEST(DisparityMatcher, TheMarginIsMatchedAtFullThenHalfResolution) {
+  const int shift = 60;
+  const auto [left, right] = ShiftedPair({480, 200}, shift, 5);
+  MatcherOptions o;
+  o.speckle_window = 0;  // the half-resolution blocks as they come
+  o.margin_full_resolution_columns = 96;
+  DisparityMatcher m(o);
+  cv::Mat d;
+  m.Compute(left, right, d);
+  const int margin = o.min_disparity + NumDisparities(o.min_disparity, o.max_disparity) - 1 + o.block_size / 2;
+  ASSERT_EQ(margin, 214);
+  int matched_full = 0, matched_half = 0, off = 0, unblocked = 0;
+  for (int y = 10; y < 190; ++y) {
+    for (int x = 0; x < margin; ++x) {
+      const float v = d.at<float>(y, x);
+      EXPECT_LE(v, static_cast<float>(x)) << "a match inside the right image only";
+      if (v <= 0.0f) continue;
+      if (x >= shift + 7) {
+        (x < 96 ? matched_full : matched_half) += 1;
+        off += std::abs(v - static_cast<float>(shift)) > (x < 96 ? 0.5f : 1.0f) ? 1 : 0;
+      }
+      // Half resolution: the 2 x 2 block of (y, x) holds one value (the one before the range check).
+      if (x >= 96 && x + 1 < margin && x % 2 == 0 && y % 2 == 0) {
+        const float b = d.at<float>(y, x + 1), c = d.at<float>(y + 1, x), e = d.at<float>(y + 1, x + 1);
+        unblocked += (b != v || c != v || e != v) ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_GT(matched_full, 0.9 * 180 * (96 - shift - 7));
+  EXPECT_GT(matched_half, 0.9 * 180 * (margin - 96));
+  EXPECT_LT(off, (matched_full + matched_half) / 100) << "the true shift, to 1 px at half resolution";
+  EXPECT_EQ(unblocked, 0);
+  // The whole margin at half resolution: every column from 0.
+  o.margin_full_resolution_columns = 0;
+  DisparityMatcher half(o);
+  half.Compute(left, right, d);
+  int matched = 0;
+  for (int y = 10; y < 190; ++y) {
+    for (int x = shift + 8; x < 96; ++x) {
+      const float v = d.at<float>(y, x);
+      matched += v > 0.0f && std::abs(v - static_cast<float>(shift)) <= 1.0f ? 1 : 0;
+    }
+  }
+  EXPECT_GT(matched, 0.9 * 180 * (96 - shift - 8));
 }
 
 TEST(HoleInterpolator, AveragesTheNearestValidPixelInEachOfEightDirections) {

@@ -36,6 +36,16 @@ struct MatcherOptions {
   /// over the disparities that fit (d <= x); a match reaching into the padding is discarded.
   /// Reconstruction turns it off when the region of interest lies right of that margin.
   bool full_width = true;
+  /// BM with full_width: the margin (the columns x < min + num disparities - 1 + block / 2 that
+  /// a whole-image StereoBM leaves out) is matched on its own: its columns below
+  /// margin_full_resolution_columns at full resolution over the disparities that fit there
+  /// (d <= x), the rest on both images halved (cv::resize, INTER_AREA) over half the
+  /// disparities with a window of block / 2 (odd, >= 5), whose disparities are doubled into
+  /// each half-resolution pixel's 2 x 2 block. Every column right of the margin is a
+  /// whole-image StereoBM's. false: the whole margin at full resolution (both images padded on
+  /// the left over the whole range, as SGBM always is).
+  bool half_resolution_margin = true;
+  int margin_full_resolution_columns = 96;
   int sgbm_mode = cv::StereoSGBM::MODE_SGBM;
   int sgbm_p1 = 0;  ///< 0: 8 * block_size^2
   int sgbm_p2 = 0;  ///< 0: 32 * block_size^2
@@ -59,8 +69,20 @@ class DisparityMatcher {
 
  private:
   static cv::Ptr<cv::StereoBM> CreateBlockMatcher(const MatcherOptions& o);
-  void MatchBands(const cv::Mat& l, const cv::Mat& r, int pad, cv::Mat& disparity);
+  void MatchBands(const cv::Mat& l, const cv::Mat& r, int pad, int margin, cv::Mat& disparity);
   void ToPixels(int pad, int y0, int y1, cv::Mat& disparity) const;
+  int MarginColumns(int cols) const;
+  /// One part of the left margin, matched on its own crop of both images (padded on the left)
+  /// at 1 / scale resolution.
+  struct MarginPart {
+    int scale = 1, x0 = 0, x1 = 0;  ///< gives the full-resolution columns [x0, x1)
+    int pad = 0;
+    cv::Ptr<cv::StereoBM> matcher;
+    cv::Mat left, right, fixed_point;
+  };
+  void MatchMargin(const cv::Mat& l, const cv::Mat& r, int margin);
+  void MatchMarginPart(MarginPart& part, const cv::Mat& l, const cv::Mat& r);
+  void UpsampleMargin(int y0, int y1);
 
   MatcherOptions options_;
   cv::Ptr<cv::StereoMatcher> matcher_;  ///< SGBM; BM runs per band (band_matchers_)
@@ -68,6 +90,7 @@ class DisparityMatcher {
   std::vector<cv::Mat> band_out_;
   cv::Mat blur_left_, blur_right_, padded_left_, padded_right_, fixed_point_;
   std::vector<cv::Mat> speckle_buffers_;
+  MarginPart margin_parts_[2];  ///< full resolution, then half
 };
 
 /// Hole interpolation of SCIENCE §6: every pixel of `mask` (CV_8UC1, non-zero = region of
