@@ -2,15 +2,17 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <stdexcept>
 #include <string>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace rsoi::stereo {
 namespace {
 
-constexpr std::uint8_t kNone = 255;  // "no valid pixel on this line yet" in a sweep
+const float kAllBits = std::bit_cast<float>(~0u);  // a float lane mask, set
 
 std::string Int(int v) { return std::to_string(v); }
 
@@ -294,55 +296,72 @@ void HoleInterpolator::SweepVertical(const cv::Mat& d, const cv::Mat& mask, bool
                                      cv::Mat& count) {
   const int w = d.cols;
   const int s = downward ? 0 : 1;
-  const int limit = max_distance_;
+  const auto limit = static_cast<float>(max_distance_);
   // Per direction (source column offset -1, 0, +1) the nearest valid disparity on the line
-  // through each column of the current row and its distance in steps (saturating at kNone);
-  // two rows, swapped. The loops are branch-free so that the compiler vectorises them.
+  // through each column of the current row and its distance in steps (kFar: none yet), two rows
+  // swapped; everything in float, four columns at a time (OpenCV's universal intrinsics).
+  constexpr float kFar = 1e9f;
   for (int j = 0; j < 3; ++j) {
     line_val_[s][j].assign(2 * static_cast<std::size_t>(w), 0.0f);
-    line_dist_[s][j].assign(2 * static_cast<std::size_t>(w), kNone);
+    line_dist_[s][j].assign(2 * static_cast<std::size_t>(w), kFar);
   }
   hole_[s].resize(static_cast<std::size_t>(w));
-  std::uint8_t* hole = hole_[s].data();
+  float* __restrict hole = hole_[s].data();
+  const cv::v_float32x4 zero = cv::v_setzero_f32(), one = cv::v_setall_f32(1.0f), far = cv::v_setall_f32(kFar),
+                        lim = cv::v_setall_f32(limit);
+  const cv::v_uint32x4 none = cv::v_setzero_u32();
   int cur = 0;
   for (int step = 0; step < d.rows; ++step) {
     const int y = downward ? step : d.rows - 1 - step;
-    float* sum_row = sum.ptr<float>(y);
-    std::uint8_t* count_row = count.ptr<std::uint8_t>(y);
-    const float* row = d.ptr<float>(y);
-    const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
-    for (int x = 0; x < w; ++x) {
-      hole[x] = static_cast<std::uint8_t>((row[x] == 0.0f) & (m[x] != 0));
-      sum_row[x] = 0.0f;
-      count_row[x] = 0;
+    float* __restrict sum_row = sum.ptr<float>(y);
+    float* __restrict count_row = count.ptr<float>(y);
+    const float* __restrict row = d.ptr<float>(y);
+    const std::uint8_t* __restrict m = mask.ptr<std::uint8_t>(y);
+    int x = 0;
+    for (; x + 4 <= w; x += 4) {
+      const cv::v_float32x4 in_mask = cv::v_reinterpret_as_f32(cv::v_load_expand_q(m + x) != none);
+      cv::v_store(hole + x, (cv::v_load(row + x) == zero) & in_mask);
     }
+    for (; x < w; ++x) hole[x] = (row[x] == 0.0f && m[x] != 0) ? kAllBits : 0.0f;
+    std::fill(sum_row, sum_row + w, 0.0f);
+    std::fill(count_row, count_row + w, 0.0f);
     const int prev = 1 - cur;
-    const float* src = step == 0 ? nullptr : d.ptr<float>(downward ? y - 1 : y + 1);
+    const float* __restrict src = step == 0 ? nullptr : d.ptr<float>(downward ? y - 1 : y + 1);
     for (int j = 0; j < 3; ++j) {
       const int dx = j - 1;
-      float* val = line_val_[s][j].data() + static_cast<std::size_t>(cur) * w;
-      std::uint8_t* dist = line_dist_[s][j].data() + static_cast<std::size_t>(prev) * w;
-      std::uint8_t* out_dist = line_dist_[s][j].data() + static_cast<std::size_t>(cur) * w;
-      const float* pval = line_val_[s][j].data() + static_cast<std::size_t>(prev) * w;
+      float* __restrict val = line_val_[s][j].data() + static_cast<std::size_t>(cur) * w;
+      const float* __restrict pval = line_val_[s][j].data() + static_cast<std::size_t>(prev) * w;
+      float* __restrict dist = line_dist_[s][j].data() + static_cast<std::size_t>(cur) * w;
+      const float* __restrict pdist = line_dist_[s][j].data() + static_cast<std::size_t>(prev) * w;
+      if (src == nullptr) {
+        std::fill(dist, dist + w, kFar);
+        continue;
+      }
       const int x0 = std::max(0, -dx);
       const int x1 = std::min(w, w - dx);
-      if (src == nullptr) {
-        std::fill(out_dist, out_dist + w, kNone);
-      } else {
-        if (x0 > 0) out_dist[0] = kNone;
-        if (x1 < w) out_dist[w - 1] = kNone;
-        for (int x = x0; x < x1; ++x) {
-          const float v = src[x + dx];
-          const bool valid = v > 0.0f;
-          val[x] = valid ? v : pval[x + dx];
-          const int next = std::min<int>(dist[x + dx] + 1, kNone);
-          out_dist[x] = static_cast<std::uint8_t>(valid ? 1 : next);
-        }
+      if (x0 > 0) dist[0] = kFar;
+      if (x1 < w) dist[w - 1] = kFar;
+      x = x0;
+      for (; x + 4 <= x1; x += 4) {
+        const cv::v_float32x4 v = cv::v_load(src + x + dx);
+        const cv::v_float32x4 valid = v > zero;
+        const cv::v_float32x4 nv = cv::v_select(valid, v, cv::v_load(pval + x + dx));
+        const cv::v_float32x4 nd = cv::v_select(valid, one, cv::v_min(cv::v_load(pdist + x + dx) + one, far));
+        cv::v_store(val + x, nv);
+        cv::v_store(dist + x, nd);
+        const cv::v_float32x4 use = cv::v_load(hole + x) & (nd <= lim);
+        cv::v_store(sum_row + x, cv::v_load(sum_row + x) + (use & nv));
+        cv::v_store(count_row + x, cv::v_load(count_row + x) + (use & one));
       }
-      for (int x = 0; x < w; ++x) {
-        const bool use = (hole[x] != 0) & (out_dist[x] <= limit);
-        sum_row[x] += use ? val[x] : 0.0f;
-        count_row[x] = static_cast<std::uint8_t>(count_row[x] + (use ? 1 : 0));
+      for (; x < x1; ++x) {
+        const float v = src[x + dx];
+        const bool valid = v > 0.0f;
+        val[x] = valid ? v : pval[x + dx];
+        dist[x] = valid ? 1.0f : std::min(pdist[x + dx] + 1.0f, kFar);
+        if (std::bit_cast<std::uint32_t>(hole[x]) != 0 && dist[x] <= limit) {
+          sum_row[x] += val[x];
+          count_row[x] += 1.0f;
+        }
       }
     }
     cur = prev;
@@ -357,7 +376,7 @@ int HoleInterpolator::Fill(cv::Mat& d, const cv::Mat& mask) {
     throw std::invalid_argument("HoleInterpolator: max_distance in [1, 254]");
   for (int s = 0; s < 2; ++s) {
     sum_[s].create(d.size(), CV_32FC1);
-    count_[s].create(d.size(), CV_8UC1);
+    count_[s].create(d.size(), CV_32FC1);
   }
   // Sources above and sources below, one task each; then left/right and the mean, row by row.
   cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& r) {
@@ -369,40 +388,39 @@ int HoleInterpolator::Fill(cv::Mat& d, const cv::Mat& mask) {
   cv::parallel_for_(cv::Range(0, d.rows), [&](const cv::Range& rows) {
     int n = 0;
     for (int y = rows.start; y < rows.end; ++y) {
-      float* row = d.ptr<float>(y);
-      const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
-      float* s0 = sum_[0].ptr<float>(y);
-      std::uint8_t* c0 = count_[0].ptr<std::uint8_t>(y);
-      const float* s1 = sum_[1].ptr<float>(y);
-      const std::uint8_t* c1 = count_[1].ptr<std::uint8_t>(y);
-      int last = -1;  // nearest valid column to the left
+      float* __restrict row = d.ptr<float>(y);
+      const std::uint8_t* __restrict m = mask.ptr<std::uint8_t>(y);
+      float* __restrict s0 = sum_[0].ptr<float>(y);
+      float* __restrict c0 = count_[0].ptr<float>(y);
+      const float* __restrict s1 = sum_[1].ptr<float>(y);
+      const float* __restrict c1 = count_[1].ptr<float>(y);
+      // Branch-free: the nearest valid column to the left (its value) as the row is passed.
+      int last = -limit - 1;
+      float last_value = 0.0f;
       for (int x = 0; x < w; ++x) {
-        if (row[x] > 0.0f) {
-          last = x;
-        } else if (m[x] != 0) {
-          s0[x] += s1[x];
-          c0[x] = static_cast<std::uint8_t>(c0[x] + c1[x]);
-          if (last >= 0 && x - last <= limit) {
-            s0[x] += row[last];
-            ++c0[x];
-          }
-        }
+        const float v = row[x];
+        const bool valid = v > 0.0f;
+        last = valid ? x : last;
+        last_value = valid ? v : last_value;
+        const bool use = !valid && x - last <= limit;
+        s0[x] = (s0[x] + s1[x]) + (use ? last_value : 0.0f);
+        c0[x] = c0[x] + c1[x] + (use ? 1.0f : 0.0f);
       }
-      last = -1;  // nearest valid column to the right; holes are written as they are passed
+      // The nearest valid column to the right; holes are written as they are passed (a filled
+      // value is never a source: `valid` looks at values > 0 not yet passed, all original).
+      last = w + limit;
+      last_value = 0.0f;
       for (int x = w - 1; x >= 0; --x) {
-        if (row[x] > 0.0f) {
-          last = x;
-          continue;
-        }
-        if (m[x] == 0) continue;
-        if (last >= 0 && last - x <= limit) {
-          s0[x] += row[last];
-          ++c0[x];
-        }
-        if (c0[x] > 0) {
-          row[x] = s0[x] / static_cast<float>(c0[x]);
-          ++n;
-        }
+        const float v = row[x];
+        const bool valid = v > 0.0f;
+        last = valid ? x : last;
+        last_value = valid ? v : last_value;
+        const bool use = !valid && last - x <= limit;
+        const float sum = s0[x] + (use ? last_value : 0.0f);
+        const float count = c0[x] + (use ? 1.0f : 0.0f);
+        const bool fill = !valid && m[x] != 0 && count > 0.0f;
+        row[x] = fill ? sum / count : v;
+        n += fill ? 1 : 0;
       }
     }
     filled += n;

@@ -249,6 +249,61 @@ TEST(HoleInterpolator, AveragesTheNearestValidPixelInEachOfEightDirections) {
   EXPECT_FLOAT_EQ(a.at<float>(21, 20), 0.0f) << "the top source is 21 px above, and no other lies on its 8 lines";
 }
 
+// Against the definition, pixel by pixel: each hole inside the mask walks the 8 directions up to
+// the limit and takes the mean of the first original disparity met on each.
+TEST(HoleInterpolator, EqualsTheDirectEightDirectionSearch) {
+  cv::RNG rng(3);
+  for (const int limit : {20, 3}) {
+    cv::Mat d(97, 131, CV_32FC1, cv::Scalar(0));
+    for (int y = 0; y < d.rows; ++y) {
+      for (int x = 0; x < d.cols; ++x) {
+        // Sparse sources with runs of holes of every length, and a band with none.
+        if (rng.uniform(0.0, 1.0) < (y > 40 && y < 70 ? 0.02 : 0.4)) d.at<float>(y, x) = rng.uniform(1.0f, 200.0f);
+      }
+    }
+    cv::Mat mask(d.size(), CV_8UC1, cv::Scalar(0));
+    cv::circle(mask, {65, 48}, 45, cv::Scalar(255), cv::FILLED);
+    cv::Mat want = d.clone();
+    int want_filled = 0;
+    for (int y = 0; y < d.rows; ++y) {
+      for (int x = 0; x < d.cols; ++x) {
+        if (d.at<float>(y, x) > 0.0f || mask.at<std::uint8_t>(y, x) == 0) continue;
+        float sum = 0.0f;
+        int count = 0;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            if (dx == 0 && dy == 0) continue;
+            for (int k = 1; k <= limit; ++k) {
+              const int u = x + k * dx, v = y + k * dy;
+              if (u < 0 || v < 0 || u >= d.cols || v >= d.rows) break;
+              if (d.at<float>(v, u) > 0.0f) {
+                sum += d.at<float>(v, u);
+                ++count;
+                break;
+              }
+            }
+          }
+        }
+        if (count > 0) {
+          want.at<float>(y, x) = sum / static_cast<float>(count);
+          ++want_filled;
+        }
+      }
+    }
+    cv::Mat got = d.clone();
+    EXPECT_EQ(HoleInterpolator(limit).Fill(got, mask), want_filled);
+    int differing = 0;
+    for (int y = 0; y < d.rows; ++y) {
+      for (int x = 0; x < d.cols; ++x) {
+        const float a = got.at<float>(y, x), b = want.at<float>(y, x);
+        differing += std::abs(a - b) > 1e-4f * b ? 1 : 0;
+      }
+    }
+    EXPECT_EQ(differing, 0) << "limit " << limit;
+    EXPECT_GT(want_filled, 1000);
+  }
+}
+
 TEST(HoleInterpolator, LeavesPixelsOutsideTheMaskAndFarFromDataAlone) {
   cv::Mat d(60, 60, CV_32FC1, cv::Scalar(0));
   d.at<float>(5, 5) = 7.0f;

@@ -111,9 +111,8 @@ class HoleInterpolator {
   void SweepVertical(const cv::Mat& d, const cv::Mat& mask, bool downward, cv::Mat& sum, cv::Mat& count);
   int max_distance_;
   cv::Mat sum_[2], count_[2];
-  std::vector<float> line_val_[2][3];
-  std::vector<std::uint8_t> line_dist_[2][3];
-  std::vector<std::uint8_t> hole_[2];
+  std::vector<float> line_val_[2][3], line_dist_[2][3];
+  std::vector<float> hole_[2];  ///< all bits set: a pixel to fill
 };
 
 }  // namespace rsoi::stereo
