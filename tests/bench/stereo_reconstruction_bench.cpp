@@ -16,6 +16,10 @@
 #include <ctime>
 #include <filesystem>
 #include <functional>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -159,19 +163,16 @@ void BM_PipelineVsRawBM(benchmark::State& state) {
 BENCHMARK(BM_PipelineVsRawBM)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 
 // Where the time goes: single-threaded CPU time per stage (cv::setNumThreads(0), the calling
-// thread's CPU clock, best of 5 per stage, so nearly independent of the load), each stage the
-// difference between two runs of the public API that differ by that stage only. Counters in ms.
+// thread's CPU clock), each stage the difference between two runs of the public API that differ
+// by that stage only. All runs are interleaved round by round and each keeps its best of 15
+// rounds, so a disturbance from other processes (caches, a shared core) weighs on none for
+// long. Counters in ms.
 double ThreadCpuMs(const std::function<void()>& f) {
-  double best = 1e30;
-  for (int i = 0; i < 5; ++i) {
-    timespec t0{}, t1{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
-    f();
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
-    best = std::min(
-        best, static_cast<double>(t1.tv_sec - t0.tv_sec) * 1e3 + static_cast<double>(t1.tv_nsec - t0.tv_nsec) * 1e-6);
-  }
-  return best;
+  timespec t0{}, t1{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
+  f();
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
+  return static_cast<double>(t1.tv_sec - t0.tv_sec) * 1e3 + static_cast<double>(t1.tv_nsec - t0.tv_nsec) * 1e-6;
 }
 
 void BM_StageCpuTimes(benchmark::State& state) {
@@ -184,46 +185,58 @@ void BM_StageCpuTimes(benchmark::State& state) {
   cv::GaussianBlur(p.gray_left, blurred_left, {0, 0}, 1.0);
   cv::GaussianBlur(p.gray_right, blurred_right, {0, 0}, 1.0);
   // The matcher on the low-passed images, from bare BM to the pipeline's options.
-  const auto matcher_ms = [&](int lr, int speckle, bool full_width) {
+  const auto matcher = [](int lr, int speckle, bool full_width, bool half_margin) {
     MatcherOptions o;
     o.lowpass_sigma = 0.0;
     o.disp12_max_diff = lr;
     o.speckle_window = speckle;
     o.full_width = full_width;
-    DisparityMatcher m(o);
-    return ThreadCpuMs([&] { m.Compute(blurred_left, blurred_right, d); });
+    o.half_resolution_margin = half_margin;
+    return DisparityMatcher(o);
   };
-  DisparityMatcher full{MatcherOptions{}};
+  DisparityMatcher bm_no_margin = matcher(-1, 0, false, true), bm = matcher(-1, 0, true, true),
+                   bm_padded = matcher(-1, 0, true, false), bm_lr = matcher(1, 0, true, true),
+                   bm_lr_speckle = matcher(1, 100, true, true), full{MatcherOptions{}};
   full.Compute(p.gray_left, p.gray_right, raw);
   HoleInterpolator interp(20);
   const cv::Mat mask(kSize, CV_8UC1, cv::Scalar(255));
   Reconstruction rec{ReconstructionOptions{}};
   const RectifiedCamera cam = Camera();
   msg::PointCloudData cloud;
+  const std::vector<std::pair<const char*, std::function<void()>>> runs = {
+      {"raw_bm", [&] { raw_bm->compute(p.gray_left, p.gray_right, d); }},
+      {"bm_no_margin", [&] { bm_no_margin.Compute(blurred_left, blurred_right, d); }},
+      {"bm", [&] { bm.Compute(blurred_left, blurred_right, d); }},
+      {"bm_padded", [&] { bm_padded.Compute(blurred_left, blurred_right, d); }},
+      {"bm_lr", [&] { bm_lr.Compute(blurred_left, blurred_right, d); }},
+      {"bm_lr_speckle", [&] { bm_lr_speckle.Compute(blurred_left, blurred_right, d); }},
+      {"matcher", [&] { full.Compute(p.gray_left, p.gray_right, d); }},
+      {"fill",
+       [&] {
+         raw.copyTo(d);
+         interp.Fill(d, mask);
+       }},
+      {"copy", [&] { raw.copyTo(d); }},
+      {"whole", [&] { rec.Process(p.left, p.right, cam, d, cloud); }},
+  };
   for (auto _ : state) {
-    const double raw_ms = ThreadCpuMs([&] { raw_bm->compute(p.gray_left, p.gray_right, d); });
-    const double bm_no_margin = matcher_ms(-1, 0, false);
-    const double bm = matcher_ms(-1, 0, true);
-    const double bm_lr = matcher_ms(1, 0, true);
-    const double bm_lr_speckle = matcher_ms(1, 100, true);
-    const double matcher = ThreadCpuMs([&] { full.Compute(p.gray_left, p.gray_right, d); });
-    const double fill = ThreadCpuMs([&] {
-      raw.copyTo(d);
-      interp.Fill(d, mask);
-    });
-    const double copy = ThreadCpuMs([&] { raw.copyTo(d); });
-    const double whole = ThreadCpuMs([&] { rec.Process(p.left, p.right, cam, d, cloud); });
-    state.counters["raw_bm_ms"] = raw_ms;
-    state.counters["bm_without_margin_ms"] = bm_no_margin;
-    state.counters["bm_ms"] = bm;
-    state.counters["margin_ms"] = bm - bm_no_margin;
-    state.counters["lr_check_ms"] = bm_lr - bm;
-    state.counters["speckle_ms"] = bm_lr_speckle - bm_lr;
-    state.counters["lowpass_ms"] = matcher - bm_lr_speckle;
-    state.counters["interpolation_ms"] = fill - copy;
-    state.counters["grey_cloud_rest_ms"] = whole - matcher - (fill - copy);
-    state.counters["pipeline_ms"] = whole;
-    state.counters["pipeline_over_raw_bm"] = whole / raw_ms;
+    std::map<std::string, double> best;
+    for (const auto& [name, f] : runs) best[name] = 1e30;
+    for (int round = 0; round < 15; ++round) {
+      for (const auto& [name, f] : runs) best[name] = std::min(best[name], ThreadCpuMs(f));
+    }
+    state.counters["raw_bm_ms"] = best["raw_bm"];
+    state.counters["bm_without_margin_ms"] = best["bm_no_margin"];
+    state.counters["bm_ms"] = best["bm"];
+    state.counters["margin_ms"] = best["bm"] - best["bm_no_margin"];
+    state.counters["margin_full_resolution_ms"] = best["bm_padded"] - best["bm_no_margin"];
+    state.counters["lr_check_ms"] = best["bm_lr"] - best["bm"];
+    state.counters["speckle_ms"] = best["bm_lr_speckle"] - best["bm_lr"];
+    state.counters["lowpass_ms"] = best["matcher"] - best["bm_lr_speckle"];
+    state.counters["interpolation_ms"] = best["fill"] - best["copy"];
+    state.counters["grey_cloud_rest_ms"] = best["whole"] - best["matcher"] - (best["fill"] - best["copy"]);
+    state.counters["pipeline_ms"] = best["whole"];
+    state.counters["pipeline_over_raw_bm"] = best["whole"] / best["raw_bm"];
   }
   cv::setNumThreads(threads);
 }
