@@ -117,7 +117,6 @@ void DisparityMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Ma
   disparity.create(left.size(), CV_32FC1);
   if (options_.kind == MatcherKind::kBlockMatching) {
     const int margin = half_margin ? MarginColumns(left.cols) : 0;
-    if (margin > 0) MatchMargin(l, r, margin);
     MatchBands(l, r, pad, margin, disparity);
   } else {
     matcher_->compute(l, r, fixed_point_);
@@ -149,7 +148,7 @@ int DisparityMatcher::MarginColumns(int cols) const {
   return std::min(cols, options_.min_disparity + ndisp - 1 + options_.block_size / 2);
 }
 
-void DisparityMatcher::MatchMargin(const cv::Mat& l, const cv::Mat& r, int margin) {
+int DisparityMatcher::PrepareMargin(int margin) {
   // Columns x < margin_full_resolution_columns search only d <= x: cheap at full resolution,
   // where the half-resolution match is worst on Aloe (see the README).
   const int full = std::clamp(options_.margin_full_resolution_columns, 0, margin);
@@ -159,14 +158,13 @@ void DisparityMatcher::MatchMargin(const cv::Mat& l, const cv::Mat& r, int margi
   margin_parts_[1].scale = 2;
   margin_parts_[1].x0 = full;
   margin_parts_[1].x1 = margin;
-  for (MarginPart& p : margin_parts_) {
-    if (p.x1 > p.x0) MatchMarginPart(p, l, r);
-  }
+  return 2;  // an empty part is a task that returns at once
 }
 
 void DisparityMatcher::MatchMarginPart(MarginPart& p, const cv::Mat& l, const cv::Mat& r) {
   // Columns [0, need) at this scale give the part; a disparity there is at most its column, so
   // the search covers [min / scale, need - 1] at most (the range's upper end scaled).
+  if (p.x1 <= p.x0) return;
   const int s = p.scale;
   const int rows = l.rows / s;
   const int need = (p.x1 + s - 1) / s;
@@ -238,11 +236,12 @@ void DisparityMatcher::MatchBands(const cv::Mat& l, const cv::Mat& r, int pad, i
   // OpenCV's StereoBM cuts the image into stripes of ~120 rows, each matched with 7 rows of
   // context above and below, and runs them on its threads: 7 stripes of 768 rows on 2 threads
   // take 4 stripes' time. Here the image is cut into as many row bands as OpenCV has threads
-  // (the speckle filter's bands, as before), each matched in sub-bands short enough to be one
-  // stripe of OpenCV's, by a StereoBM of its own, serially on that band's thread, then
-  // speckle-filtered and converted there: balanced, and one pass over the band while it is in
-  // cache. A sub-band carries OpenCV's context rows (block / 2 + 1, the x-Sobel pre-filter's
-  // row included), so every disparity is the one StereoBM gives on the whole image.
+  // (the speckle filter's bands, as before), each cut into sub-bands short enough to be one
+  // stripe of OpenCV's, each matched by a StereoBM of its own. The sub-bands and the margin's
+  // parts are tasks that OpenCV's threads take as they come free (balanced, whatever share of
+  // the cores other processes leave us); then each band is speckle-filtered and converted. A
+  // sub-band carries OpenCV's context rows (block / 2 + 1, the x-Sobel pre-filter's row
+  // included), so every disparity is the one StereoBM gives on the whole image.
   const int rows = l.rows;
   const int bands = std::max(1, std::min(cv::getNumThreads(), rows / 64));
   const int context = options_.block_size / 2 + 1;
@@ -253,33 +252,40 @@ void DisparityMatcher::MatchBands(const cv::Mat& l, const cv::Mat& r, int pad, i
   const int stripe =
       static_cast<int>(std::max(n0 / (static_cast<double>(l.cols) * ndisp), (options_.block_size - 1) * 10.0));
   const int sub_rows = std::max(8, stripe - 2 * context - 1);
-  std::size_t total = 0;
-  std::vector<int> first(static_cast<std::size_t>(bands) + 1, 0);
+  sub_bands_.clear();
   for (int b = 0; b < bands; ++b) {
     const int y0 = rows * b / bands, y1 = rows * (b + 1) / bands;
-    first[static_cast<std::size_t>(b)] = static_cast<int>(total);
-    total += static_cast<std::size_t>((y1 - y0 + sub_rows - 1) / sub_rows);
+    const int parts = (y1 - y0 + sub_rows - 1) / sub_rows;
+    for (int p = 0; p < parts; ++p)
+      sub_bands_.push_back({y0 + (y1 - y0) * p / parts, y0 + (y1 - y0) * (p + 1) / parts});
   }
-  first[static_cast<std::size_t>(bands)] = static_cast<int>(total);
+  const std::size_t total = sub_bands_.size();
   while (band_matchers_.size() < total) band_matchers_.push_back(CreateBlockMatcher(options_));
   band_out_.resize(std::max(band_out_.size(), total));
   speckle_buffers_.resize(static_cast<std::size_t>(bands));
+  // The margin's parts last: the smaller tasks fill the gaps at the end.
+  const int margin_tasks = margin > 0 ? PrepareMargin(margin) : 0;
+  cv::parallel_for_(cv::Range(0, static_cast<int>(total) + margin_tasks), [&](const cv::Range& range) {
+    for (int t = range.start; t < range.end; ++t) {
+      if (t >= static_cast<int>(total)) {
+        MatchMarginPart(margin_parts_[t - static_cast<int>(total)], l, r);
+        continue;
+      }
+      const auto k = static_cast<std::size_t>(t);
+      const int s0 = sub_bands_[k].first, s1 = sub_bands_[k].second;
+      int c0 = std::max(0, s0 - context);
+      const int c1 = std::min(rows, s1 + context);
+      // The x-Sobel pre-filter works on row pairs and leaves the last row of an image with an
+      // odd row count flat: the sub-band reaching the bottom keeps the image's parity.
+      if (c1 == rows && (c1 - c0) % 2 != rows % 2 && c0 > 0) --c0;
+      cv::Mat& out = band_out_[k];
+      band_matchers_[k]->compute(l.rowRange(c0, c1), r.rowRange(c0, c1), out);
+      out.rowRange(s0 - c0, s1 - c0).copyTo(fixed_point_.rowRange(s0, s1));
+    }
+  });
   cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
     for (int b = range.start; b < range.end; ++b) {
       const int y0 = rows * b / bands, y1 = rows * (b + 1) / bands;
-      const int parts = first[static_cast<std::size_t>(b) + 1] - first[static_cast<std::size_t>(b)];
-      for (int p = 0; p < parts; ++p) {
-        const int s0 = y0 + (y1 - y0) * p / parts, s1 = y0 + (y1 - y0) * (p + 1) / parts;
-        int c0 = std::max(0, s0 - context);
-        const int c1 = std::min(rows, s1 + context);
-        // The x-Sobel pre-filter works on row pairs and leaves the last row of an image with an
-        // odd row count flat: the sub-band reaching the bottom keeps the image's parity.
-        if (c1 == rows && (c1 - c0) % 2 != rows % 2 && c0 > 0) --c0;
-        const auto k = static_cast<std::size_t>(first[static_cast<std::size_t>(b)] + p);
-        cv::Mat& out = band_out_[k];
-        band_matchers_[k]->compute(l.rowRange(c0, c1), r.rowRange(c0, c1), out);
-        out.rowRange(s0 - c0, s1 - c0).copyTo(fixed_point_.rowRange(s0, s1));
-      }
       if (margin > 0) UpsampleMargin(y0, y1);
       if (options_.speckle_window > 0) {
         cv::Mat band = fixed_point_(cv::Rect(pad, y0, disparity.cols, y1 - y0));

@@ -7,6 +7,7 @@
 /// per-frame allocation happens here beyond what OpenCV's matchers do inside compute().
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <opencv2/calib3d.hpp>
@@ -80,7 +81,7 @@ class DisparityMatcher {
     cv::Ptr<cv::StereoBM> matcher;
     cv::Mat left, right, fixed_point;
   };
-  void MatchMargin(const cv::Mat& l, const cv::Mat& r, int margin);
+  int PrepareMargin(int margin);  ///< returns the number of parts (tasks)
   void MatchMarginPart(MarginPart& part, const cv::Mat& l, const cv::Mat& r);
   void UpsampleMargin(int y0, int y1);
 
@@ -88,6 +89,7 @@ class DisparityMatcher {
   cv::Ptr<cv::StereoMatcher> matcher_;  ///< SGBM; BM runs per band (band_matchers_)
   std::vector<cv::Ptr<cv::StereoBM>> band_matchers_;
   std::vector<cv::Mat> band_out_;
+  std::vector<std::pair<int, int>> sub_bands_;  ///< rows [first, second)
   cv::Mat blur_left_, blur_right_, padded_left_, padded_right_, fixed_point_;
   std::vector<cv::Mat> speckle_buffers_;
   MarginPart margin_parts_[2];  ///< full resolution, then half
