@@ -12,16 +12,6 @@ namespace {
 
 std::string SizeText(cv::Size s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
 
-int CountValid(const cv::Mat& disparity, const cv::Mat& mask, const cv::Rect& box) {
-  int n = 0;
-  for (int y = box.y; y < box.y + box.height; ++y) {
-    const float* d = disparity.ptr<float>(y);
-    const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
-    for (int x = box.x; x < box.x + box.width; ++x) n += (d[x] > 0.0f && m[x] != 0) ? 1 : 0;
-  }
-  return n;
-}
-
 }  // namespace
 
 RectifiedCamera RectifiedCamera::FromModel(const msg::StereoCameraModel& m) {
@@ -126,7 +116,6 @@ FrameStats Reconstruction::Process(const cv::Mat& left, const cv::Mat& right, co
   matcher_.Compute(*gl, *gr, disparity);
   FrameStats stats;
   stats.roi_pixels = roi_pixels_;
-  stats.matched = CountValid(disparity, mask_, roi_box_);
   if (options_.interpolate) {
     // Sources farther than the interpolation distance from the ROI cannot reach it: work on the
     // ROI's box grown by that distance only.
@@ -134,6 +123,9 @@ FrameStats Reconstruction::Process(const cv::Mat& left, const cv::Mat& right, co
     stats.interpolated = interpolator_.Fill(d, m);
   }
   Reproject(disparity, camera, cloud);
+  // One point per ROI pixel with a disparity; the interpolation fills ROI pixels only and never
+  // changes a matched one.
+  stats.matched = static_cast<int>(cloud.size()) - stats.interpolated;
   return stats;
 }
 
@@ -158,32 +150,42 @@ void Reconstruction::Reproject(const cv::Mat& disparity, const RectifiedCamera& 
   cloud.row.resize(total);
   cloud.col.resize(total);
   cloud.normals.clear();
-  const double fb = cam.fx * cam.baseline_m;
-  const cv::Matx33d& rot = cam.rect_to_camera;
-  const bool rotate = rot != cv::Matx33d::eye();
+  // In float (the cloud's type): Z = fx B / d, X = Z (u - cx) / fx per column from a table,
+  // Y = Z (v - cy) / fy per row.
+  const auto fb = static_cast<float>(cam.fx * cam.baseline_m);
+  const cv::Matx33f rot = cam.rect_to_camera;
+  const bool rotate = cam.rect_to_camera != cv::Matx33d::eye();
+  column_factor_.resize(static_cast<std::size_t>(box.width));
+  for (int i = 0; i < box.width; ++i)
+    column_factor_[static_cast<std::size_t>(i)] = static_cast<float>((box.x + i - cam.cx) / cam.fx);
   const cv::Mat& image = *left_rgb_;
   const bool colour = image.type() == CV_8UC3;
   cv::parallel_for_(cv::Range(0, box.height), [&](const cv::Range& rows) {
     for (int i = rows.start; i < rows.end; ++i) {
       const int y = box.y + i;
-      const float* d = disparity.ptr<float>(y);
-      const std::uint8_t* m = mask_.ptr<std::uint8_t>(y);
-      const std::uint8_t* px = image.ptr<std::uint8_t>(y);
+      const float* __restrict d = disparity.ptr<float>(y) + box.x;
+      const std::uint8_t* __restrict m = mask_.ptr<std::uint8_t>(y) + box.x;
+      const std::uint8_t* __restrict px = image.ptr<std::uint8_t>(y) + (colour ? 3 * box.x : box.x);
+      const float* __restrict cf = column_factor_.data();
       auto k = static_cast<std::size_t>(offsets[static_cast<std::size_t>(i)]);
-      const double yn = (y - cam.cy) / cam.fy;
-      for (int x = box.x; x < box.x + box.width; ++x) {
+      Eigen::Vector3f* __restrict xyz = cloud.xyz.data();
+      std::array<std::uint8_t, 3>* __restrict rgb = cloud.rgb.data();
+      std::int32_t* __restrict row = cloud.row.data();
+      std::int32_t* __restrict col = cloud.col.data();
+      const auto yn = static_cast<float>((y - cam.cy) / cam.fy);
+      for (int x = 0; x < box.width; ++x) {
         if (!(d[x] > 0.0f) || m[x] == 0) continue;
-        const double z = fb / d[x];
-        cv::Vec3d p(z * (x - cam.cx) / cam.fx, z * yn, z);
+        const float z = fb / d[x];
+        cv::Vec3f p(z * cf[x], z * yn, z);
         if (rotate) p = rot * p;
-        cloud.xyz[k] = Eigen::Vector3f(static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2]));
+        xyz[k] = Eigen::Vector3f(p[0], p[1], p[2]);
         if (colour) {
-          cloud.rgb[k] = {px[3 * x], px[3 * x + 1], px[3 * x + 2]};
+          rgb[k] = {px[3 * x], px[3 * x + 1], px[3 * x + 2]};
         } else {
-          cloud.rgb[k] = {px[x], px[x], px[x]};
+          rgb[k] = {px[x], px[x], px[x]};
         }
-        cloud.row[k] = y;
-        cloud.col[k] = x;
+        row[k] = y;
+        col[k] = box.x + x;
         ++k;
       }
     }

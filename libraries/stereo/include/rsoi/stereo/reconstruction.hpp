@@ -80,6 +80,7 @@ class Reconstruction {
   cv::Mat rect_left_, rect_right_, gray_left_, gray_right_;
   const cv::Mat* left_rgb_ = &rect_left_;
   std::vector<int> row_offsets_;
+  std::vector<float> column_factor_;  ///< (u - cx) / fx over the ROI's box
 };
 
 }  // namespace rsoi::stereo
