@@ -129,10 +129,25 @@ void DisparityMatcher::ToPixels(int pad, int y0, int y1, cv::Mat& disparity) con
   const int hi = options_.max_disparity * cv::StereoMatcher::DISP_SCALE;
   constexpr float kScale = 1.0f / static_cast<float>(cv::StereoMatcher::DISP_SCALE);
   const int w = disparity.cols;
+  const cv::v_int32x4 vlo = cv::v_setall_s32(lo), vhi = cv::v_setall_s32(hi), step = cv::v_setall_s32(4 * 16);
+  const cv::v_float32x4 vscale = cv::v_setall_f32(kScale);
   for (int y = y0; y < y1; ++y) {
     const std::int16_t* __restrict in = fixed_point_.ptr<std::int16_t>(y) + pad;
     float* __restrict out = disparity.ptr<float>(y);
-    for (int x = 0; x < w; ++x) {
+    int x = 0;
+    // Eight at a time; x * 16 per lane for the padding check.
+    cv::v_int32x4 x16(0, 16, 32, 48);
+    for (; x + 8 <= w; x += 8) {
+      cv::v_int32x4 v[2];
+      cv::v_expand(cv::v_load(in + x), v[0], v[1]);
+      for (int h = 0; h < 2; ++h) {
+        const cv::v_int32x4 outside = (v[h] < vlo) | (v[h] > vhi) | (v[h] > x16);
+        const cv::v_float32x4 f = cv::v_cvt_f32(v[h]) * vscale;
+        cv::v_store(out + x + 4 * h, cv::v_select(cv::v_reinterpret_as_f32(outside), cv::v_setzero_f32(), f));
+        x16 += step;
+      }
+    }
+    for (; x < w; ++x) {
       const int v = in[x];
       // x * 16: the match must lie inside the right image (not in the padding).
       const bool outside = (v < lo) | (v > hi) | (v > x * cv::StereoMatcher::DISP_SCALE);
