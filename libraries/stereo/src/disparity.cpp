@@ -164,50 +164,60 @@ int DisparityMatcher::MarginColumns(int cols) const {
 }
 
 int DisparityMatcher::PrepareMargin(int margin) {
-  // Columns x < margin_full_resolution_columns search only d <= x: cheap at full resolution,
-  // where the half-resolution match is worst on Aloe (see the README).
-  const int full = std::clamp(options_.margin_full_resolution_columns, 0, margin);
-  margin_parts_[0].scale = 1;
-  margin_parts_[0].x0 = 0;
-  margin_parts_[0].x1 = full;
-  margin_parts_[1].scale = 2;
-  margin_parts_[1].x0 = full;
-  margin_parts_[1].x1 = margin;
-  return 2;  // an empty part is a task that returns at once
+  // Left to right: columns that search only d <= x (cheap at full resolution), the halved
+  // images, and the columns next to the matched region at full resolution over the whole range
+  // (where the halved images are worst on Aloe, see the README).
+  int left = std::clamp(options_.margin_full_resolution_left, 0, margin);
+  int right = std::clamp(options_.margin_full_resolution_right, 0, margin - left);
+  const int bounds[4] = {0, left, margin - right, margin};
+  for (int i = 0; i < 3; ++i) {
+    margin_parts_[i].scale = i == 1 ? 2 : 1;
+    margin_parts_[i].x0 = bounds[i];
+    margin_parts_[i].x1 = bounds[i + 1];
+  }
+  return 3;  // an empty part is a task that returns at once
 }
 
 void DisparityMatcher::MatchMarginPart(MarginPart& p, const cv::Mat& l, const cv::Mat& r) {
-  // Columns [0, need) at this scale give the part; a disparity there is at most its column, so
-  // the search covers [min / scale, need - 1] at most (the range's upper end scaled).
+  // The part's columns [x0, x1) at this scale are [c0, c1); a disparity there is at most its
+  // column, so the search covers [min / scale, c1 - 1] at most (the range's upper end scaled).
+  // Both images are cropped to the columns the search and the window reach, black where that
+  // lies left of the image (OpenCV matches from column min + num - 1 + block / 2 of its input).
   if (p.x1 <= p.x0) return;
   const int s = p.scale;
   const int rows = l.rows / s;
-  const int need = (p.x1 + s - 1) / s;
+  const int c0 = p.x0 / s, c1 = (p.x1 + s - 1) / s;
   const int block = s == 1 ? options_.block_size : std::max(5, (options_.block_size / s) | 1);
   const int min = options_.min_disparity / s;
-  const int max = std::max(min, std::min((options_.max_disparity + s - 1) / s, need - 1));
+  const int max = std::max(min, std::min((options_.max_disparity + s - 1) / s, c1 - 1));
   const int ndisp = NumDisparities(min, max);
-  const int cw = std::min(l.cols / s, need + block / 2 + 2);  // the window's right half, the pre-filter
-  p.pad = min + ndisp;
-  if (rows <= block || cw <= block) {
+  const int start = c0 - (min + ndisp - 1 + block / 2);  // image column of the crop's column 0
+  const int first = std::max(0, start);
+  const int end = std::min(l.cols / s, c1 + block / 2 + 2);  // the window's right half, the pre-filter
+  const int black = first - start;
+  p.pad = -start;
+  if (rows <= block || end - first + black <= block + min + ndisp) {
     p.fixed_point.release();  // too small to match: the part stays empty
     return;
   }
   if (p.matcher.empty() || p.matcher->getNumDisparities() != ndisp || p.matcher->getBlockSize() != block) {
     MatcherOptions o = options_;
     o.block_size = block;
+    // Halved, without the uniqueness check: on Aloe it rejects more right than wrong matches
+    // there (21.51 % bad in all, 21.54 % with it).
+    if (s > 1) o.uniqueness_ratio = 0;
     p.matcher = CreateBlockMatcher(o);
     p.matcher->setMinDisparity(min);
     p.matcher->setNumDisparities(ndisp);
   }
-  const cv::Size size(p.pad + cw, rows);
+  const cv::Size size(black + end - first, rows);
   for (cv::Mat* m : {&p.left, &p.right}) {
     if (m->size() != size) {
       m->create(size, CV_8UC1);
       m->setTo(0);  // the black left border, written once
     }
   }
-  const cv::Rect src(0, 0, s * cw, s * rows), dst(p.pad, 0, cw, rows);
+  const cv::Rect src(s * first, 0, s * (end - first), s * rows), dst(black, 0, end - first, rows);
   cv::Mat pl = p.left(dst), pr = p.right(dst);
   if (s == 1) {
     l(src).copyTo(pl);
@@ -235,7 +245,7 @@ void DisparityMatcher::UpsampleMargin(int y0, int y1) {
     const int s = p.scale;
     const int part_filtered = (p.matcher->getMinDisparity() - 1) * cv::StereoMatcher::DISP_SCALE;
     const int rows = p.fixed_point.rows;
-    const int last = p.fixed_point.cols - p.pad - 1;
+    const int last = p.fixed_point.cols - p.pad - 1;  // the last image column (at this scale) in the crop
     for (int y = y0; y < y1; ++y) {
       const std::int16_t* __restrict in = p.fixed_point.ptr<std::int16_t>(std::min(y / s, rows - 1)) + p.pad;
       std::int16_t* __restrict out = fixed_point_.ptr<std::int16_t>(y);

@@ -122,6 +122,10 @@ TEST_F(Aloe, PipelineBeatsRawBlockMatchingAndReachesRawSemiGlobal) {
   border.matcher.full_width = false;
   cv::Mat pipeline_border;
   Reconstruction(border).Process(left_, right_, RectifiedCamera::FromCameraInfo(info), pipeline_border, cloud);
+  ReconstructionOptions padded = o;
+  padded.matcher.half_resolution_margin = false;
+  cv::Mat pipeline_padded;
+  Reconstruction(padded).Process(left_, right_, RectifiedCamera::FromCameraInfo(info), pipeline_padded, cloud);
   ReconstructionOptions sg = o;
   sg.matcher.kind = MatcherKind::kSemiGlobal;
   cv::Mat pipeline_sgbm;
@@ -129,12 +133,12 @@ TEST_F(Aloe, PipelineBeatsRawBlockMatchingAndReachesRawSemiGlobal) {
 
   const Score s_bm = Evaluate(raw_bm, gt_), s_sgbm = Evaluate(raw_sgbm, gt_), s_pipe = Evaluate(pipeline, gt_),
               s_noint = Evaluate(no_interp, gt_), s_psg = Evaluate(pipeline_sgbm, gt_),
-              s_border = Evaluate(pipeline_border, gt_);
+              s_border = Evaluate(pipeline_border, gt_), s_padded = Evaluate(pipeline_padded, gt_);
   std::ofstream csv(kOut / "aloe.csv");
   csv << "method,bad_rate,invalid_share,bad_rate_of_matched,aloe_scale\n";
   const auto row = [&](const char* name, const Score& s) {
     csv << name << "," << s.bad << "," << s.invalid << "," << s.bad_valid << "," << scale << "\n";
-    std::printf("%-34s bad %5.1f %%  invalid %5.1f %%  bad among matched %5.1f %%\n", name, 100 * s.bad,
+    std::printf("%-38s bad %5.2f %%  invalid %5.1f %%  bad among matched %5.1f %%\n", name, 100 * s.bad,
                 100 * s.invalid, 100 * s.bad_valid);
   };
   row("opencv_stereobm_raw", s_bm);
@@ -143,6 +147,7 @@ TEST_F(Aloe, PipelineBeatsRawBlockMatchingAndReachesRawSemiGlobal) {
   row("pipeline_bm", s_pipe);
   row("pipeline_sgbm", s_psg);
   row("pipeline_bm_without_full_width", s_border);
+  row("pipeline_bm_margin_at_full_resolution", s_padded);
   std::printf("ground-truth scale %.3f; pipeline filled %d of %d pixels\n", scale, stats.interpolated,
               stats.roi_pixels);
   SavePng(raw_bm, "aloe_opencv_bm.png");
@@ -159,6 +164,7 @@ TEST_F(Aloe, PipelineBeatsRawBlockMatchingAndReachesRawSemiGlobal) {
   EXPECT_LE(s_psg.bad, s_sgbm.bad) << "and so does its semi-global option";
   EXPECT_LT(s_border.bad, s_bm.bad) << "without the full-width matching it still beats raw BM";
   EXPECT_LT(s_pipe.invalid, s_noint.invalid) << "the interpolation fills holes";
+  EXPECT_LE(s_pipe.bad, s_padded.bad) << "the margin matched partly at half resolution is no worse than at full";
   RecordProperty("pipeline_bm_bad_rate", std::to_string(s_pipe.bad));
   RecordProperty("raw_sgbm_bad_rate", std::to_string(s_sgbm.bad));
 }

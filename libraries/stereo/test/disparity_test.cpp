@@ -185,52 +185,58 @@ TEST(DisparityMatcher, TheBandedBlockMatcherGivesWholeImageStereoBMsDisparities)
   }
 }
 
-// The margin matched on its own: columns below margin_full_resolution_columns at full
-// resolution, the rest at half resolution, whose disparities come in 2 x 2 blocks, doubled.
-TEST(DisparityMatcher, TheMarginIsMatchedAtFullThenHalfResolution) {
+// The margin matched on its own: its first 96 columns at full resolution, its last 22 (next to
+// the matched region) at full resolution too, the columns between at half resolution, whose
+// disparities come in 2 x 2 blocks, doubled.
+TEST(DisparityMatcher, TheMarginIsMatchedAtFullAndHalfResolution) {
   const int shift = 60;
   const auto [left, right] = ShiftedPair({480, 200}, shift, 5);
   MatcherOptions o;
   o.speckle_window = 0;  // the half-resolution blocks as they come
-  o.margin_full_resolution_columns = 96;
+  ASSERT_EQ(o.margin_full_resolution_left, 96);
+  ASSERT_EQ(o.margin_full_resolution_right, 22);
   DisparityMatcher m(o);
   cv::Mat d;
   m.Compute(left, right, d);
   const int margin = o.min_disparity + NumDisparities(o.min_disparity, o.max_disparity) - 1 + o.block_size / 2;
   ASSERT_EQ(margin, 214);
+  const auto halved = [&](int x) { return x >= 96 && x < margin - 22; };
   int matched_full = 0, matched_half = 0, off = 0, unblocked = 0;
   for (int y = 10; y < 190; ++y) {
-    for (int x = 0; x < margin; ++x) {
+    for (int x = 0; x < margin + 20; ++x) {
       const float v = d.at<float>(y, x);
       EXPECT_LE(v, static_cast<float>(x)) << "a match inside the right image only";
       if (v <= 0.0f) continue;
       if (x >= shift + 7) {
-        (x < 96 ? matched_full : matched_half) += 1;
-        off += std::abs(v - static_cast<float>(shift)) > (x < 96 ? 0.5f : 1.0f) ? 1 : 0;
+        (halved(x) ? matched_half : matched_full) += 1;
+        off += std::abs(v - static_cast<float>(shift)) > (halved(x) ? 1.0f : 0.5f) ? 1 : 0;
       }
       // Half resolution: the 2 x 2 block of (y, x) holds one value (the one before the range check).
-      if (x >= 96 && x + 1 < margin && x % 2 == 0 && y % 2 == 0) {
+      if (halved(x) && halved(x + 1) && x % 2 == 0 && y % 2 == 0) {
         const float b = d.at<float>(y, x + 1), c = d.at<float>(y + 1, x), e = d.at<float>(y + 1, x + 1);
         unblocked += (b != v || c != v || e != v) ? 1 : 0;
       }
     }
   }
-  EXPECT_GT(matched_full, 0.9 * 180 * (96 - shift - 7));
-  EXPECT_GT(matched_half, 0.9 * 180 * (margin - 96));
+  EXPECT_GT(matched_full, 0.9 * 180 * (96 - shift - 7 + 22 + 20));
+  EXPECT_GT(matched_half, 0.9 * 180 * (margin - 22 - 96));
   EXPECT_LT(off, (matched_full + matched_half) / 100) << "the true shift, to 1 px at half resolution";
   EXPECT_EQ(unblocked, 0);
   // The whole margin at half resolution: every column from 0.
-  o.margin_full_resolution_columns = 0;
+  o.margin_full_resolution_left = 0;
+  o.margin_full_resolution_right = 0;
   DisparityMatcher half(o);
   half.Compute(left, right, d);
-  int matched = 0;
+  int matched = 0, blocks = 0;
   for (int y = 10; y < 190; ++y) {
-    for (int x = shift + 8; x < 96; ++x) {
+    for (int x = shift + 8; x < margin; ++x) {
       const float v = d.at<float>(y, x);
       matched += v > 0.0f && std::abs(v - static_cast<float>(shift)) <= 1.0f ? 1 : 0;
+      blocks += x % 2 == 0 && y % 2 == 0 && v == d.at<float>(y + 1, x + 1) ? 1 : 0;
     }
   }
-  EXPECT_GT(matched, 0.9 * 180 * (96 - shift - 8));
+  EXPECT_GT(matched, 0.9 * 180 * (margin - shift - 8));
+  EXPECT_GT(blocks, 0.9 * 90 * (margin - shift - 8) / 2);
 }
 
 TEST(HoleInterpolator, AveragesTheNearestValidPixelInEachOfEightDirections) {

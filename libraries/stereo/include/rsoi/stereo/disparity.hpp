@@ -38,15 +38,18 @@ struct MatcherOptions {
   /// Reconstruction turns it off when the region of interest lies right of that margin.
   bool full_width = true;
   /// BM with full_width: the margin (the columns x < min + num disparities - 1 + block / 2 that
-  /// a whole-image StereoBM leaves out) is matched on its own: its columns below
-  /// margin_full_resolution_columns at full resolution over the disparities that fit there
-  /// (d <= x), the rest on both images halved (cv::resize, INTER_AREA) over half the
-  /// disparities with a window of block / 2 (odd, >= 5), whose disparities are doubled into
-  /// each half-resolution pixel's 2 x 2 block. Every column right of the margin is a
-  /// whole-image StereoBM's. false: the whole margin at full resolution (both images padded on
-  /// the left over the whole range, as SGBM always is).
+  /// a whole-image StereoBM leaves out) is matched on its own, in three parts, each on a crop of
+  /// both images (black where it reaches left of them): its first margin_full_resolution_left
+  /// columns at full resolution over the disparities that fit there (d <= x, cheap), its last
+  /// margin_full_resolution_right columns (next to the matched region) at full resolution over
+  /// the whole range, and the columns between on both images halved (cv::resize, INTER_AREA)
+  /// over half the range, with a window of block / 2 (odd, >= 5) and no uniqueness check, whose
+  /// disparities are doubled into each half-resolution pixel's 2 x 2 block. Every column right of
+  /// the margin is a whole-image StereoBM's. false: the whole margin at full resolution (both
+  /// images padded on the left over the whole range, as SGBM always is).
   bool half_resolution_margin = true;
-  int margin_full_resolution_columns = 96;
+  int margin_full_resolution_left = 96;
+  int margin_full_resolution_right = 22;
   int sgbm_mode = cv::StereoSGBM::MODE_SGBM;
   int sgbm_p1 = 0;  ///< 0: 8 * block_size^2
   int sgbm_p2 = 0;  ///< 0: 32 * block_size^2
@@ -77,7 +80,7 @@ class DisparityMatcher {
   /// at 1 / scale resolution.
   struct MarginPart {
     int scale = 1, x0 = 0, x1 = 0;  ///< gives the full-resolution columns [x0, x1)
-    int pad = 0;
+    int pad = 0;                    ///< the crop's column of the (scaled) image's column 0
     cv::Ptr<cv::StereoBM> matcher;
     cv::Mat left, right, fixed_point;
   };
@@ -92,7 +95,7 @@ class DisparityMatcher {
   std::vector<std::pair<int, int>> sub_bands_;  ///< rows [first, second)
   cv::Mat blur_left_, blur_right_, padded_left_, padded_right_, fixed_point_;
   std::vector<cv::Mat> speckle_buffers_;
-  MarginPart margin_parts_[2];  ///< full resolution, then half
+  MarginPart margin_parts_[3];  ///< full resolution, half, full resolution
 };
 
 /// Hole interpolation of SCIENCE §6: every pixel of `mask` (CV_8UC1, non-zero = region of
