@@ -78,9 +78,14 @@ void DisparityMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Ma
   // half-resolution margin, pads both images so that the margin is matched at full resolution.
   const bool half_margin =
       options_.full_width && options_.half_resolution_margin && options_.kind == MatcherKind::kBlockMatching;
-  const int pad = options_.full_width && !half_margin
-                      ? options_.min_disparity + NumDisparities(options_.min_disparity, options_.max_disparity)
-                      : 0;
+  // With its own margin BM pads by the margin's last columns only: the whole image's StereoBM
+  // matches them over the whole range (black where a match would lie left of the image).
+  const int margin = half_margin ? MarginColumns(left.cols) : 0;
+  const int seam = std::clamp(options_.margin_full_resolution_right, 0, margin);
+  const int pad = !options_.full_width ? 0
+                  : half_margin
+                      ? seam
+                      : options_.min_disparity + NumDisparities(options_.min_disparity, options_.max_disparity);
   // Low-pass (and pad) both images on two threads; with padding the blur writes straight into the
   // padded images, whose black border is written once.
   const cv::Mat* inputs[2] = {&left, &right};
@@ -116,8 +121,7 @@ void DisparityMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Ma
   fixed_point_.create(l.size(), CV_16SC1);
   disparity.create(left.size(), CV_32FC1);
   if (options_.kind == MatcherKind::kBlockMatching) {
-    const int margin = half_margin ? MarginColumns(left.cols) : 0;
-    MatchBands(l, r, pad, margin, disparity);
+    MatchBands(l, r, pad, margin - seam, disparity);
   } else {
     matcher_->compute(l, r, fixed_point_);
     ToPixels(pad, 0, left.rows, disparity);
@@ -164,18 +168,16 @@ int DisparityMatcher::MarginColumns(int cols) const {
 }
 
 int DisparityMatcher::PrepareMargin(int margin) {
-  // Left to right: columns that search only d <= x (cheap at full resolution), the halved
-  // images, and the columns next to the matched region at full resolution over the whole range
-  // (where the halved images are worst on Aloe, see the README).
-  int left = std::clamp(options_.margin_full_resolution_left, 0, margin);
-  int right = std::clamp(options_.margin_full_resolution_right, 0, margin - left);
-  const int bounds[4] = {0, left, margin - right, margin};
-  for (int i = 0; i < 3; ++i) {
+  // Left to right: the columns that search only d <= x (cheap at full resolution), then the
+  // halved images up to the columns the padded whole-image StereoBM matches.
+  const int left = std::clamp(options_.margin_full_resolution_left, 0, margin);
+  const int bounds[3] = {0, left, margin};
+  for (int i = 0; i < 2; ++i) {
     margin_parts_[i].scale = i == 1 ? 2 : 1;
     margin_parts_[i].x0 = bounds[i];
     margin_parts_[i].x1 = bounds[i + 1];
   }
-  return 3;  // an empty part is a task that returns at once
+  return 2;  // an empty part is a task that returns at once
 }
 
 void DisparityMatcher::MatchMarginPart(MarginPart& p, const cv::Mat& l, const cv::Mat& r) {
@@ -230,7 +232,7 @@ void DisparityMatcher::MatchMarginPart(MarginPart& p, const cv::Mat& l, const cv
   p.matcher->compute(p.left, p.right, p.fixed_point);
 }
 
-void DisparityMatcher::UpsampleMargin(int y0, int y1) {
+void DisparityMatcher::UpsampleMargin(int pad, int y0, int y1) {
   // Each part's disparities, times its scale, into its pixels (at half resolution a 2 x 2
   // block each); an invalid one becomes the full-resolution matcher's invalid value (the speckle
   // filter's "none").
@@ -239,7 +241,8 @@ void DisparityMatcher::UpsampleMargin(int y0, int y1) {
     if (p.x1 <= p.x0) continue;
     if (p.fixed_point.empty()) {
       for (int y = y0; y < y1; ++y)
-        std::fill(fixed_point_.ptr<std::int16_t>(y) + p.x0, fixed_point_.ptr<std::int16_t>(y) + p.x1, filtered);
+        std::fill(fixed_point_.ptr<std::int16_t>(y) + pad + p.x0, fixed_point_.ptr<std::int16_t>(y) + pad + p.x1,
+                  filtered);
       continue;
     }
     const int s = p.scale;
@@ -248,7 +251,7 @@ void DisparityMatcher::UpsampleMargin(int y0, int y1) {
     const int last = p.fixed_point.cols - p.pad - 1;  // the last image column (at this scale) in the crop
     for (int y = y0; y < y1; ++y) {
       const std::int16_t* __restrict in = p.fixed_point.ptr<std::int16_t>(std::min(y / s, rows - 1)) + p.pad;
-      std::int16_t* __restrict out = fixed_point_.ptr<std::int16_t>(y);
+      std::int16_t* __restrict out = fixed_point_.ptr<std::int16_t>(y) + pad;
       for (int x = p.x0; x < p.x1; ++x) {
         const int v = in[std::min(x / s, last)];
         out[x] = static_cast<std::int16_t>(v <= part_filtered ? filtered : s * v);
@@ -293,7 +296,8 @@ void DisparityMatcher::MatchBands(const cv::Mat& l, const cv::Mat& r, int pad, i
   cv::parallel_for_(cv::Range(0, static_cast<int>(total) + margin_tasks), [&](const cv::Range& range) {
     for (int t = range.start; t < range.end; ++t) {
       if (t >= static_cast<int>(total)) {
-        MatchMarginPart(margin_parts_[t - static_cast<int>(total)], l, r);
+        const cv::Rect image(pad, 0, disparity.cols, rows);
+        MatchMarginPart(margin_parts_[t - static_cast<int>(total)], l(image), r(image));
         continue;
       }
       const auto k = static_cast<std::size_t>(t);
@@ -311,7 +315,7 @@ void DisparityMatcher::MatchBands(const cv::Mat& l, const cv::Mat& r, int pad, i
   cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
     for (int b = range.start; b < range.end; ++b) {
       const int y0 = rows * b / bands, y1 = rows * (b + 1) / bands;
-      if (margin > 0) UpsampleMargin(y0, y1);
+      if (margin > 0) UpsampleMargin(pad, y0, y1);
       if (options_.speckle_window > 0) {
         cv::Mat band = fixed_point_(cv::Rect(pad, y0, disparity.cols, y1 - y0));
         cv::filterSpeckles(band, (options_.min_disparity - 1) * cv::StereoMatcher::DISP_SCALE, options_.speckle_window,

@@ -120,8 +120,8 @@ INSTANTIATE_TEST_SUITE_P(BothMatchers, MatcherTest,
 // on the whole image, on either parity of the row count, with and without the left-right check,
 // and with the speckle filter on one thread (one band) as cv::filterSpeckles on the whole. With
 // the whole margin at full resolution that is StereoBM on the padded images everywhere; with the
-// margin matched on its own (the default), StereoBM on the images as they are right of the
-// margin (the margin's own test follows).
+// margin matched on its own (the default), StereoBM on the images padded by the margin's last
+// columns only, from where it matches (the margin's own test follows).
 TEST(DisparityMatcher, TheBandedBlockMatcherGivesWholeImageStereoBMsDisparities) {
   for (const int rows : {501, 500}) {
     // Disparity growing down the image (10 .. 45 px) and a flat, textureless patch.
@@ -154,8 +154,11 @@ TEST(DisparityMatcher, TheBandedBlockMatcherGivesWholeImageStereoBMsDisparities)
           cv::setNumThreads(threads);
 
           const int n = NumDisparities(o.min_disparity, o.max_disparity);
-          const int pad = own_margin ? 0 : o.min_disparity + n;
-          const int first = own_margin ? o.min_disparity + n - 1 + o.block_size / 2 : 0;  // the margin's end
+          // With its own margin, the images are padded by the margin's last columns only, and the
+          // parts matched on their own end where that StereoBM begins.
+          const int seam = o.margin_full_resolution_right;
+          const int pad = own_margin ? seam : o.min_disparity + n;
+          const int first = own_margin ? o.min_disparity + n - 1 + o.block_size / 2 - seam : 0;
           auto bm = cv::StereoBM::create(n, o.block_size);
           bm->setMinDisparity(o.min_disparity);
           bm->setUniquenessRatio(o.uniqueness_ratio);

@@ -38,14 +38,14 @@ struct MatcherOptions {
   /// Reconstruction turns it off when the region of interest lies right of that margin.
   bool full_width = true;
   /// BM with full_width: the margin (the columns x < min + num disparities - 1 + block / 2 that
-  /// a whole-image StereoBM leaves out) is matched on its own, in three parts, each on a crop of
-  /// both images (black where it reaches left of them): its first margin_full_resolution_left
-  /// columns at full resolution over the disparities that fit there (d <= x, cheap), its last
-  /// margin_full_resolution_right columns (next to the matched region) at full resolution over
-  /// the whole range, and the columns between on both images halved (cv::resize, INTER_AREA)
-  /// over half the range, with a window of block / 2 (odd, >= 5) and no uniqueness check, whose
-  /// disparities are doubled into each half-resolution pixel's 2 x 2 block. Every column right of
-  /// the margin is a whole-image StereoBM's. false: the whole margin at full resolution (both
+  /// a whole-image StereoBM leaves out) is matched in three parts: its first
+  /// margin_full_resolution_left columns at full resolution over the disparities that fit there
+  /// (d <= x, cheap) on a crop of both images, black left of them; its last
+  /// margin_full_resolution_right columns (next to the matched region) by the whole-image
+  /// StereoBM itself, both images padded by that many black columns; and the columns between on
+  /// a crop of both images halved (cv::resize, INTER_AREA) over half the range, with a window
+  /// of block / 2 (odd, >= 5) and no uniqueness check, whose disparities are doubled into each
+  /// half-resolution pixel's 2 x 2 block. false: the whole margin at full resolution (both
   /// images padded on the left over the whole range, as SGBM always is).
   bool half_resolution_margin = true;
   int margin_full_resolution_left = 96;
@@ -86,7 +86,7 @@ class DisparityMatcher {
   };
   int PrepareMargin(int margin);  ///< returns the number of parts (tasks)
   void MatchMarginPart(MarginPart& part, const cv::Mat& l, const cv::Mat& r);
-  void UpsampleMargin(int y0, int y1);
+  void UpsampleMargin(int pad, int y0, int y1);
 
   MatcherOptions options_;
   cv::Ptr<cv::StereoMatcher> matcher_;  ///< SGBM; BM runs per band (band_matchers_)
@@ -95,7 +95,7 @@ class DisparityMatcher {
   std::vector<std::pair<int, int>> sub_bands_;  ///< rows [first, second)
   cv::Mat blur_left_, blur_right_, padded_left_, padded_right_, fixed_point_;
   std::vector<cv::Mat> speckle_buffers_;
-  MarginPart margin_parts_[3];  ///< full resolution, half, full resolution
+  MarginPart margin_parts_[2];  ///< full resolution, half
 };
 
 /// Hole interpolation of SCIENCE §6: every pixel of `mask` (CV_8UC1, non-zero = region of
