@@ -242,6 +242,28 @@ void BM_StageCpuTimes(benchmark::State& state) {
 }
 BENCHMARK(BM_StageCpuTimes)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// The speckle filter on raw StereoBM's 1280 x 768 fixed-point disparities: arg 0 OpenCV's
+// cv::filterSpeckles, arg 1 rsoi's SpeckleFilter (the same result).
+void BM_SpeckleFilter(benchmark::State& state) {
+  const Pair& p = Images();
+  auto bm = cv::StereoBM::create(NumDisparities(1, 200), 13);
+  bm->setMinDisparity(1);
+  cv::Mat raw, d, buffer;
+  bm->compute(p.gray_left, p.gray_right, raw);
+  SpeckleFilter filter;
+  for (auto _ : state) {
+    state.PauseTiming();
+    raw.copyTo(d);
+    state.ResumeTiming();
+    if (state.range(0) == 0) {
+      cv::filterSpeckles(d, 0, 100, 32, buffer);
+    } else {
+      filter.Apply(d, 0, 100, 32);
+    }
+  }
+}
+BENCHMARK(BM_SpeckleFilter)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 void BM_HoleInterpolation(benchmark::State& state) {
   const Pair& p = Images();
   MatcherOptions mo;

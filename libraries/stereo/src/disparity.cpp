@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -290,7 +291,7 @@ void DisparityMatcher::MatchBands(const cv::Mat& l, const cv::Mat& r, int pad, i
   const std::size_t total = sub_bands_.size();
   while (band_matchers_.size() < total) band_matchers_.push_back(CreateBlockMatcher(options_));
   band_out_.resize(std::max(band_out_.size(), total));
-  speckle_buffers_.resize(static_cast<std::size_t>(bands));
+  speckle_filters_.resize(static_cast<std::size_t>(bands));
   // The margin's parts last: the smaller tasks fill the gaps at the end.
   const int margin_tasks = margin > 0 ? PrepareMargin(margin) : 0;
   cv::parallel_for_(cv::Range(0, static_cast<int>(total) + margin_tasks), [&](const cv::Range& range) {
@@ -318,13 +319,82 @@ void DisparityMatcher::MatchBands(const cv::Mat& l, const cv::Mat& r, int pad, i
       if (margin > 0) UpsampleMargin(pad, y0, y1);
       if (options_.speckle_window > 0) {
         cv::Mat band = fixed_point_(cv::Rect(pad, y0, disparity.cols, y1 - y0));
-        cv::filterSpeckles(band, (options_.min_disparity - 1) * cv::StereoMatcher::DISP_SCALE, options_.speckle_window,
-                           options_.speckle_range * cv::StereoMatcher::DISP_SCALE,
-                           speckle_buffers_[static_cast<std::size_t>(b)]);
+        speckle_filters_[static_cast<std::size_t>(b)].Apply(
+            band, (options_.min_disparity - 1) * cv::StereoMatcher::DISP_SCALE, options_.speckle_window,
+            options_.speckle_range * cv::StereoMatcher::DISP_SCALE);
       }
       ToPixels(pad, y0, y1, disparity);
     }
   });
+}
+
+void SpeckleFilter::Apply(cv::Mat& image, int new_value, int max_size, int max_diff) {
+  CV_Assert(image.type() == CV_16SC1);
+  const int w = image.cols, h = image.rows;
+  labels_.resize(static_cast<std::size_t>(w) * h);
+  parent_.assign(1, 0);
+  size_.assign(1, 0);
+  const auto find = [this](std::int32_t a) {
+    while (parent_[static_cast<std::size_t>(a)] != a) {
+      const std::int32_t up = parent_[static_cast<std::size_t>(parent_[static_cast<std::size_t>(a)])];
+      parent_[static_cast<std::size_t>(a)] = up;  // path halving
+      a = up;
+    }
+    return a;
+  };
+  // One raster pass: a pixel joins its left and upper neighbours' regions when it differs from
+  // them by at most max_diff (cv::filterSpeckles' flood fill, which sees the same original
+  // values: it only ever changes pixels of regions already labelled).
+  for (int y = 0; y < h; ++y) {
+    const std::int16_t* row = image.ptr<std::int16_t>(y);
+    const std::int16_t* up = y > 0 ? image.ptr<std::int16_t>(y - 1) : nullptr;
+    std::int32_t* lab = labels_.data() + static_cast<std::size_t>(y) * w;
+    const std::int32_t* lab_up = lab - w;
+    for (int x = 0; x < w; ++x) {
+      const int v = row[x];
+      if (v == new_value) {
+        lab[x] = 0;
+        continue;
+      }
+      std::int32_t l = 0;
+      if (x > 0 && lab[x - 1] != 0 && std::abs(v - row[x - 1]) <= max_diff) l = lab[x - 1];
+      if (up != nullptr && lab_up[x] != 0 && std::abs(v - up[x]) <= max_diff) {
+        const std::int32_t u = lab_up[x];
+        if (l == 0) {
+          l = u;
+        } else if (u != l) {
+          const std::int32_t a = find(l), b = find(u);
+          l = std::min(a, b);
+          parent_[static_cast<std::size_t>(std::max(a, b))] = l;
+        }
+      }
+      if (l == 0) {
+        l = static_cast<std::int32_t>(parent_.size());
+        parent_.push_back(l);
+        size_.push_back(0);
+      }
+      lab[x] = l;
+      ++size_[static_cast<std::size_t>(l)];
+    }
+  }
+  // Sizes onto the roots (a root is its set's smallest label, so it comes first), then which
+  // labels lie in a small region.
+  const std::size_t n = parent_.size();
+  for (std::size_t i = 1; i < n; ++i) {
+    const std::int32_t root = find(static_cast<std::int32_t>(i));
+    parent_[i] = root;
+    if (root != static_cast<std::int32_t>(i)) size_[static_cast<std::size_t>(root)] += size_[i];
+  }
+  small_.resize(n);
+  small_[0] = 0;
+  for (std::size_t i = 1; i < n; ++i) small_[i] = size_[static_cast<std::size_t>(parent_[i])] <= max_size ? 1 : 0;
+  for (int y = 0; y < h; ++y) {
+    std::int16_t* row = image.ptr<std::int16_t>(y);
+    const std::int32_t* lab = labels_.data() + static_cast<std::size_t>(y) * w;
+    for (int x = 0; x < w; ++x) {
+      if (small_[static_cast<std::size_t>(lab[x])] != 0) row[x] = static_cast<std::int16_t>(new_value);
+    }
+  }
 }
 
 void HoleInterpolator::SweepVertical(const cv::Mat& d, const cv::Mat& mask, bool downward, cv::Mat& sum,

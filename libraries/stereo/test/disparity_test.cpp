@@ -242,6 +242,34 @@ TEST(DisparityMatcher, TheMarginIsMatchedAtFullAndHalfResolution) {
   EXPECT_GT(blocks, 0.9 * 90 * (margin - shift - 8) / 2);
 }
 
+// The union-find speckle filter against OpenCV's flood fill, on disparities with regions of
+// every size: smooth ramps (neighbours within the range), steps beyond it, noise, none.
+TEST(SpeckleFilter, EqualsCvFilterSpeckles) {
+  cv::RNG rng(9);
+  for (const int rows : {1, 2, 57, 300}) {
+    cv::Mat d(rows, 211, CV_16SC1);
+    for (int y = 0; y < d.rows; ++y) {
+      for (int x = 0; x < d.cols; ++x) {
+        const double u = rng.uniform(0.0, 1.0);
+        const int ramp = 16 * (20 + (x + 2 * y) / 7) + rng.uniform(-8, 9);
+        d.at<std::int16_t>(y, x) = static_cast<std::int16_t>(u < 0.15   ? 0
+                                                             : u < 0.3  ? rng.uniform(16, 3200)
+                                                             : u < 0.35 ? -16
+                                                                        : ramp);
+      }
+    }
+    cv::rectangle(d, {40, 5, 30, 20}, cv::Scalar(800), cv::FILLED);  // a plateau, size 600
+    for (const int max_size : {0, 5, 100, 600, 10000}) {
+      for (const int max_diff : {0, 16, 32}) {
+        cv::Mat want = d.clone(), got = d.clone();
+        cv::filterSpeckles(want, 0, max_size, max_diff);
+        SpeckleFilter().Apply(got, 0, max_size, max_diff);
+        EXPECT_EQ(cv::countNonZero(want != got), 0) << rows << " rows, size " << max_size << ", diff " << max_diff;
+      }
+    }
+  }
+}
+
 TEST(HoleInterpolator, AveragesTheNearestValidPixelInEachOfEightDirections) {
   cv::Mat d(41, 41, CV_32FC1, cv::Scalar(0));
   const cv::Mat mask(d.size(), CV_8UC1, cv::Scalar(255));

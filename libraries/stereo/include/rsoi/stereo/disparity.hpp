@@ -63,6 +63,19 @@ int NumDisparities(int min_disparity, int max_disparity);
 /// Throws std::invalid_argument naming the bad option.
 void CheckOptions(const MatcherOptions& o);
 
+/// cv::filterSpeckles for CV_16SC1, the same result (tested): 4-connected regions of pixels
+/// other than `new_value` whose neighbours differ by at most `max_diff` are labelled in one
+/// raster pass with a union-find instead of a flood fill per region, and those of at most
+/// `max_size` pixels are set to `new_value`. Its buffers are kept between calls.
+class SpeckleFilter {
+ public:
+  void Apply(cv::Mat& image, int new_value, int max_size, int max_diff);
+
+ private:
+  std::vector<std::int32_t> labels_, parent_, size_;
+  std::vector<std::uint8_t> small_;
+};
+
 class DisparityMatcher {
  public:
   explicit DisparityMatcher(const MatcherOptions& options);
@@ -94,7 +107,7 @@ class DisparityMatcher {
   std::vector<cv::Mat> band_out_;
   std::vector<std::pair<int, int>> sub_bands_;  ///< rows [first, second)
   cv::Mat blur_left_, blur_right_, padded_left_, padded_right_, fixed_point_;
-  std::vector<cv::Mat> speckle_buffers_;
+  std::vector<SpeckleFilter> speckle_filters_;
   MarginPart margin_parts_[2];  ///< full resolution, half
 };
 
