@@ -265,8 +265,8 @@ void DisparityMatcher::MatchBands(const cv::Mat& l, const cv::Mat& r, int pad, i
   // OpenCV's StereoBM cuts the image into stripes of ~120 rows, each matched with 7 rows of
   // context above and below, and runs them on its threads: 7 stripes of 768 rows on 2 threads
   // take 4 stripes' time. Here the image is cut into as many row bands as OpenCV has threads
-  // (the speckle filter's bands, as before), each cut into sub-bands short enough to be one
-  // stripe of OpenCV's, each matched by a StereoBM of its own. The sub-bands and the margin's
+  // (the speckle filter's bands, as before), each cut into sub-bands of two of OpenCV's
+  // stripes, each matched by a StereoBM of its own. The sub-bands and the margin's
   // parts are tasks that OpenCV's threads take as they come free (balanced, whatever share of
   // the cores other processes leave us); then each band is speckle-filtered and converted. A
   // sub-band carries OpenCV's context rows (block / 2 + 1, the x-Sobel pre-filter's row
@@ -280,7 +280,11 @@ void DisparityMatcher::MatchBands(const cv::Mat& l, const cv::Mat& r, int pad, i
   const double n0 = shorts ? 8e6 : 2e6;
   const int stripe =
       static_cast<int>(std::max(n0 / (static_cast<double>(l.cols) * ndisp), (options_.block_size - 1) * 10.0));
-  const int sub_rows = std::max(8, stripe - 2 * context - 1);
+  // Two of OpenCV's stripes per sub-band (OpenCV cuts it in two inside, on the calling thread):
+  // every call to compute() re-filters its context rows and sets up its buffers, and four calls
+  // cost ~3 % of the BM less than eight (BM_StageCpuTimes), balanced all the same with the
+  // margin's two tasks filling the gaps.
+  const int sub_rows = 2 * std::max(8, stripe - 2 * context - 1);
   sub_bands_.clear();
   for (int b = 0; b < bands; ++b) {
     const int y0 = rows * b / bands, y1 = rows * (b + 1) / bands;
