@@ -51,6 +51,7 @@ ReconstructionOptions ReadOptions(const rsoi::Config& c) {
   m.speckle_range = c.Get<int>("speckle_range");
   m.disp12_max_diff = c.Get<int>("lr_max_diff");
   m.full_width = c.Get<bool>("full_width");
+  m.half_resolution_margin = c.Get<bool>("margin_half_resolution");
   m.sgbm_mode = SgbmMode(c.Get<std::string>("sgbm_mode"));
   m.sgbm_p1 = c.Get<int>("sgbm_p1");
   m.sgbm_p2 = c.Get<int>("sgbm_p2");
