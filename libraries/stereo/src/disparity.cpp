@@ -75,12 +75,12 @@ void DisparityMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Ma
   if (left.type() != CV_8UC1 || right.type() != CV_8UC1 || left.size() != right.size()) {
     throw std::invalid_argument("DisparityMatcher: expected two CV_8UC1 images of one size");
   }
-  // BM matches the left margin at half resolution (no padding); SGBM, or BM without the
-  // half-resolution margin, pads both images so that the margin is matched at full resolution.
+  // BM matches most of the left margin on its own (MatchMarginPart) and pads both images by the
+  // margin's last columns only, which the whole image's StereoBM then matches over the whole
+  // range (black where a match would lie left of the image); SGBM, or BM without
+  // half_resolution_margin, pads by the whole margin, matched at full resolution.
   const bool half_margin =
       options_.full_width && options_.half_resolution_margin && options_.kind == MatcherKind::kBlockMatching;
-  // With its own margin BM pads by the margin's last columns only: the whole image's StereoBM
-  // matches them over the whole range (black where a match would lie left of the image).
   const int margin = half_margin ? MarginColumns(left.cols) : 0;
   const int seam = std::clamp(options_.margin_full_resolution_right, 0, margin);
   const int pad = !options_.full_width ? 0
@@ -215,10 +215,8 @@ void DisparityMatcher::MatchMarginPart(MarginPart& p, const cv::Mat& l, const cv
   }
   const cv::Size size(black + end - first, rows);
   for (cv::Mat* m : {&p.left, &p.right}) {
-    if (m->size() != size) {
-      m->create(size, CV_8UC1);
-      m->setTo(0);  // the black left border, written once
-    }
+    m->create(size, CV_8UC1);
+    if (black > 0) (*m)(cv::Rect(0, 0, black, rows)).setTo(0);  // the black left border
   }
   const cv::Rect src(s * first, 0, s * (end - first), s * rows), dst(black, 0, end - first, rows);
   cv::Mat pl = p.left(dst), pr = p.right(dst);
