@@ -11,8 +11,15 @@
 //   build/tests/bench/rsoi_stereo_bench --benchmark_filter=PipelineVsRaw --benchmark_format=json
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -154,6 +161,108 @@ void BM_PipelineVsRawBM(benchmark::State& state) {
   state.counters["threads"] = cv::getNumThreads();
 }
 BENCHMARK(BM_PipelineVsRawBM)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+
+// Where the time goes: single-threaded CPU time per stage (cv::setNumThreads(0), the calling
+// thread's CPU clock), each stage the difference between two runs of the public API that differ
+// by that stage only. All runs are interleaved round by round and each keeps its best of 15
+// rounds, so a disturbance from other processes (caches, a shared core) weighs on none for
+// long. Counters in ms.
+double ThreadCpuMs(const std::function<void()>& f) {
+  timespec t0{}, t1{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
+  f();
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
+  return static_cast<double>(t1.tv_sec - t0.tv_sec) * 1e3 + static_cast<double>(t1.tv_nsec - t0.tv_nsec) * 1e-6;
+}
+
+void BM_StageCpuTimes(benchmark::State& state) {
+  const Pair& p = Images();
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(0);
+  auto raw_bm = cv::StereoBM::create(NumDisparities(1, 200), 13);
+  raw_bm->setMinDisparity(1);
+  cv::Mat raw, d, blurred_left, blurred_right;
+  cv::GaussianBlur(p.gray_left, blurred_left, {0, 0}, 1.0);
+  cv::GaussianBlur(p.gray_right, blurred_right, {0, 0}, 1.0);
+  // The matcher on the low-passed images, from bare BM to the pipeline's options.
+  const auto matcher = [](int lr, int speckle, bool full_width, bool half_margin) {
+    MatcherOptions o;
+    o.lowpass_sigma = 0.0;
+    o.disp12_max_diff = lr;
+    o.speckle_window = speckle;
+    o.full_width = full_width;
+    o.half_resolution_margin = half_margin;
+    return DisparityMatcher(o);
+  };
+  DisparityMatcher bm_no_margin = matcher(-1, 0, false, true), bm = matcher(-1, 0, true, true),
+                   bm_padded = matcher(-1, 0, true, false), bm_lr = matcher(1, 0, true, true),
+                   bm_lr_speckle = matcher(1, 100, true, true), full{MatcherOptions{}};
+  full.Compute(p.gray_left, p.gray_right, raw);
+  HoleInterpolator interp(20);
+  const cv::Mat mask(kSize, CV_8UC1, cv::Scalar(255));
+  Reconstruction rec{ReconstructionOptions{}};
+  const RectifiedCamera cam = Camera();
+  msg::PointCloudData cloud;
+  const std::vector<std::pair<const char*, std::function<void()>>> runs = {
+      {"raw_bm", [&] { raw_bm->compute(p.gray_left, p.gray_right, d); }},
+      {"bm_no_margin", [&] { bm_no_margin.Compute(blurred_left, blurred_right, d); }},
+      {"bm", [&] { bm.Compute(blurred_left, blurred_right, d); }},
+      {"bm_padded", [&] { bm_padded.Compute(blurred_left, blurred_right, d); }},
+      {"bm_lr", [&] { bm_lr.Compute(blurred_left, blurred_right, d); }},
+      {"bm_lr_speckle", [&] { bm_lr_speckle.Compute(blurred_left, blurred_right, d); }},
+      {"matcher", [&] { full.Compute(p.gray_left, p.gray_right, d); }},
+      {"fill",
+       [&] {
+         raw.copyTo(d);
+         interp.Fill(d, mask);
+       }},
+      {"copy", [&] { raw.copyTo(d); }},
+      {"whole", [&] { rec.Process(p.left, p.right, cam, d, cloud); }},
+  };
+  for (auto _ : state) {
+    std::map<std::string, double> best;
+    for (const auto& [name, f] : runs) best[name] = 1e30;
+    for (int round = 0; round < 15; ++round) {
+      for (const auto& [name, f] : runs) best[name] = std::min(best[name], ThreadCpuMs(f));
+    }
+    state.counters["raw_bm_ms"] = best["raw_bm"];
+    state.counters["bm_without_margin_ms"] = best["bm_no_margin"];
+    state.counters["bm_ms"] = best["bm"];
+    state.counters["margin_ms"] = best["bm"] - best["bm_no_margin"];
+    state.counters["margin_full_resolution_ms"] = best["bm_padded"] - best["bm_no_margin"];
+    state.counters["lr_check_ms"] = best["bm_lr"] - best["bm"];
+    state.counters["speckle_ms"] = best["bm_lr_speckle"] - best["bm_lr"];
+    state.counters["lowpass_ms"] = best["matcher"] - best["bm_lr_speckle"];
+    state.counters["interpolation_ms"] = best["fill"] - best["copy"];
+    state.counters["grey_cloud_rest_ms"] = best["whole"] - best["matcher"] - (best["fill"] - best["copy"]);
+    state.counters["pipeline_ms"] = best["whole"];
+    state.counters["pipeline_over_raw_bm"] = best["whole"] / best["raw_bm"];
+  }
+  cv::setNumThreads(threads);
+}
+BENCHMARK(BM_StageCpuTimes)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The speckle filter on raw StereoBM's 1280 x 768 fixed-point disparities: arg 0 OpenCV's
+// cv::filterSpeckles, arg 1 rsoi's SpeckleFilter (the same result).
+void BM_SpeckleFilter(benchmark::State& state) {
+  const Pair& p = Images();
+  auto bm = cv::StereoBM::create(NumDisparities(1, 200), 13);
+  bm->setMinDisparity(1);
+  cv::Mat raw, d, buffer;
+  bm->compute(p.gray_left, p.gray_right, raw);
+  SpeckleFilter filter;
+  for (auto _ : state) {
+    state.PauseTiming();
+    raw.copyTo(d);
+    state.ResumeTiming();
+    if (state.range(0) == 0) {
+      cv::filterSpeckles(d, 0, 100, 32, buffer);
+    } else {
+      filter.Apply(d, 0, 100, 32);
+    }
+  }
+}
+BENCHMARK(BM_SpeckleFilter)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_HoleInterpolation(benchmark::State& state) {
   const Pair& p = Images();

@@ -7,6 +7,7 @@
 /// per-frame allocation happens here beyond what OpenCV's matchers do inside compute().
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <opencv2/calib3d.hpp>
@@ -36,6 +37,19 @@ struct MatcherOptions {
   /// over the disparities that fit (d <= x); a match reaching into the padding is discarded.
   /// Reconstruction turns it off when the region of interest lies right of that margin.
   bool full_width = true;
+  /// BM with full_width: the margin (the columns x < min + num disparities - 1 + block / 2 that
+  /// a whole-image StereoBM leaves out) is matched in three parts: its first
+  /// margin_full_resolution_left columns at full resolution over the disparities that fit there
+  /// (d <= x, cheap) on a crop of both images, black left of them; its last
+  /// margin_full_resolution_right columns (next to the matched region) by the whole-image
+  /// StereoBM itself, both images padded by that many black columns; and the columns between on
+  /// a crop of both images halved (cv::resize, INTER_AREA) over half the range, with a window
+  /// of block / 2 (odd, >= 5) and no uniqueness check, whose disparities are doubled into each
+  /// half-resolution pixel's 2 x 2 block. false: the whole margin at full resolution (both
+  /// images padded on the left over the whole range, as SGBM always is).
+  bool half_resolution_margin = true;
+  int margin_full_resolution_left = 96;
+  int margin_full_resolution_right = 22;
   int sgbm_mode = cv::StereoSGBM::MODE_SGBM;
   int sgbm_p1 = 0;  ///< 0: 8 * block_size^2
   int sgbm_p2 = 0;  ///< 0: 32 * block_size^2
@@ -49,6 +63,19 @@ int NumDisparities(int min_disparity, int max_disparity);
 /// Throws std::invalid_argument naming the bad option.
 void CheckOptions(const MatcherOptions& o);
 
+/// cv::filterSpeckles for CV_16SC1, the same result (tested): 4-connected regions of pixels
+/// other than `new_value` whose neighbours differ by at most `max_diff` are labelled in one
+/// raster pass with a union-find instead of a flood fill per region, and those of at most
+/// `max_size` pixels are set to `new_value`. Its buffers are kept between calls.
+class SpeckleFilter {
+ public:
+  void Apply(cv::Mat& image, int new_value, int max_size, int max_diff);
+
+ private:
+  std::vector<std::int32_t> labels_, parent_, size_;
+  std::vector<std::uint8_t> small_;
+};
+
 class DisparityMatcher {
  public:
   explicit DisparityMatcher(const MatcherOptions& options);
@@ -59,15 +86,29 @@ class DisparityMatcher {
 
  private:
   static cv::Ptr<cv::StereoBM> CreateBlockMatcher(const MatcherOptions& o);
-  void MatchBands(const cv::Mat& l, const cv::Mat& r, int pad, cv::Mat& disparity);
+  void MatchBands(const cv::Mat& l, const cv::Mat& r, int pad, int margin, cv::Mat& disparity);
   void ToPixels(int pad, int y0, int y1, cv::Mat& disparity) const;
+  int MarginColumns(int cols) const;
+  /// One part of the left margin, matched on its own crop of both images (padded on the left)
+  /// at 1 / scale resolution.
+  struct MarginPart {
+    int scale = 1, x0 = 0, x1 = 0;  ///< gives the full-resolution columns [x0, x1)
+    int pad = 0;                    ///< the crop's column of the (scaled) image's column 0
+    cv::Ptr<cv::StereoBM> matcher;
+    cv::Mat left, right, fixed_point;
+  };
+  int PrepareMargin(int margin);  ///< returns the number of parts (tasks)
+  void MatchMarginPart(MarginPart& part, const cv::Mat& l, const cv::Mat& r);
+  void UpsampleMargin(int pad, int y0, int y1);
 
   MatcherOptions options_;
   cv::Ptr<cv::StereoMatcher> matcher_;  ///< SGBM; BM runs per band (band_matchers_)
   std::vector<cv::Ptr<cv::StereoBM>> band_matchers_;
   std::vector<cv::Mat> band_out_;
+  std::vector<std::pair<int, int>> sub_bands_;  ///< rows [first, second)
   cv::Mat blur_left_, blur_right_, padded_left_, padded_right_, fixed_point_;
-  std::vector<cv::Mat> speckle_buffers_;
+  std::vector<SpeckleFilter> speckle_filters_;
+  MarginPart margin_parts_[2];  ///< full resolution, half
 };
 
 /// Hole interpolation of SCIENCE §6: every pixel of `mask` (CV_8UC1, non-zero = region of
@@ -88,9 +129,8 @@ class HoleInterpolator {
   void SweepVertical(const cv::Mat& d, const cv::Mat& mask, bool downward, cv::Mat& sum, cv::Mat& count);
   int max_distance_;
   cv::Mat sum_[2], count_[2];
-  std::vector<float> line_val_[2][3];
-  std::vector<std::uint8_t> line_dist_[2][3];
-  std::vector<std::uint8_t> hole_[2];
+  std::vector<float> line_val_[2][3], line_dist_[2][3];
+  std::vector<float> hole_[2];  ///< all bits set: a pixel to fill
 };
 
 }  // namespace rsoi::stereo
