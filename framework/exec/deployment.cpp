@@ -322,7 +322,7 @@ nlohmann::json Deployment::Summary() const {
   j["runtime_s"] = ToSeconds(outcome_.ran_ns);
   j["wall_s"] = outcome_.wall_s;
   j["exit_code"] = static_cast<int>(outcome_.exit_code);
-  j["stop_reason"] = outcome_.stop_reason;
+  j["stop_reason"] = outcome_.StopReason();
   j["output_dir"] = output_dir_;
   if (recording_.recorder) j["recording"] = recording_.recorder->Summary();
   if (live_) j["serve"] = live_->Summary();

@@ -14,24 +14,28 @@
 
 namespace rsoi::framework {
 
-/// How the run ended. The stop reason may be set from any group's thread (a critical fault):
-/// through SetStopReason, first one wins.
+/// How the run ended. The stop reason may be set from any thread (a group's critical fault, the
+/// recorder's): through SetStopReason, first one wins; read it through StopReason.
 struct RunOutcome {
-  std::string stop_reason = "completed";
   ExitCode exit_code = ExitCode::kOk;
   double wall_s = 0;
   TimeNs ran_ns = 0;
-  std::mutex mutex;
+  mutable std::mutex mutex;
   /// Sets the reason unless one was set before (or `overwrite`); true when this call set it.
   bool SetStopReason(std::string reason, bool overwrite = false) {
     std::lock_guard<std::mutex> guard(mutex);
     if (reason_set_ && !overwrite) return false;
     reason_set_ = true;
-    stop_reason = std::move(reason);
+    stop_reason_ = std::move(reason);
     return true;
+  }
+  std::string StopReason() const {
+    std::lock_guard<std::mutex> guard(mutex);
+    return stop_reason_;
   }
 
  private:
+  std::string stop_reason_ = "completed";
   bool reason_set_ = false;
 };
 

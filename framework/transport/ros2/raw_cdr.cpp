@@ -22,7 +22,7 @@ RawSerdata* New(const ddsi_sertype* type, ddsi_serdata_kind kind) {
 
 bool EqKey(const ddsi_serdata*, const ddsi_serdata*) { return true; }
 
-std::uint32_t Size(const ddsi_serdata* d) { return static_cast<const RawSerdata*>(d)->size; }
+std::uint32_t Size(const ddsi_serdata* d) { return static_cast<std::uint32_t>(Bytes(d).size()); }
 
 void Free(ddsi_serdata* d) { delete static_cast<RawSerdata*>(d); }
 
@@ -45,6 +45,7 @@ ddsi_serdata* FromSer(const ddsi_sertype* type, ddsi_serdata_kind kind, const nn
     off = frag->maxp1;
   }
   d->size = off;
+  d->Publish();
   return d;
 }
 
@@ -60,6 +61,7 @@ ddsi_serdata* FromSerIov(const ddsi_sertype* type, ddsi_serdata_kind kind, ddsrt
     at += n;
   }
   d->size = static_cast<std::uint32_t>(at);
+  d->Publish();
   return d;
 }
 
@@ -83,8 +85,7 @@ void ToSer(const ddsi_serdata* d, std::size_t off, std::size_t sz, void* buf) {
 }
 
 ddsi_serdata* ToSerRef(const ddsi_serdata* d, std::size_t off, std::size_t sz, ddsrt_iovec_t* ref) {
-  auto* raw = const_cast<RawSerdata*>(static_cast<const RawSerdata*>(d));
-  ref->iov_base = raw->buf.data() + off;
+  ref->iov_base = const_cast<std::uint8_t*>(Bytes(d).data()) + off;
   ref->iov_len = static_cast<ddsrt_iov_len_t>(sz);
   return ddsi_serdata_ref(d);
 }

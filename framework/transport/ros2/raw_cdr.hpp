@@ -6,6 +6,7 @@
 /// type is keyless (TOPICKIND_NO_KEY) and sends no XTypes type information, so endpoints match
 /// ROS 2's on topic and type name alone (interop.md §1). Private to framework/transport/ros2.
 
+#include <atomic>
 #include <cstdint>
 #include <cstring>
 #include <span>
@@ -46,7 +47,14 @@ struct RawSerdata : ddsi_serdata {
     buf.assign((n + 3) & ~std::size_t{3}, 0);
     if (n > 0) std::memcpy(buf.data(), data, n);
     size = static_cast<std::uint32_t>(n);
+    Publish();
   }
+  /// Filled: called by the thread that filled the bytes, last. A received serdata is filled by
+  /// Cyclone's receive thread and handed to the taking thread through locks inside libddsc, which
+  /// the thread sanitizer cannot see; this release and the acquire in Bytes() are the
+  /// happens-before it can (free in the generated code: a plain store and load on x86).
+  void Publish() { published.store(true, std::memory_order_release); }
+  std::atomic<bool> published{false};
 };
 
 /// What dds_write takes and dds_take fills on a raw topic (dds_writecdr / dds_takecdr are the
@@ -67,6 +75,7 @@ RawSerdata* MakeSerdata(const ddsi_sertype* type, const std::uint8_t* data, std:
 /// The bytes of a serdata dds_takecdr returned on a raw topic.
 inline std::span<const std::uint8_t> Bytes(const ddsi_serdata* d) {
   const auto* r = static_cast<const RawSerdata*>(d);
+  (void)r->published.load(std::memory_order_acquire);  // see RawSerdata::Publish
   return {r->buf.data(), r->size};
 }
 
