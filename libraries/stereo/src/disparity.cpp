@@ -4,6 +4,7 @@
 #include <atomic>
 #include <bit>
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -426,7 +427,11 @@ void HoleInterpolator::SweepVertical(const cv::Mat& d, const cv::Mat& mask, bool
     const std::uint8_t* __restrict m = mask.ptr<std::uint8_t>(y);
     int x = 0;
     for (; x + 4 <= w; x += 4) {
-      const cv::v_float32x4 in_mask = cv::v_reinterpret_as_f32(cv::v_load_expand_q(m + x) != none);
+      // OpenCV's v_load_expand_q reads its four bytes as one int, undefined (and reported by
+      // UBSan) where the mask row's address is not a multiple of 4: through an aligned local.
+      alignas(4) std::uint8_t four[4];
+      std::memcpy(four, m + x, sizeof four);
+      const cv::v_float32x4 in_mask = cv::v_reinterpret_as_f32(cv::v_load_expand_q(four) != none);
       cv::v_store(hole + x, (cv::v_load(row + x) == zero) & in_mask);
     }
     for (; x < w; ++x) hole[x] = (row[x] == 0.0f && m[x] != 0) ? kAllBits : 0.0f;
