@@ -126,37 +126,52 @@ BENCHMARK_CAPTURE(BM_Reconstruction, sgbm, MatcherKind::kSemiGlobal, true)
 // The whole pipeline over the whole image (ROI = image: padding, BM with the left-right check,
 // speckle filter, hole interpolation, cloud) and raw cv::StereoBM, alternating; both from the
 // same images, the pipeline from rgb8 as the plugin receives them, raw BM from grey.
+// A second anchor, raw StereoBM without its uniqueness check (the pipeline's default, whose
+// left-right check rejects the ambiguous matches instead), is timed in the same loop:
+// `fps_ratio_to_raw_bm_without_uniqueness`.
 void BM_PipelineVsRawBM(benchmark::State& state) {
   const Pair& p = Images();
   auto bm = cv::StereoBM::create(NumDisparities(1, 200), 13);
   bm->setMinDisparity(1);
+  auto bm_no_uniqueness = cv::StereoBM::create(NumDisparities(1, 200), 13);
+  bm_no_uniqueness->setMinDisparity(1);
+  bm_no_uniqueness->setUniquenessRatio(0);
   Reconstruction rec{ReconstructionOptions{}};
   const RectifiedCamera cam = Camera();
   cv::Mat raw, d;
   msg::PointCloudData cloud;
   using Clock = std::chrono::steady_clock;
-  Clock::duration raw_time{}, pipeline_time{};
-  bool raw_first = true;
+  Clock::duration raw_time{}, raw_no_uniqueness_time{}, pipeline_time{};
+  int first = 0;  // which of the three runs first in this iteration: rotates
   for (auto _ : state) {
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < 3; ++i) {
       const auto t0 = Clock::now();
-      if (raw_first == (i == 0)) {
-        bm->compute(p.gray_left, p.gray_right, raw);
-        raw_time += Clock::now() - t0;
-      } else {
-        rec.Process(p.left, p.right, cam, d, cloud);
-        pipeline_time += Clock::now() - t0;
+      switch ((first + i) % 3) {
+        case 0:
+          bm->compute(p.gray_left, p.gray_right, raw);
+          raw_time += Clock::now() - t0;
+          break;
+        case 1:
+          bm_no_uniqueness->compute(p.gray_left, p.gray_right, raw);
+          raw_no_uniqueness_time += Clock::now() - t0;
+          break;
+        default:
+          rec.Process(p.left, p.right, cam, d, cloud);
+          pipeline_time += Clock::now() - t0;
       }
     }
-    raw_first = !raw_first;
+    first = (first + 1) % 3;
     benchmark::DoNotOptimize(cloud.xyz.data());
   }
   const double n = static_cast<double>(state.iterations());
   const double raw_s = std::chrono::duration<double>(raw_time).count();
+  const double raw_nu_s = std::chrono::duration<double>(raw_no_uniqueness_time).count();
   const double pipeline_s = std::chrono::duration<double>(pipeline_time).count();
   state.counters["raw_bm_fps"] = n / raw_s;
+  state.counters["raw_bm_without_uniqueness_fps"] = n / raw_nu_s;
   state.counters["pipeline_fps"] = n / pipeline_s;
   state.counters["fps_ratio_to_raw_bm"] = raw_s / pipeline_s;
+  state.counters["fps_ratio_to_raw_bm_without_uniqueness"] = raw_nu_s / pipeline_s;
   state.counters["points"] = static_cast<double>(cloud.size());
   state.counters["threads"] = cv::getNumThreads();
 }
@@ -194,9 +209,12 @@ void BM_StageCpuTimes(benchmark::State& state) {
     o.half_resolution_margin = half_margin;
     return DisparityMatcher(o);
   };
-  DisparityMatcher bm_no_margin = matcher(-1, 0, false, true), bm = matcher(-1, 0, true, true),
-                   bm_padded = matcher(-1, 0, true, false), bm_lr = matcher(1, 0, true, true),
-                   bm_lr_speckle = matcher(1, 100, true, true), full{MatcherOptions{}};
+  DisparityMatcher bm_no_margin = matcher(-1, 0, false, false), bm = matcher(-1, 0, true, false),
+                   bm_halved = matcher(-1, 0, true, true), bm_lr = matcher(1, 0, true, false),
+                   bm_lr_speckle = matcher(1, 100, true, false), full{MatcherOptions{}};
+  MatcherOptions unique_options;
+  unique_options.uniqueness_ratio = 10;  // the default before
+  DisparityMatcher full_unique{unique_options};
   full.Compute(p.gray_left, p.gray_right, raw);
   HoleInterpolator interp(20);
   const cv::Mat mask(kSize, CV_8UC1, cv::Scalar(255));
@@ -207,10 +225,11 @@ void BM_StageCpuTimes(benchmark::State& state) {
       {"raw_bm", [&] { raw_bm->compute(p.gray_left, p.gray_right, d); }},
       {"bm_no_margin", [&] { bm_no_margin.Compute(blurred_left, blurred_right, d); }},
       {"bm", [&] { bm.Compute(blurred_left, blurred_right, d); }},
-      {"bm_padded", [&] { bm_padded.Compute(blurred_left, blurred_right, d); }},
+      {"bm_halved", [&] { bm_halved.Compute(blurred_left, blurred_right, d); }},
       {"bm_lr", [&] { bm_lr.Compute(blurred_left, blurred_right, d); }},
       {"bm_lr_speckle", [&] { bm_lr_speckle.Compute(blurred_left, blurred_right, d); }},
       {"matcher", [&] { full.Compute(p.gray_left, p.gray_right, d); }},
+      {"matcher_unique", [&] { full_unique.Compute(p.gray_left, p.gray_right, d); }},
       {"fill",
        [&] {
          raw.copyTo(d);
@@ -229,7 +248,8 @@ void BM_StageCpuTimes(benchmark::State& state) {
     state.counters["bm_without_margin_ms"] = best["bm_no_margin"];
     state.counters["bm_ms"] = best["bm"];
     state.counters["margin_ms"] = best["bm"] - best["bm_no_margin"];
-    state.counters["margin_full_resolution_ms"] = best["bm_padded"] - best["bm_no_margin"];
+    state.counters["margin_half_resolution_ms"] = best["bm_halved"] - best["bm_no_margin"];
+    state.counters["uniqueness_check_ms"] = best["matcher_unique"] - best["matcher"];
     state.counters["lr_check_ms"] = best["bm_lr"] - best["bm"];
     state.counters["speckle_ms"] = best["bm_lr_speckle"] - best["bm_lr"];
     state.counters["lowpass_ms"] = best["matcher"] - best["bm_lr_speckle"];

@@ -122,10 +122,14 @@ TEST_F(Aloe, PipelineBeatsRawBlockMatchingAndReachesRawSemiGlobal) {
   border.matcher.full_width = false;
   cv::Mat pipeline_border;
   Reconstruction(border).Process(left_, right_, RectifiedCamera::FromCameraInfo(info), pipeline_border, cloud);
-  ReconstructionOptions padded = o;
-  padded.matcher.half_resolution_margin = false;
-  cv::Mat pipeline_padded;
-  Reconstruction(padded).Process(left_, right_, RectifiedCamera::FromCameraInfo(info), pipeline_padded, cloud);
+  ReconstructionOptions halved = o;
+  halved.matcher.half_resolution_margin = true;
+  cv::Mat pipeline_halved;
+  Reconstruction(halved).Process(left_, right_, RectifiedCamera::FromCameraInfo(info), pipeline_halved, cloud);
+  ReconstructionOptions unique = o;
+  unique.matcher.uniqueness_ratio = 10;
+  cv::Mat pipeline_unique;
+  Reconstruction(unique).Process(left_, right_, RectifiedCamera::FromCameraInfo(info), pipeline_unique, cloud);
   ReconstructionOptions sg = o;
   sg.matcher.kind = MatcherKind::kSemiGlobal;
   cv::Mat pipeline_sgbm;
@@ -133,7 +137,8 @@ TEST_F(Aloe, PipelineBeatsRawBlockMatchingAndReachesRawSemiGlobal) {
 
   const Score s_bm = Evaluate(raw_bm, gt_), s_sgbm = Evaluate(raw_sgbm, gt_), s_pipe = Evaluate(pipeline, gt_),
               s_noint = Evaluate(no_interp, gt_), s_psg = Evaluate(pipeline_sgbm, gt_),
-              s_border = Evaluate(pipeline_border, gt_), s_padded = Evaluate(pipeline_padded, gt_);
+              s_border = Evaluate(pipeline_border, gt_), s_halved = Evaluate(pipeline_halved, gt_),
+              s_unique = Evaluate(pipeline_unique, gt_);
   std::ofstream csv(kOut / "aloe.csv");
   csv << "method,bad_rate,invalid_share,bad_rate_of_matched,aloe_scale\n";
   const auto row = [&](const char* name, const Score& s) {
@@ -147,7 +152,8 @@ TEST_F(Aloe, PipelineBeatsRawBlockMatchingAndReachesRawSemiGlobal) {
   row("pipeline_bm", s_pipe);
   row("pipeline_sgbm", s_psg);
   row("pipeline_bm_without_full_width", s_border);
-  row("pipeline_bm_margin_at_full_resolution", s_padded);
+  row("pipeline_bm_margin_half_resolution", s_halved);
+  row("pipeline_bm_uniqueness_ratio_10", s_unique);
   std::printf("ground-truth scale %.3f; pipeline filled %d of %d pixels\n", scale, stats.interpolated,
               stats.roi_pixels);
   SavePng(raw_bm, "aloe_opencv_bm.png");
@@ -164,7 +170,12 @@ TEST_F(Aloe, PipelineBeatsRawBlockMatchingAndReachesRawSemiGlobal) {
   EXPECT_LE(s_psg.bad, s_sgbm.bad) << "and so does its semi-global option";
   EXPECT_LT(s_border.bad, s_bm.bad) << "without the full-width matching it still beats raw BM";
   EXPECT_LT(s_pipe.invalid, s_noint.invalid) << "the interpolation fills holes";
-  EXPECT_LE(s_pipe.bad, s_padded.bad) << "the margin matched partly at half resolution is no worse than at full";
+  // The pipeline's defaults before the uniqueness check was dropped (uniqueness ratio 10, the
+  // margin partly at half resolution) scored 21.51 %; the left-right check rejects what the
+  // uniqueness check did, and more right matches survive without it.
+  EXPECT_LT(s_pipe.bad, 0.2151) << "no worse than the pipeline with its former defaults";
+  EXPECT_LE(s_pipe.bad, s_unique.bad) << "the uniqueness check costs more right matches than wrong ones";
+  EXPECT_LE(s_halved.bad, s_pipe.bad + 0.005) << "the margin partly at half resolution costs at most half a point";
   RecordProperty("pipeline_bm_bad_rate", std::to_string(s_pipe.bad));
   RecordProperty("raw_sgbm_bad_rate", std::to_string(s_sgbm.bad));
 }

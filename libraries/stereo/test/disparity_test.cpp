@@ -196,6 +196,7 @@ TEST(DisparityMatcher, TheMarginIsMatchedAtFullAndHalfResolution) {
   const auto [left, right] = ShiftedPair({480, 200}, shift, 5);
   MatcherOptions o;
   o.speckle_window = 0;  // the half-resolution blocks as they come
+  o.half_resolution_margin = true;
   ASSERT_EQ(o.margin_full_resolution_left, 96);
   ASSERT_EQ(o.margin_full_resolution_right, 22);
   DisparityMatcher m(o);
