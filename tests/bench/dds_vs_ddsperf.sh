@@ -3,6 +3,9 @@
 #   - the small-sample round trip (a Wrench on the wire, 80 bytes), p50 and p99;
 #   - the one-way latency of a 100 000-point cloud (3.5 MB) (and, on loopback, of a 1280x768 rgb8
 #     stereo pair, 5.9 MB), against ddsperf's round trip of the same payload size halved;
+#   ddsperf prints half its round trip (ping/pong: the ping records (now - the source timestamp
+#   the pong wrote back) / 2): taken as printed against our one ways, doubled against our round
+#   trips;
 #   - each plain and secured (DDS Security: ddsperf with the same identities and governance as
 #     the bench, given in its Cyclone configuration), and the security overhead as a ratio.
 #   tests/bench/dds_vs_ddsperf.sh [--netns | --both] [BUILD_DIR]      (default: build)
@@ -229,7 +232,10 @@ def ddsperf(site, name):
     if not lines:
         sys.exit(f"ddsperf printed no ping statistics ({site}/{name}):\n" + text)
     # ddsperf prints one-second windows; after the first (warm-up) each window's p50 and p99 are
-    # combined as the count-weighted median over the windows, and the worst window's p99 is kept
+    # combined as the count-weighted median over the windows, and the worst window's p99 is kept.
+    # Its figures are already half the round trip: the ping records (now - the ping's source
+    # timestamp, which the pong writes back) / 2 (ddsperf.c, process_pong -> update_roundtrip).
+    # Returned as printed: one-way estimates (us).
     windows = lines[1:] or lines
     def weighted_median(q):
         vals = sorted((float(re.search(q + r" ([0-9.]+)us", l).group(1)), int(re.search(r"cnt (\d+)", l).group(1)))
@@ -263,8 +269,10 @@ for site in sites:
     print("== " + ("loopback" if site == "loopback" else
                    "across two network namespaces (veth, MTU 1500, Cyclone bound to it, multicast discovery)") + " ==")
     print(f"small samples (80 bytes), round trip (us)              p50       p99   / ddsperf p50   p99")
-    plain = ddsperf(site, "ping_small.txt")
-    sec = ddsperf(site, "ping_small_secured.txt")
+    # ddsperf's round trip: twice what it prints
+    twice = lambda d: (2 * d[0], 2 * d[1], d[2], 2 * d[3]) if d else None
+    plain = twice(ddsperf(site, "ping_small.txt"))
+    sec = twice(ddsperf(site, "ping_small_secured.txt"))
     print(f"  ddsperf ping/pong (waitset), {plain[2]:6d} round trips {plain[0]:9.2f} {plain[1]:9.2f}"
           f"   (worst one-second window's p99 {plain[3]:.1f})")
     rows["ddsperf small"] = plain[:2]
@@ -299,13 +307,13 @@ for site in sites:
         d = ddsperf(site, file + ".txt")
         if not d:
             continue
-        d = (d[0] / 2e3, d[1] / 2e3, d[2])
+        d = (d[0] / 1e3, d[1] / 1e3, d[2])
         ds = ddsperf(site, file + "_secured.txt")
         print(f"  {label}")
-        print(f"    ddsperf round trip / 2, {d[2]:4d} round trips         {d[0]:9.2f} {d[1]:9.2f}")
+        print(f"    ddsperf one way (its round trip / 2), {d[2]:4d} trips {d[0]:9.2f} {d[1]:9.2f}")
         rows[f"ddsperf {key}"] = d[:2]
         if ds:
-            ds = (ds[0] / 2e3, ds[1] / 2e3, ds[2])
+            ds = (ds[0] / 1e3, ds[1] / 1e3, ds[2])
             rows[f"ddsperf {key} secured"] = ds[:2]
             print(f"    ddsperf secured, {ds[2]:4d} round trips                {ds[0]:9.2f} {ds[1]:9.2f}")
             print(f"    ddsperf secured / plain                            {ratio(ds, d)}")
@@ -331,7 +339,7 @@ for site in sites:
                 print(f"    rsoi security overhead, secured / thread           {ratio(s, rows['rsoi cloud thread'])}")
     d = ddsperf(site, "ping_cloud_plain.txt")
     if d:
-        print(f"  3.5 MB, ddsperf under Cyclone's defaults (CYCLONEDDS_URI only): {d[0] / 2e3:.2f} / {d[1] / 2e3:.2f} ms ({d[2]} round trips)")
+        print(f"  3.5 MB, ddsperf under Cyclone's defaults (CYCLONEDDS_URI only): {d[0] / 1e3:.2f} / {d[1] / 1e3:.2f} ms one way ({d[2]} round trips)")
     b, s = got("DdsCloudOneWay/8000/0/iterations:200/manual_time"), got("DdsCloudOneWaySecured/8000/iterations:200/manual_time")
     if b:
         print(f"  8 000-point cloud (280 kB), rsoi one way: {b[0] / 1e3:.2f} / {b[1] / 1e3:.2f} ms" +
@@ -346,10 +354,10 @@ for site in sites:
         th = r.get("DdsCloudOneWay/100000/0/iterations:200/manual_time")
         il = r.get("DdsCloudOneWay/100000/1/iterations:200/manual_time")
         if d and th and il:
-            per.append((d[0] / 2e3, th / 1e3, il / 1e3))
+            per.append((d[0] / 1e3, th / 1e3, il / 1e3))
         i += 1
     if per:
-        print(f"  100 000-point cloud in {len(per)} alternating rounds, p50 (ms): ddsperf round trip / 2,"
+        print(f"  100 000-point cloud in {len(per)} alternating rounds, p50 (ms): ddsperf one way (round trip / 2),"
               f" rsoi publisher thread, rsoi inline, and their ratios")
         for n, (d, th, il) in enumerate(per, 1):
             print(f"    round {n}: {d:6.2f} {th:6.2f} {il:6.2f}    {th / d:5.2f} {il / d:5.2f}")
