@@ -27,8 +27,7 @@ struct MatcherOptions {
   int prefilter_size = 9;        ///< BM, normalised response only
   int prefilter_cap = 31;
   int texture_threshold = 10;  ///< BM
-  int uniqueness_ratio =
-      0;  ///< percent, 0 = off (the left-right check rejects the ambiguous matches; see the plugin README)
+  int uniqueness_ratio = 0;    ///< percent; 0 = off (the left-right check rejects ambiguous matches)
   int speckle_window =
       100;  ///< px, 0 = off (BM: filtered in parallel row bands; a region cut by a band edge counts per band)
   int speckle_range = 2;    ///< px of disparity within a speckle
@@ -46,7 +45,7 @@ struct MatcherOptions {
   /// StereoBM itself, both images padded by that many black columns; and the columns between on
   /// a crop of both images halved (cv::resize, INTER_AREA) over half the range, with a window
   /// of block / 2 (odd, >= 5) and no uniqueness check, whose disparities are doubled into each
-  /// half-resolution pixel's 2 x 2 block: ~7 ms less CPU at 1280 x 768, 0.2 points more bad
+  /// half-resolution pixel's 2 x 2 block: ~4 ms less CPU at 1280 x 768, 0.2 points more bad
   /// pixels on Aloe. false (the default): the whole margin at full resolution (both images padded
   /// on the left over the whole range, as SGBM always is).
   bool half_resolution_margin = false;
